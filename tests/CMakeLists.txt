@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+add_executable(irvic_env_tests
+  env/ascii_map_test.cpp
+  env/cell_test.cpp
+  env/encoding_test.cpp
+  env/env_test.cpp
+  env/generator_test.cpp
+  env/gridworld_test.cpp
+  env/layout_sets_test.cpp
+  env/random_test.cpp
+  env/vector_env_test.cpp
+  env/view_test.cpp
+)
+target_link_libraries(irvic_env_tests PRIVATE irvic_env GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_env_tests DISCOVERY_TIMEOUT 60)
+
+# Fixture-based checks need shared/fixtures/minigrid beside the checkout.
+if(EXISTS "${IRVIC_FIXTURES_DIR}/FORMAT.md")
+  add_executable(irvic_envcheck_tests tools/envcheck_test.cpp)
+  target_link_libraries(irvic_envcheck_tests PRIVATE irvic_envcheck_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(irvic_envcheck_tests PRIVATE IRVIC_FIXTURES_DIR="${IRVIC_FIXTURES_DIR}")
+  gtest_discover_tests(irvic_envcheck_tests DISCOVERY_TIMEOUT 60)
+
+  add_test(NAME envcheck.all_fixtures COMMAND irvic-envcheck --quiet "${IRVIC_FIXTURES_DIR}")
+  set_tests_properties(envcheck.all_fixtures PROPERTIES PASS_REGULAR_EXPRESSION " passed, 0 failed")
+elseif(IRVIC_REQUIRE_FIXTURES)
+  message(FATAL_ERROR "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR} (set IRVIC_FIXTURES_DIR)")
+else()
+  message(WARNING "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR}: the fixture checks are not registered")
+endif()

@@ -1,0 +1,11 @@
+add_library(irvic_envcheck_lib STATIC envcheck/fixture_check.cpp)
+target_link_libraries(irvic_envcheck_lib PUBLIC irvic_env nlohmann_json::nlohmann_json)
+
+add_executable(irvic-envcheck envcheck/main.cpp)
+target_link_libraries(irvic-envcheck PRIVATE irvic_envcheck_lib CLI11::CLI11)
+
+add_executable(irvic-bench-env bench/bench_env.cpp)
+target_link_libraries(irvic-bench-env PRIVATE irvic_env CLI11::CLI11)
+
+add_executable(irvic-envdemo envdemo/main.cpp)
+target_link_libraries(irvic-envdemo PRIVATE irvic_env CLI11::CLI11)

@@ -24,8 +24,15 @@ option(IRVIC_REQUIRE_FIXTURES "Fail configuration when the fixtures are missing 
 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(cppzmq REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Torch REQUIRED)
 
+add_subdirectory(proto)
 add_subdirectory(common)
+add_subdirectory(actor)
+add_subdirectory(learner)
 add_subdirectory(tools)
 
 if(IRVIC_BUILD_TESTS)

@@ -1,4 +1,6 @@
-# Env core: plain C++, no torch, no protobuf, no zmq.
+# Floor 1: env core (plain C++, no torch, no protobuf, no zmq), rollout data,
+# networking (the only zmq). Floor 2: config and wire codecs (protobuf).
+# Floor 3: models and methods (torch).
 set(IRVIC_MAZE15_MAP "${PROJECT_SOURCE_DIR}/configs/maps/maze15.txt")
 file(READ "${IRVIC_MAZE15_MAP}" IRVIC_MAZE15_TEXT)
 configure_file(env/maze15.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/maze15.cpp" @ONLY)
@@ -23,3 +25,37 @@ add_library(irvic_env STATIC
   "${CMAKE_CURRENT_BINARY_DIR}/maze15.cpp"
 )
 target_include_directories(irvic_env PUBLIC "${PROJECT_SOURCE_DIR}")
+
+add_library(irvic_rollout STATIC rollout/rollout.cpp)
+target_include_directories(irvic_rollout PUBLIC "${PROJECT_SOURCE_DIR}")
+
+add_library(irvic_net STATIC net/sockets.cpp)
+target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(irvic_net PRIVATE cppzmq)
+
+add_library(irvic_config STATIC config/run_config.cpp)
+target_link_libraries(irvic_config PUBLIC irvic_env irvic_proto)
+
+add_library(irvic_wire STATIC
+  wire/checkpoint_codec.cpp
+  wire/envelope.cpp
+  wire/parameters_codec.cpp
+  wire/rollout_codec.cpp
+  wire/tensor_codec.cpp
+)
+target_link_libraries(irvic_wire PUBLIC irvic_rollout irvic_proto)
+
+add_library(irvic_nn STATIC
+  models/conv_trunk.cpp
+  models/flat_parameters.cpp
+  models/goal_policy_net.cpp
+  models/gru.cpp
+  models/init.cpp
+  models/observation.cpp
+  models/threads.cpp
+  methods/a2c.cpp
+  methods/goal_a2c.cpp
+  methods/method.cpp
+)
+target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout "${TORCH_LIBRARIES}")
+target_precompile_headers(irvic_nn PRIVATE <torch/torch.h>)

@@ -32,6 +32,9 @@ struct Cell {
   friend constexpr bool operator!=(Cell a, Cell b) { return !(a == b); }
 };
 
+// Arrays of cells are sent as raw bytes (3 per cell).
+static_assert(sizeof(Cell) == 3, "Cell must be three bytes");
+
 constexpr Cell kEmptyCell{ObjectType::Empty, Colour::Red, DoorState::Open};
 constexpr Cell kUnseenCell{ObjectType::Unseen, Colour::Red, DoorState::Open};
 constexpr Cell kWallCell{ObjectType::Wall, Colour::Grey, DoorState::Open};

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/env/view.h"
+
 namespace irvic::env {
 
 VectorEnv::VectorEnv(const VectorEnvOptions& options)
@@ -20,6 +22,8 @@ VectorEnv::VectorEnv(const VectorEnvOptions& options)
   layout_seeds_.assign(m, 0);
   running_returns_.assign(m, 0.0f);
   observations_.assign(m * static_cast<size_t>(encoder_.size()), 0.0f);
+  views_.assign(m * static_cast<size_t>(spec_.view_size * spec_.view_size), kUnseenCell);
+  goals_.assign(2 * m, -1);
   rewards_.assign(m, 0.0f);
   terminated_.assign(m, 0);
   truncated_.assign(m, 0);
@@ -39,9 +43,15 @@ void VectorEnv::start_episode(int i) {
 
 void VectorEnv::write_observation(int i) {
   const GridWorld& world = envs_[i]->world();
-  encoder_.encode(world, observations_.data() + static_cast<size_t>(i) * encoder_.size());
+  const int v = spec_.view_size;
+  Cell* view = views_.data() + static_cast<size_t>(i) * v * v;
+  observe_view(world.grid(), world.agent_pos(), world.agent_dir(), v, view);
+  encoder_.encode(view, world.agent_dir(), world.agent_pos(), world.goal_pos(),
+                  observations_.data() + static_cast<size_t>(i) * encoder_.size());
   positions_[2 * i] = world.agent_pos().x;
   positions_[2 * i + 1] = world.agent_pos().y;
+  goals_[2 * i] = world.goal_pos().x;
+  goals_[2 * i + 1] = world.goal_pos().y;
 }
 
 void VectorEnv::reset_all() {

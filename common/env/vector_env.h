@@ -41,6 +41,10 @@ class VectorEnv {
   const uint8_t* truncated() const { return truncated_.data(); }
   // terminated or truncated: the env was reset after this step.
   const uint8_t* done() const { return done_.data(); }
+  // MiniGrid view cells of the current observation, [num_envs][V*V] (x-major).
+  const Cell* views() const { return views_.data(); }
+  // Goal cell (x, y) of the current episode, (-1, -1) when there is none.
+  const int32_t* goals() const { return goals_.data(); }
   // Agent cell (x, y) now, i.e. after the reset for envs that are done.
   const int32_t* positions() const { return positions_.data(); }
   // Agent cell at the end of the step, before any reset (the final state of a finished episode).
@@ -66,6 +70,8 @@ class VectorEnv {
   std::vector<float> running_returns_;
 
   std::vector<float> observations_;
+  std::vector<Cell> views_;
+  std::vector<int32_t> goals_;
   std::vector<float> rewards_;
   std::vector<uint8_t> terminated_, truncated_, done_;
   std::vector<int32_t> positions_, step_end_positions_;

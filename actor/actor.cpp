@@ -1,0 +1,278 @@
+#include "actor/actor.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "actor/rollout_recorder.h"
+#include "common/config/run_config.h"
+#include "common/env/vector_env.h"
+#include "common/methods/method.h"
+#include "common/net/sockets.h"
+#include "common/wire/envelope.h"
+#include "common/wire/parameters_codec.h"
+#include "common/wire/rollout_codec.h"
+
+namespace irvic::actor {
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string hostname() {
+  char buf[256] = {0};
+  gethostname(buf, sizeof(buf) - 1);
+  return buf;
+}
+
+uint64_t fresh_incarnation() {
+  std::random_device rd;
+  return (static_cast<uint64_t>(rd()) << 32) ^ rd() ^ static_cast<uint64_t>(getpid());
+}
+
+}  // namespace
+
+struct Actor::State {
+  ActorOptions opt;
+  uint64_t incarnation = fresh_incarnation();
+  net::ControlClient client;
+  net::Subscriber params;
+  std::string run_id;
+  int actor_id = -1;
+  proto::RunConfig config;
+  std::unique_ptr<env::VectorEnv> envs;
+  std::unique_ptr<methods::ActorPolicy> policy;
+  std::unique_ptr<rollout::Rollout> rollout;
+  std::unique_ptr<RolloutRecorder> recorder;
+  std::vector<int32_t> actions;
+  bool welcomed = false;
+  uint64_t param_version = 0;
+  uint32_t credits = 0;
+  uint64_t min_version = 0;
+  uint64_t sequence = 0;
+  uint64_t env_steps = 0;
+  double last_heard_s = 0.0;
+  double last_heartbeat_s = 0.0;
+  proto::Envelope inbox;
+  proto::Envelope outbox;
+
+  bool stopping() const { return opt.stop && opt.stop->load(); }
+  std::string tag() const { return "actor " + std::to_string(actor_id); }
+
+  void send(proto::Envelope& e) {
+    e.set_protocol_version(wire::kProtocolVersion);
+    e.set_run_id(run_id);
+    client.send(wire::encode_envelope(e));
+  }
+
+  void send_hello() {
+    proto::Envelope e = wire::make_envelope(run_id);
+    auto* h = e.mutable_hello();
+    h->set_actor_id(actor_id >= 0 ? actor_id : opt.actor_id);
+    h->set_actor_incarnation(incarnation);
+    h->set_num_envs(opt.num_envs);
+    h->set_hostname(hostname());
+    h->set_pid(getpid());
+    client.send(wire::encode_envelope(e));
+  }
+
+  void connect() {
+    client.close();
+    params.close();
+    client.connect(opt.learner_url);
+    welcomed = false;
+    credits = 0;
+  }
+
+  void load_parameters(const proto::Parameters& p) {
+    const wire::DecodedParameters d = wire::decode_parameters(p);
+    if (d.signature != policy->model_signature()) {
+      throw std::runtime_error("the learner's model (" + d.signature.substr(0, 60) +
+                               "...) does not match this actor's; are both built from the same source?");
+    }
+    methods::ParameterView view;
+    view.version = d.version;
+    view.flat = d.flat.data;
+    view.size = d.flat.numel();
+    for (const auto& s : d.state) view.state.push_back({s.name, s.shape, std::vector<float>(s.data, s.data + s.size)});
+    policy->set_parameters(view);
+    param_version = d.version;
+  }
+
+  void on_welcome(const proto::Welcome& w) {
+    const bool same_run = welcomed_before && run_id == inbox.run_id();
+    run_id = inbox.run_id();
+    actor_id = w.actor_id();
+    if (!same_run) {
+      config = w.config();
+      config::validate(config);
+      const int m = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
+      env::VectorEnvOptions vo;
+      vo.spec = config::env_spec(config);
+      vo.num_envs = m;
+      vo.layouts = config::layout_choice(config);
+      vo.seed = env::mix_seed(config.seed(), 1000 + static_cast<uint64_t>(actor_id));
+      envs = std::make_unique<env::VectorEnv>(vo);
+      envs->reset_all();
+      policy = methods::make_actor_policy(config, m, env::mix_seed(config.seed(), 2000 + static_cast<uint64_t>(actor_id)));
+      auto specs = rollout::common_fields(vo.spec.view_size);
+      for (auto& f : policy->extra_fields()) specs.push_back(f);
+      rollout = std::make_unique<rollout::Rollout>(specs, config.a2c().rollout_steps(), m);
+      recorder = std::make_unique<RolloutRecorder>(*envs, *rollout);
+      actions.assign(static_cast<size_t>(m), 0);
+    }
+    welcomed_before = true;
+    load_parameters(w.parameters());
+    params.connect(net::dialable(w.params_endpoint(), opt.learner_url));
+    welcomed = true;
+    credits = 0;
+    spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, envs->num_envs(),
+                 envs->spec().name(), param_version);
+  }
+
+  // Returns false when the actor must stop (shutdown or fatal reject).
+  bool handle(const net::Received& msg, bool from_params, int& exit_code) {
+    last_heard_s = now_s();
+    const auto status = wire::decode_envelope(msg.data, msg.size, from_params || welcomed ? run_id : "", &inbox);
+    if (status != wire::DecodeStatus::Ok) {
+      spdlog::warn("{}: dropped a message from the learner ({})", tag(), wire::decode_status_name(status));
+      return true;
+    }
+    switch (inbox.payload_case()) {
+      case proto::Envelope::kWelcome:
+        on_welcome(inbox.welcome());
+        break;
+      case proto::Envelope::kParameters:
+        if (welcomed && inbox.parameters().version() > param_version) load_parameters(inbox.parameters());
+        break;
+      case proto::Envelope::kCredit:
+        if (welcomed) {
+          credits += inbox.credit().count();
+          min_version = std::max<uint64_t>(min_version, inbox.credit().min_version());
+        }
+        break;
+      case proto::Envelope::kShutdown:
+        spdlog::info("{}: the learner ended the run ({})", tag(), inbox.shutdown().reason());
+        exit_code = 0;
+        return false;
+      case proto::Envelope::kReject: {
+        const std::string& reason = inbox.reject().reason();
+        if (reason.rfind("fatal:", 0) == 0) {
+          spdlog::error("{}: the learner refused this actor: {}", tag(), reason);
+          exit_code = 1;
+          return false;
+        }
+        spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
+        welcomed = false;
+        credits = 0;
+        send_hello();
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  }
+
+  void run_rollout() {
+    rollout->param_version = param_version;
+    rollout->episodes.clear();
+    recorder->record_observation(0);
+    policy->begin_rollout(*rollout);
+    for (int t = 0; t < rollout->num_steps(); ++t) {
+      policy->act(envs->observations(), t, actions.data(), *rollout);
+      envs->step(actions.data());
+      recorder->record_step(t, actions.data());
+      policy->after_step(envs->done(), t, *rollout);
+      recorder->record_observation(t + 1);
+    }
+    env_steps += static_cast<uint64_t>(rollout->num_steps()) * rollout->num_envs();
+    outbox.Clear();
+    auto* r = outbox.mutable_rollout();
+    wire::encode_rollout(*rollout, r);
+    r->set_actor_id(actor_id);
+    r->set_actor_incarnation(incarnation);
+    r->set_sequence(sequence++);
+    send(outbox);
+    --credits;
+  }
+
+  void heartbeat() {
+    proto::Envelope e;
+    auto* h = e.mutable_heartbeat();
+    h->set_actor_id(actor_id);
+    h->set_actor_incarnation(incarnation);
+    h->set_env_steps(env_steps);
+    h->set_param_version(param_version);
+    send(e);
+    last_heartbeat_s = now_s();
+  }
+
+  bool welcomed_before = false;
+};
+
+Actor::Actor(ActorOptions options) : s_(std::make_unique<State>()) {
+  s_->opt = std::move(options);
+  s_->run_id = s_->opt.run_id;
+  s_->actor_id = s_->opt.actor_id;
+}
+
+Actor::~Actor() = default;
+
+int Actor::run() {
+  State& s = *s_;
+  net::parse_scheme(s.opt.learner_url);
+  s.connect();
+  const double started = now_s();
+  double last_hello = 0.0;
+  s.last_heard_s = now_s();
+  int exit_code = 0;
+  net::Received msg;
+  for (;;) {
+    if (s.stopping()) return 0;
+    const double now = now_s();
+    const double heartbeat_s = s.welcomed ? s.config.runtime().heartbeat_interval_s() : 1.0;
+    const double timeout_s = s.welcomed ? s.config.runtime().actor_timeout_s() : 5.0;
+
+    if (!s.welcomed) {
+      if (now - last_hello > 1.0) {
+        s.send_hello();
+        last_hello = now;
+      }
+      if (s.opt.give_up_after_s > 0 && now - s.last_heard_s > s.opt.give_up_after_s &&
+          now - started > s.opt.give_up_after_s) {
+        spdlog::error("{}: no learner answered at {} for {:.0f} s", s.tag(), s.opt.learner_url, s.opt.give_up_after_s);
+        return 1;
+      }
+    } else {
+      if (now - s.last_heartbeat_s > heartbeat_s) s.heartbeat();
+      if (now - s.last_heard_s > timeout_s) {
+        spdlog::warn("{}: the learner has been silent for {:.0f} s; reconnecting", s.tag(), now - s.last_heard_s);
+        s.connect();
+        s.last_heard_s = now;
+        continue;
+      }
+    }
+
+    const bool can_work = s.welcomed && s.credits > 0 && s.param_version >= s.min_version;
+    const int wait_ms = can_work ? 0 : 50;
+    const int ready = net::wait_for_any(s.client, s.params, wait_ms);
+    try {
+      // Newest parameters first, so a credit is served with them.
+      if ((ready & 2) && s.params.receive(0, msg) && !s.handle(msg, true, exit_code)) return exit_code;
+      for (int i = 0; i < 64 && s.client.receive(0, msg); ++i) {
+        if (!s.handle(msg, false, exit_code)) return exit_code;
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", s.tag(), e.what());
+      return 1;
+    }
+    if (s.welcomed && s.credits > 0 && s.param_version >= s.min_version) s.run_rollout();
+  }
+}
+
+}  // namespace irvic::actor

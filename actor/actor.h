@@ -1,0 +1,35 @@
+#pragma once
+// An actor: M envs in a VectorEnv, batched inference with the newest
+// parameters, rollouts streamed to the learner as its credits allow. Joins
+// with a hello, survives learner restarts (re-hellos), exits when told.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace irvic::actor {
+
+struct ActorOptions {
+  std::string learner_url;
+  int actor_id = -1;          // -1: the learner assigns one
+  int num_envs = 0;           // 0: the run config's runtime.envs_per_actor
+  std::string run_id;         // join only this run ("" = whichever answers)
+  const std::atomic<bool>* stop = nullptr;  // set to leave at once (signals, embedded mode)
+  // Give up when no learner answers for this long (0 = keep trying).
+  double give_up_after_s = 0.0;
+};
+
+class Actor {
+ public:
+  explicit Actor(ActorOptions options);
+  ~Actor();
+  // 0 when the learner said shut down or `stop` was set; 1 on a fatal error
+  // (rejected by the learner, or no learner within give_up_after_s).
+  int run();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace irvic::actor

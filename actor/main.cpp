@@ -1,0 +1,38 @@
+// irvic-actor --learner URL [--envs M] [--actor-id K]: runs M envs with
+// batched inference and streams rollouts to the learner until it ends the run.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include "common/models/threads.h"
+
+#include <atomic>
+#include <csignal>
+
+#include "actor/actor.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"irvic actor: envs + batched inference, streaming rollouts to a learner"};
+  irvic::actor::ActorOptions opt;
+  app.add_option("--learner", opt.learner_url, "the learner's URL (tcp://host:port, ipc://path)")->required();
+  app.add_option("--envs", opt.num_envs, "envs in this actor (default: the run config's runtime.envs_per_actor)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--actor-id", opt.actor_id, "stable id, so a restarted actor replaces its previous self");
+  app.add_option("--run-id", opt.run_id, "join only this run");
+  app.add_option("--give-up-after", opt.give_up_after_s, "exit with an error when no learner answers for this long (s)");
+  CLI11_PARSE(app, argc, argv);
+
+  irvic::models::use_single_thread();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  opt.stop = &g_stop;
+  try {
+    return irvic::actor::Actor(opt).run();
+  } catch (const std::exception& e) {
+    spdlog::error("irvic-actor: {}", e.what());
+    return 1;
+  }
+}

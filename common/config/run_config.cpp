@@ -1,0 +1,257 @@
+#include "common/config/run_config.h"
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/stubs/logging.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace irvic::config {
+namespace {
+
+namespace pb = google::protobuf;
+
+class CollectErrors final : public pb::io::ErrorCollector {
+ public:
+  explicit CollectErrors(std::string source) : source_(std::move(source)) {}
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    if (first_.empty()) {
+      first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    }
+  }
+  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string source_;
+  std::string first_;
+};
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ConfigError(path + ": cannot open the config file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Fills every optional sub-message so that defaults show up in to_text().
+void materialize(pb::Message& m) {
+  const pb::Descriptor* d = m.GetDescriptor();
+  const pb::Reflection* r = m.GetReflection();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const pb::FieldDescriptor* f = d->field(i);
+    if (f->is_repeated()) continue;
+    if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (f->containing_oneof() && !r->HasField(m, f)) continue;
+      materialize(*r->MutableMessage(&m, f));
+    } else if (!r->HasField(m, f)) {
+      // Set scalars to their default explicitly so the saved config is complete.
+      switch (f->cpp_type()) {
+        case pb::FieldDescriptor::CPPTYPE_INT32: r->SetInt32(&m, f, f->default_value_int32()); break;
+        case pb::FieldDescriptor::CPPTYPE_INT64: r->SetInt64(&m, f, f->default_value_int64()); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT32: r->SetUInt32(&m, f, f->default_value_uint32()); break;
+        case pb::FieldDescriptor::CPPTYPE_UINT64: r->SetUInt64(&m, f, f->default_value_uint64()); break;
+        case pb::FieldDescriptor::CPPTYPE_FLOAT: r->SetFloat(&m, f, f->default_value_float()); break;
+        case pb::FieldDescriptor::CPPTYPE_DOUBLE: r->SetDouble(&m, f, f->default_value_double()); break;
+        case pb::FieldDescriptor::CPPTYPE_BOOL: r->SetBool(&m, f, f->default_value_bool()); break;
+        case pb::FieldDescriptor::CPPTYPE_STRING: r->SetString(&m, f, f->default_value_string()); break;
+        case pb::FieldDescriptor::CPPTYPE_ENUM: r->SetEnum(&m, f, f->default_value_enum()); break;
+        default: break;
+      }
+    }
+  }
+}
+
+[[noreturn]] void bad(const std::string& field, const std::string& why) {
+  throw ConfigError("config field " + field + ": " + why);
+}
+
+void require(bool ok, const std::string& field, const std::string& why) {
+  if (!ok) bad(field, why);
+}
+
+void require_finite_positive(double v, const std::string& field) {
+  require(std::isfinite(v) && v > 0, field, "must be a positive number, got " + std::to_string(v));
+}
+
+void require_unit(double v, const std::string& field, bool open_low) {
+  const bool ok = std::isfinite(v) && (open_low ? v > 0 : v >= 0) && v <= 1;
+  require(ok, field, std::string("must be in ") + (open_low ? "(0, 1]" : "[0, 1]") + ", got " + std::to_string(v));
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& text, const std::string& source) {
+  RunConfig config;
+  pb::TextFormat::Parser parser;
+  CollectErrors errors(source);
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &config)) {
+    throw ConfigError(errors.first().empty() ? source + ": cannot parse the config" : errors.first());
+  }
+  if (!config.has_method()) config.mutable_method()->mutable_goal();
+  materialize(config);
+  return config;
+}
+
+RunConfig load_run_config(const std::string& path) { return parse_run_config(read_file(path), path); }
+
+void apply_override(RunConfig& config, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set expects field.path=value, got '" + assignment + "'");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  pb::Message* m = &config;
+  size_t start = 0;
+  for (;;) {
+    const size_t dot = path.find('.', start);
+    const std::string name = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const pb::FieldDescriptor* f = m->GetDescriptor()->FindFieldByName(name);
+    if (f == nullptr) {
+      throw ConfigError("unknown config field '" + path + "': " + m->GetDescriptor()->full_name() +
+                        " has no field '" + name + "'");
+    }
+    if (f->is_repeated()) throw ConfigError("config field '" + path + "' is repeated; --set supports scalars only");
+    if (dot == std::string::npos) {
+      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+        throw ConfigError("config field '" + path + "' is a message; set one of its fields");
+      }
+      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_STRING) {
+        m->GetReflection()->SetString(m, f, value);  // strings need no quotes on the command line
+        break;
+      }
+      pb::LogSilencer quiet;  // the error below says it better than protobuf's log line
+      if (!pb::TextFormat::ParseFieldValueFromString(value, f, m)) {
+        throw ConfigError("invalid value '" + value + "' for config field '" + path + "' (" + f->cpp_type_name() +
+                          ")");
+      }
+      break;
+    }
+    if (f->cpp_type() != pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+      throw ConfigError("config field '" + path.substr(0, dot) + "' is a scalar and has no field '" +
+                        path.substr(dot + 1) + "'");
+    }
+    m = m->GetReflection()->MutableMessage(m, f);
+    start = dot + 1;
+  }
+  materialize(config);
+}
+
+void apply_overrides(RunConfig& config, const std::vector<std::string>& assignments) {
+  for (const auto& a : assignments) apply_override(config, a);
+}
+
+void validate(const RunConfig& c) {
+  try {
+    env_spec(c).validate();
+  } catch (const std::invalid_argument& e) {
+    bad("env", e.what());
+  }
+  const auto& layouts = c.env().layouts();
+  require(layouts.train_size() > 0, "env.layouts.train_size", "must be positive");
+  require(layouts.validation_size() > 0, "env.layouts.validation_size", "must be positive");
+  require(layouts.test_size() > 0, "env.layouts.test_size", "must be positive");
+
+  const auto& a = c.a2c();
+  require(a.batch_envs() > 0, "a2c.batch_envs", "must be positive, got " + std::to_string(a.batch_envs()));
+  require(a.rollout_steps() > 0, "a2c.rollout_steps", "must be positive, got " + std::to_string(a.rollout_steps()));
+  require_unit(a.gamma(), "a2c.gamma", false);
+  require_unit(a.gae_lambda(), "a2c.gae_lambda", false);
+  require(std::isfinite(a.value_loss_coef()) && a.value_loss_coef() >= 0, "a2c.value_loss_coef", "must be >= 0");
+  require_finite_positive(a.lr(), "a2c.lr");
+  require_unit(a.rmsprop_alpha(), "a2c.rmsprop_alpha", false);
+  require_finite_positive(a.rmsprop_eps(), "a2c.rmsprop_eps");
+  require_finite_positive(a.max_grad_norm(), "a2c.max_grad_norm");
+  require(std::isfinite(a.entropy_reward_alpha()) && a.entropy_reward_alpha() >= 0, "a2c.entropy_reward_alpha",
+          "must be >= 0");
+  require(std::isfinite(a.importance_clip()) && a.importance_clip() >= 0, "a2c.importance_clip", "must be >= 0");
+
+  switch (c.method().method_case()) {
+    case proto::MethodConfig::kGoal:
+      require(c.method().goal().hidden() > 0, "method.goal.hidden", "must be positive");
+      require(std::isfinite(c.method().goal().reward_scale()), "method.goal.reward_scale", "must be finite");
+      require(c.env().goal(), "env.goal", "the goal policy needs a goal (env.goal = true)");
+      break;
+    case proto::MethodConfig::METHOD_NOT_SET:
+      bad("method", "no method chosen");
+  }
+
+  const auto& r = c.runtime();
+  require(!r.learner_url().empty(), "runtime.learner_url", "must not be empty");
+  require(r.envs_per_actor() > 0, "runtime.envs_per_actor", "must be positive");
+  require(r.max_policy_lag() >= 0, "runtime.max_policy_lag", "must be >= 0");
+  require(r.credits_per_actor() > 0, "runtime.credits_per_actor", "must be positive");
+  require(r.total_env_steps() > 0, "runtime.total_env_steps", "must be positive");
+  require_finite_positive(r.checkpoint_interval_s(), "runtime.checkpoint_interval_s");
+  require(r.keep_checkpoints() > 0, "runtime.keep_checkpoints", "must be positive");
+  require_finite_positive(r.heartbeat_interval_s(), "runtime.heartbeat_interval_s");
+  require(r.actor_timeout_s() > r.heartbeat_interval_s(), "runtime.actor_timeout_s",
+          "must exceed runtime.heartbeat_interval_s");
+  require(r.max_message_bytes() >= 1024, "runtime.max_message_bytes", "must be at least 1024");
+  require_finite_positive(r.progress_interval_s(), "runtime.progress_interval_s");
+  require(r.episode_window() > 0, "runtime.episode_window", "must be positive");
+}
+
+std::string to_text(const RunConfig& config) {
+  RunConfig full = config;
+  materialize(full);
+  std::string out;
+  pb::TextFormat::Printer printer;
+  printer.PrintToString(full, &out);
+  return out;
+}
+
+void save_run_config(const RunConfig& config, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw ConfigError(path + ": cannot write the config");
+    f << "# Effective run config (defaults spelled out). Rerun with --config this file.\n" << to_text(config);
+    if (!f) throw ConfigError(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ConfigError(path + ": cannot rename " + tmp);
+}
+
+env::EnvSpec env_spec(const RunConfig& config) {
+  const auto& e = config.env();
+  env::EnvSpec spec;
+  try {
+    spec = env::env_spec_from_name(e.name());
+    spec.spawn = env::spawn_from_name(e.spawn());
+  } catch (const std::invalid_argument& ex) {
+    throw ConfigError(std::string("config field env: ") + ex.what());
+  }
+  spec.max_steps = e.max_steps();
+  spec.doors_open = e.doors_open();
+  spec.goal = e.goal();
+  return spec;
+}
+
+env::LayoutChoice layout_choice(const RunConfig& config) {
+  const auto& l = config.env().layouts();
+  env::LayoutChoice choice;
+  choice.mode = l.fixed() ? env::LayoutChoice::Mode::Fixed : env::LayoutChoice::Mode::Split;
+  choice.fixed_seed = l.fixed_seed();
+  choice.split = env::LayoutSplit::Train;
+  choice.train_size = l.train_size();
+  choice.validation_size = l.validation_size();
+  choice.test_size = l.test_size();
+  return choice;
+}
+
+env::LayoutChoice evaluation_layout_choice(const RunConfig& config, env::LayoutSplit split) {
+  env::LayoutChoice choice = layout_choice(config);
+  if (choice.mode == env::LayoutChoice::Mode::Split) {
+    choice.split = split;
+    choice.sequential = true;
+  }
+  return choice;
+}
+
+}  // namespace irvic::config

@@ -1,0 +1,43 @@
+#pragma once
+// Run configs: protobuf text-format files following proto/irvic/config.proto,
+// `--set path=value` overrides, validation that names the offending field, and
+// the conversions to the env core's types.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/env/env_spec.h"
+#include "common/env/layout_sets.h"
+#include "irvic/config.pb.h"
+
+namespace irvic::config {
+
+using proto::RunConfig;
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// `source` names the text in errors ("configs/x.pbtxt:3:7: ...").
+RunConfig parse_run_config(const std::string& text, const std::string& source);
+RunConfig load_run_config(const std::string& path);
+
+// Applies "a2c.lr=1e-3" (any scalar field, by its dotted path). Unknown
+// fields and values that do not parse are errors naming the field.
+void apply_override(RunConfig& config, const std::string& assignment);
+void apply_overrides(RunConfig& config, const std::vector<std::string>& assignments);
+
+// Throws ConfigError naming the first field with an invalid value.
+void validate(const RunConfig& config);
+
+// Text format with every field spelled out, defaults included.
+std::string to_text(const RunConfig& config);
+void save_run_config(const RunConfig& config, const std::string& path);
+
+env::EnvSpec env_spec(const RunConfig& config);
+// How training episodes pick layouts; `split` picks an evaluation split.
+env::LayoutChoice layout_choice(const RunConfig& config);
+env::LayoutChoice evaluation_layout_choice(const RunConfig& config, env::LayoutSplit split);
+
+}  // namespace irvic::config

@@ -1,0 +1,48 @@
+#include "common/methods/a2c.h"
+
+#include <cmath>
+
+namespace irvic::methods {
+
+torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& dones, double gamma,
+                  double lambda) {
+  torch::NoGradGuard no_grad;
+  const int64_t steps = rewards.size(0);
+  const torch::Tensor not_done = 1.0 - dones;
+  const torch::Tensor deltas = rewards + gamma * values.narrow(0, 1, steps) * not_done - values.narrow(0, 0, steps);
+  torch::Tensor advantages = torch::empty_like(rewards);
+  torch::Tensor running = torch::zeros_like(rewards[0]);
+  for (int64_t t = steps - 1; t >= 0; --t) {
+    running = deltas[t] + gamma * lambda * not_done[t] * running;
+    advantages[t] = running;
+  }
+  return advantages;
+}
+
+torch::Tensor normalize_per_step(const torch::Tensor& x) {
+  const auto mean = x.mean(1, true);
+  const auto std = x.std(1, /*unbiased=*/false, true);
+  return (x - mean) / (std + 1e-8);
+}
+
+torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
+                                           double clip) {
+  torch::NoGradGuard no_grad;
+  if (clip <= 0) return torch::ones_like(logp);
+  return torch::exp(logp.detach() - behaviour_logp).clamp_max(clip);
+}
+
+int sample_categorical(const float* log_probs, int n, double u) {
+  double cumulative = 0.0;
+  for (int i = 0; i < n; ++i) {
+    cumulative += std::exp(static_cast<double>(log_probs[i]));
+    if (u < cumulative) return i;
+  }
+  // u fell in the rounding gap at the top: the last action with mass.
+  for (int i = n - 1; i > 0; --i) {
+    if (std::exp(log_probs[i]) > 0.0) return i;
+  }
+  return 0;
+}
+
+}  // namespace irvic::methods

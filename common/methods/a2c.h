@@ -1,0 +1,24 @@
+#pragma once
+// The A2C pieces every method's loss is built from
+// (shared/design/algorithm.md sections 3 and 4).
+#include <torch/torch.h>
+
+namespace irvic::methods {
+
+// Generalized advantage estimation. rewards, dones: [T, B]; values: [T+1, B]
+// (the last row bootstraps). An episode end (done, time limits included) cuts
+// both the bootstrap and the trace. Returns advantages [T, B].
+torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& dones, double gamma,
+                  double lambda);
+
+// (x - mean) / (std + 1e-8) at each time step across the batch; x: [T, B].
+torch::Tensor normalize_per_step(const torch::Tensor& x);
+
+// min(clip, exp(logp - behaviour_logp)), detached; ones when clip <= 0.
+torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
+                                           double clip);
+
+// Sampling an action from logits with a uniform u in [0, 1): inverse CDF.
+int sample_categorical(const float* log_probs, int n, double u);
+
+}  // namespace irvic::methods

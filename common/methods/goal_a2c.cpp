@@ -1,0 +1,139 @@
+#include "common/methods/goal_a2c.h"
+
+#include <cstring>
+
+#include "common/config/run_config.h"
+#include "common/methods/a2c.h"
+
+namespace irvic::methods {
+namespace {
+
+env::ObservationLayout layout_of(const proto::RunConfig& config) {
+  return env::ObservationLayout(config::env_spec(config).view_size);
+}
+
+torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
+                           std::vector<int64_t> shape) {
+  // from_blob does not copy; the batch outlives the update.
+  return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
+}
+
+}  // namespace
+
+GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
+    : layout_(layout_of(config)),
+      num_envs_(num_envs),
+      net_(layout_, config.method().goal().hidden()),
+      params_(*net_),
+      state_(torch::zeros({num_envs, config.method().goal().hidden()})),
+      rng_(seed) {}
+
+std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const {
+  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {net_->hidden()}, rollout::ValueCheck::Finite}};
+}
+
+std::string GoalActorPolicy::model_signature() const { return "goal_a2c:" + params_.signature(); }
+
+void GoalActorPolicy::set_parameters(const ParameterView& params) { params_.load(params.flat, params.size); }
+
+void GoalActorPolicy::begin_rollout(rollout::Rollout& rollout) {
+  std::memcpy(rollout.field(kInitialState).bytes.data(), state_.data_ptr<float>(),
+              sizeof(float) * static_cast<size_t>(state_.numel()));
+}
+
+void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
+  torch::InferenceMode inference;
+  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
+  state_ = net_->gru()->step(net_->features(x), state_);
+  const auto log_probs = torch::log_softmax(net_->logits(state_), 1).contiguous();
+  const float* lp = log_probs.data_ptr<float>();
+  float* behaviour = rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_;
+  for (int i = 0; i < num_envs_; ++i) {
+    const float* row = lp + static_cast<size_t>(i) * env::kNumActions;
+    const int a = sample_categorical(row, env::kNumActions, rng_.uniform01());
+    actions[i] = a;
+    behaviour[i] = row[a];
+  }
+}
+
+void GoalActorPolicy::after_step(const uint8_t* done, int, rollout::Rollout&) {
+  torch::InferenceMode inference;
+  for (int i = 0; i < num_envs_; ++i) {
+    if (done[i]) state_[i].zero_();
+  }
+}
+
+GoalLearner::GoalLearner(const proto::RunConfig& config)
+    : a2c_(config.a2c()),
+      reward_scale_(config.method().goal().reward_scale()),
+      layout_(layout_of(config)),
+      net_(layout_, config.method().goal().hidden()),
+      params_(*net_),
+      optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
+
+std::vector<rollout::FieldSpec> GoalLearner::extra_fields() const {
+  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {net_->hidden()}, rollout::ValueCheck::Finite}};
+}
+
+std::string GoalLearner::model_signature() const { return "goal_a2c:" + params_.signature(); }
+
+Metrics GoalLearner::update(const Batch& batch) {
+  const rollout::Rollout& d = batch.data;
+  const int64_t T = d.num_steps();
+  const int64_t B = d.num_envs();
+  const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
+  const auto h0 = field_tensor(d, kInitialState, torch::kFloat32, {B, net_->hidden()});
+  const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
+  const auto rewards = field_tensor(d, rollout::field::kRewards, torch::kFloat32, {T, B});
+  const auto dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
+  const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
+
+  // keep[t] zeroes the state where an episode started: after a done at t - 1.
+  const auto keep = torch::cat({torch::ones({1, B}), 1.0 - dones}, 0).unsqueeze(-1);
+  const auto features = net_->features(obs).view({T + 1, B, -1});
+  const auto states = net_->gru()->sequence(features, h0, keep);  // [T+1, B, H]
+  const auto log_probs = torch::log_softmax(net_->logits(states.narrow(0, 0, T)), -1);  // [T, B, A]
+  const auto values = net_->value(states);                                               // [T+1, B]
+  const auto logp = log_probs.gather(-1, actions.unsqueeze(-1)).squeeze(-1);            // [T, B]
+  const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
+
+  const auto shaped = reward_scale_ * rewards - a2c_.entropy_reward_alpha() * logp.detach();
+  const auto advantages = gae(shaped, values.detach(), dones, a2c_.gamma(), a2c_.gae_lambda());
+  const auto returns = advantages + values.narrow(0, 0, T).detach();
+  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
+
+  const auto policy_loss = -(weights * policy_advantages * logp).mean();
+  const auto value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss;
+
+  params_.zero_grad();
+  loss.backward();
+  const float grad_norm = params_.clip_grad_norm(a2c_.max_grad_norm());
+  optimizer_.step();
+
+  return {{"policy_loss", policy_loss.item<double>()},
+          {"value_loss", value_loss.item<double>()},
+          {"entropy", entropy.item<double>()},
+          {"grad_norm", grad_norm},
+          {"importance_weight", weights.mean().item<double>()},
+          {"value_mean", values.mean().item<double>()}};
+}
+
+std::vector<NamedArray> GoalLearner::checkpoint_state() const {
+  const auto& sq = const_cast<models::FlatRmsProp&>(optimizer_).square_avg();
+  NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
+  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
+  return {a};
+}
+
+void GoalLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+  params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
+  const NamedArray& sq = find_array(state, "rmsprop.square_avg");
+  if (static_cast<int64_t>(sq.values.size()) != params_.size()) {
+    throw std::invalid_argument("checkpoint optimizer state does not match the model size");
+  }
+  std::memcpy(optimizer_.square_avg().data_ptr<float>(), sq.values.data(), sizeof(float) * sq.values.size());
+}
+
+}  // namespace irvic::methods

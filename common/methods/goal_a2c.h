@@ -1,0 +1,57 @@
+#pragma once
+// The goal-conditioned transfer policy trained with A2C
+// (shared/design/algorithm.md section 4): recurrent, goal vector input,
+// reward scale * R_e minus the max-entropy term; no exploration bonus yet.
+#include <torch/torch.h>
+
+#include "common/env/random.h"
+#include "common/methods/method.h"
+#include "common/models/flat_parameters.h"
+#include "common/models/goal_policy_net.h"
+
+namespace irvic::methods {
+
+constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
+
+class GoalActorPolicy final : public ActorPolicy {
+ public:
+  GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+  std::vector<rollout::FieldSpec> extra_fields() const override;
+  std::string model_signature() const override;
+  void set_parameters(const ParameterView& params) override;
+  void begin_rollout(rollout::Rollout& rollout) override;
+  void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
+  void after_step(const uint8_t* done, int t, rollout::Rollout& rollout) override;
+
+ private:
+  env::ObservationLayout layout_;
+  int num_envs_;
+  models::GoalPolicyNet net_;
+  models::FlatParameters params_;
+  torch::Tensor state_;  // [M, hidden]
+  env::Rng rng_;
+};
+
+class GoalLearner final : public LearnerMethod {
+ public:
+  explicit GoalLearner(const proto::RunConfig& config);
+  std::vector<rollout::FieldSpec> extra_fields() const override;
+  std::string model_signature() const override;
+  const float* parameters() const override { return params_.data(); }
+  int64_t parameter_count() const override { return params_.size(); }
+  std::vector<NamedArray> actor_state() const override { return {}; }
+  Metrics update(const Batch& batch) override;
+  std::vector<NamedArray> checkpoint_state() const override;
+  void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) override;
+  std::string headline_metric() const override { return "success_rate"; }
+
+ private:
+  proto::A2CConfig a2c_;
+  float reward_scale_;
+  env::ObservationLayout layout_;
+  models::GoalPolicyNet net_;
+  models::FlatParameters params_;
+  models::FlatRmsProp optimizer_;
+};
+
+}  // namespace irvic::methods

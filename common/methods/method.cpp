@@ -1,0 +1,29 @@
+#include "common/methods/method.h"
+
+#include <stdexcept>
+
+#include "common/methods/goal_a2c.h"
+
+namespace irvic::methods {
+
+std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed) {
+  switch (config.method().method_case()) {
+    case proto::MethodConfig::kGoal:
+      return std::make_unique<GoalActorPolicy>(config, num_envs, seed);
+    case proto::MethodConfig::METHOD_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("config field method: no method chosen");
+}
+
+std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config) {
+  switch (config.method().method_case()) {
+    case proto::MethodConfig::kGoal:
+      return std::make_unique<GoalLearner>(config);
+    case proto::MethodConfig::METHOD_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("config field method: no method chosen");
+}
+
+}  // namespace irvic::methods

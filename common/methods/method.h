@@ -1,0 +1,77 @@
+#pragma once
+// A method = its networks + what an actor computes per step + the learner's
+// loss + its metrics. Transport, batching and the update loop only see these
+// interfaces (and no torch), so new methods slot in without touching them.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/env/encoding.h"
+#include "common/rollout/named_array.h"
+#include "common/rollout/rollout.h"
+#include "irvic/config.pb.h"
+
+namespace irvic::methods {
+
+using rollout::NamedArray;
+using rollout::find_array;
+
+struct ParameterView {
+  uint64_t version = 0;
+  const float* flat = nullptr;
+  int64_t size = 0;
+  std::vector<NamedArray> state;
+};
+
+using Metrics = std::vector<std::pair<std::string, double>>;
+
+class ActorPolicy {
+ public:
+  virtual ~ActorPolicy() = default;
+  // Rollout fields beyond rollout::common_fields().
+  virtual std::vector<rollout::FieldSpec> extra_fields() const = 0;
+  virtual std::string model_signature() const = 0;
+  virtual void set_parameters(const ParameterView& params) = 0;
+  // Before step 0 of a rollout (e.g. record the recurrent state).
+  virtual void begin_rollout(rollout::Rollout& rollout) = 0;
+  // obs: [M][obs_size] at step t. Writes M actions and the behaviour log-prob
+  // (and any extra field) of step t.
+  virtual void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) = 0;
+  // After the envs stepped; done[i]: env i's episode ended and it was reset.
+  virtual void after_step(const uint8_t* done, int t, rollout::Rollout& rollout) = 0;
+};
+
+// B env trajectories of T steps: every field concatenated along the env axis,
+// and the observations encoded, [T+1][B][obs_size].
+struct Batch {
+  explicit Batch(std::vector<rollout::FieldSpec> specs, int num_steps, int num_envs, int obs_size)
+      : data(std::move(specs), num_steps, num_envs),
+        observations(static_cast<size_t>(num_steps + 1) * num_envs * obs_size) {}
+  rollout::Rollout data;
+  std::vector<float> observations;
+};
+
+class LearnerMethod {
+ public:
+  virtual ~LearnerMethod() = default;
+  virtual std::vector<rollout::FieldSpec> extra_fields() const = 0;
+  virtual std::string model_signature() const = 0;
+  virtual const float* parameters() const = 0;
+  virtual int64_t parameter_count() const = 0;
+  // Sent to actors with every parameter version.
+  virtual std::vector<NamedArray> actor_state() const = 0;
+  // One update; returns its metrics, always the same names in the same order.
+  virtual Metrics update(const Batch& batch) = 0;
+  // Everything beyond the parameters that a resumed run needs.
+  virtual std::vector<NamedArray> checkpoint_state() const = 0;
+  virtual void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) = 0;
+  // The metric the progress line shows for this method.
+  virtual std::string headline_metric() const = 0;
+};
+
+std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config);
+
+}  // namespace irvic::methods

@@ -1,0 +1,43 @@
+#include "common/models/gru.h"
+
+#include <cmath>
+
+namespace irvic::models {
+
+GruImpl::GruImpl(int input_size, int hidden_size) : hidden_(hidden_size) {
+  const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_size));
+  w_ih_ = register_parameter("weight_ih", torch::empty({3 * hidden_size, input_size}).uniform_(-bound, bound));
+  w_hh_ = register_parameter("weight_hh", torch::empty({3 * hidden_size, hidden_size}).uniform_(-bound, bound));
+  b_ih_ = register_parameter("bias_ih", torch::empty({3 * hidden_size}).uniform_(-bound, bound));
+  b_hh_ = register_parameter("bias_hh", torch::empty({3 * hidden_size}).uniform_(-bound, bound));
+}
+
+torch::Tensor GruImpl::cell(const torch::Tensor& input_gates, const torch::Tensor& h) {
+  const auto hidden_gates = torch::nn::functional::linear(h, w_hh_, b_hh_);
+  const auto gi = input_gates.chunk(3, 1);
+  const auto gh = hidden_gates.chunk(3, 1);
+  const auto r = torch::sigmoid(gi[0] + gh[0]);
+  const auto z = torch::sigmoid(gi[1] + gh[1]);
+  const auto n = torch::tanh(gi[2] + r * gh[2]);
+  return n + z * (h - n);  // (1 - z) * n + z * h
+}
+
+torch::Tensor GruImpl::step(const torch::Tensor& x, const torch::Tensor& h) {
+  return cell(torch::nn::functional::linear(x, w_ih_, b_ih_), h);
+}
+
+torch::Tensor GruImpl::sequence(const torch::Tensor& x, const torch::Tensor& h0, const torch::Tensor& keep) {
+  // unbind (not indexing) keeps the backward pass linear in T.
+  const auto input_gates = torch::nn::functional::linear(x, w_ih_, b_ih_).unbind(0);
+  const auto keeps = keep.unbind(0);
+  std::vector<torch::Tensor> states;
+  states.reserve(input_gates.size());
+  torch::Tensor h = h0;
+  for (size_t t = 0; t < input_gates.size(); ++t) {
+    h = cell(input_gates[t], h * keeps[t]);
+    states.push_back(h);
+  }
+  return torch::stack(states);
+}
+
+}  // namespace irvic::models

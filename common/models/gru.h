@@ -1,0 +1,28 @@
+#pragma once
+// A GRU cell with PyTorch's gate equations and parameter layout (r, z, n),
+// unrolled over a rollout with the input projection done once for all steps.
+#include <torch/torch.h>
+
+namespace irvic::models {
+
+class GruImpl : public torch::nn::Module {
+ public:
+  GruImpl(int input_size, int hidden_size);
+
+  // One step: x [B, In], h [B, H] -> h' [B, H].
+  torch::Tensor step(const torch::Tensor& x, const torch::Tensor& h);
+  // x [T, B, In], h0 [B, H], keep [T, B, 1] multiplies the state before each
+  // step (0 where an episode starts). Returns every step's state, [T, B, H].
+  torch::Tensor sequence(const torch::Tensor& x, const torch::Tensor& h0, const torch::Tensor& keep);
+
+  int hidden_size() const { return hidden_; }
+
+ private:
+  torch::Tensor cell(const torch::Tensor& input_gates, const torch::Tensor& h);
+
+  int hidden_;
+  torch::Tensor w_ih_, w_hh_, b_ih_, b_hh_;
+};
+TORCH_MODULE(Gru);
+
+}  // namespace irvic::models

@@ -1,0 +1,32 @@
+#include "common/wire/parameters_codec.h"
+
+namespace irvic::wire {
+
+void encode_parameters(proto::Parameters* out, uint64_t version, const std::string& signature, const float* flat,
+                       int64_t size, const std::vector<NamedFloats>& state) {
+  out->set_version(version);
+  out->set_model_signature(signature);
+  encode_tensor(out->mutable_flat(), {size}, flat);
+  out->clear_state();
+  for (const auto& s : state) {
+    auto* nt = out->add_state();
+    nt->set_name(s.name);
+    encode_tensor(nt->mutable_tensor(), s.shape, s.data);
+  }
+}
+
+DecodedParameters decode_parameters(const proto::Parameters& p) {
+  DecodedParameters d;
+  d.version = p.version();
+  d.signature = p.model_signature();
+  d.flat = decode_tensor<float>(p.flat(), "parameters", {-1});
+  require_finite(d.flat, "parameters");
+  for (const auto& nt : p.state()) {
+    const auto v = decode_tensor<float>(nt.tensor(), nt.name());
+    require_finite(v, nt.name());
+    d.state.push_back({nt.name(), v.shape, v.data, static_cast<size_t>(v.numel())});
+  }
+  return d;
+}
+
+}  // namespace irvic::wire

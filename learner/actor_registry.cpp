@@ -1,0 +1,68 @@
+#include "learner/actor_registry.h"
+
+namespace irvic::learner {
+
+ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const std::string& peer, int num_envs,
+                                  const std::string& hostname, int64_t pid, double now_s, bool* replaced) {
+  *replaced = false;
+  // The same socket saying hello again keeps its id.
+  if (requested_id < 0) {
+    if (ActorRecord* same = by_peer(peer)) requested_id = same->id;
+  }
+  int id = requested_id;
+  if (id < 0) {
+    id = 0;
+    while (actors_.count(id)) ++id;
+  }
+  // A peer that held another id before is gone from there.
+  for (auto it = actors_.begin(); it != actors_.end(); ++it) {
+    if (it->second.peer == peer && it->first != id) {
+      actors_.erase(it);
+      break;
+    }
+  }
+  auto it = actors_.find(id);
+  if (it != actors_.end()) *replaced = it->second.incarnation != incarnation || it->second.peer != peer;
+  ActorRecord r;
+  if (it != actors_.end() && !*replaced) r = it->second;
+  r.id = id;
+  r.incarnation = incarnation;
+  r.peer = peer;
+  r.num_envs = num_envs;
+  r.hostname = hostname;
+  r.pid = pid;
+  if (r.joined_s == 0.0) r.joined_s = now_s;
+  r.last_heard_s = now_s;
+  r.credits = 0;
+  actors_[id] = std::move(r);
+  return actors_[id];
+}
+
+ActorRecord* ActorRegistry::by_peer(const std::string& peer) {
+  for (auto& [id, r] : actors_) {
+    if (r.peer == peer) return &r;
+  }
+  return nullptr;
+}
+
+ActorRecord* ActorRegistry::find(int id) {
+  auto it = actors_.find(id);
+  return it == actors_.end() ? nullptr : &it->second;
+}
+
+std::vector<int> ActorRegistry::expire(double now_s, double timeout_s) {
+  std::vector<int> gone;
+  for (auto it = actors_.begin(); it != actors_.end();) {
+    if (now_s - it->second.last_heard_s > timeout_s) {
+      gone.push_back(it->first);
+      it = actors_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return gone;
+}
+
+void ActorRegistry::remove(int id) { actors_.erase(id); }
+
+}  // namespace irvic::learner

@@ -1,0 +1,47 @@
+#pragma once
+// The actors a learner knows: identity, incarnation, credits, liveness, rates.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "learner/rate_window.h"
+
+namespace irvic::learner {
+
+struct ActorRecord {
+  int id = -1;
+  uint64_t incarnation = 0;
+  std::string peer;  // ZeroMQ routing id
+  int num_envs = 0;
+  std::string hostname;
+  int64_t pid = 0;
+  double joined_s = 0.0;
+  double last_heard_s = 0.0;
+  uint32_t credits = 0;  // granted, rollout not yet received
+  uint64_t env_steps = 0;
+  uint64_t rollouts = 0;
+  RateWindow rate;
+};
+
+class ActorRegistry {
+ public:
+  // Admits a hello. A known id with another incarnation is replaced (its
+  // credits vanish with it); id < 0 gets the lowest free id.
+  ActorRecord& admit(int requested_id, uint64_t incarnation, const std::string& peer, int num_envs,
+                     const std::string& hostname, int64_t pid, double now_s, bool* replaced);
+  ActorRecord* by_peer(const std::string& peer);
+  ActorRecord* find(int id);
+  // Removes actors silent for more than timeout_s; returns their ids.
+  std::vector<int> expire(double now_s, double timeout_s);
+  void remove(int id);
+
+  std::map<int, ActorRecord>& all() { return actors_; }
+  const std::map<int, ActorRecord>& all() const { return actors_; }
+  size_t size() const { return actors_.size(); }
+
+ private:
+  std::map<int, ActorRecord> actors_;
+};
+
+}  // namespace irvic::learner

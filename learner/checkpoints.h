@@ -1,0 +1,15 @@
+#pragma once
+// Checkpoint files in <run dir>/checkpoints: written atomically (temp file,
+// fsync, rename), the newest `keep` kept; loading skips unreadable files.
+#include <optional>
+#include <string>
+
+#include "common/wire/checkpoint_codec.h"
+
+namespace irvic::learner {
+
+// Returns the path written.
+std::string write_checkpoint(const std::string& dir, const wire::CheckpointData& data, int keep);
+std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& dir, std::string* loaded_path);
+
+}  // namespace irvic::learner

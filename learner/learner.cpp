@@ -1,0 +1,589 @@
+#include "learner/learner.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "common/config/run_config.h"
+#include "common/env/random.h"
+#include "common/methods/method.h"
+#include "common/net/sockets.h"
+#include "common/wire/envelope.h"
+#include "common/wire/parameters_codec.h"
+#include "common/wire/rollout_codec.h"
+#include "learner/actor_registry.h"
+#include "learner/batcher.h"
+#include "learner/checkpoints.h"
+#include "learner/metrics_log.h"
+#include "learner/rate_window.h"
+
+namespace irvic::learner {
+namespace fs = std::filesystem;
+namespace {
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string fresh_run_id() {
+  std::random_device rd;
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%08x%08x", rd(), rd());
+  return buf;
+}
+
+std::string read_or_create_run_id(const std::string& run_dir) {
+  const std::string path = run_dir + "/run_id";
+  std::ifstream in(path);
+  std::string id;
+  if (in && std::getline(in, id) && !id.empty()) return id;
+  id = fresh_run_id();
+  std::ofstream(path) << id << "\n";
+  return id;
+}
+
+std::string human(double v) {
+  char buf[32];
+  if (v >= 1e6) {
+    std::snprintf(buf, sizeof(buf), "%.2fM", v / 1e6);
+  } else if (v >= 1e3) {
+    std::snprintf(buf, sizeof(buf), "%.1fk", v / 1e3);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.0f", v);
+  }
+  return buf;
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  const long t = static_cast<long>(s);
+  if (t >= 3600) {
+    std::snprintf(buf, sizeof(buf), "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  } else {
+    std::snprintf(buf, sizeof(buf), "%ldm%02lds", t / 60, t % 60);
+  }
+  return buf;
+}
+
+}  // namespace
+
+struct Learner::State {
+  LearnerOptions opt;
+  proto::RunConfig& config = opt.config;
+  std::string run_id;
+  uint64_t incarnation = 0;
+  std::unique_ptr<methods::LearnerMethod> method;
+  std::unique_ptr<net::ControlServer> server;
+  net::Publisher publisher;
+  std::string control_endpoint;
+  std::string params_endpoint;
+  ActorRegistry actors;
+  std::deque<QueuedRollout> queue;
+  int queued_envs = 0;
+  std::unique_ptr<Batcher> batcher;
+  std::unique_ptr<MetricsLog> metrics;
+  env::Rng rng{0};
+
+  uint64_t version = 0;
+  uint64_t env_steps = 0;
+  uint64_t updates = 0;
+  uint64_t episodes = 0;
+  uint64_t dropped_rollouts = 0;
+  double elapsed_before_s = 0.0;  // from earlier runs of this run dir
+  double started_s = 0.0;
+  double last_checkpoint_s = 0.0;
+  double last_progress_s = 0.0;
+  double last_expire_s = 0.0;
+  int next_credit_actor = 0;
+
+  std::map<std::string, uint64_t> dropped;   // used-to-be-valid input discarded (stale, queue_full)
+  std::map<std::string, uint64_t> rejected;  // invalid input
+  std::deque<rollout::EpisodeRecord> episode_window;
+  std::deque<uint64_t> recent_lags;
+  std::map<uint64_t, uint64_t> lag_histogram;
+  RateWindow step_rate, update_rate, bytes_in_rate, bytes_out_rate;
+  methods::Metrics last_method_metrics;
+  proto::Envelope inbox;
+  bool stopping_for_budget = false;
+
+  double elapsed() const { return elapsed_before_s + (now_s() - started_s); }
+  int batch_envs() const { return config.a2c().batch_envs(); }
+
+  void reject(const std::string& peer, const std::string& counter, const std::string& reason) {
+    ++rejected[counter];
+    if (peer.empty()) return;
+    proto::Envelope e = wire::make_envelope(run_id);
+    e.mutable_reject()->set_reason(reason);
+    server->send(peer, wire::encode_envelope(e));
+  }
+
+  void send(const std::string& peer, proto::Envelope& e) {
+    e.set_protocol_version(wire::kProtocolVersion);
+    e.set_run_id(run_id);
+    server->send(peer, wire::encode_envelope(e));
+  }
+
+  void fill_parameters(proto::Parameters* p) {
+    std::vector<wire::NamedFloats> state;
+    const auto arrays = method->actor_state();
+    for (const auto& a : arrays) state.push_back({a.name, a.shape, a.values.data(), a.values.size()});
+    wire::encode_parameters(p, version, method->model_signature(), method->parameters(), method->parameter_count(),
+                            state);
+  }
+
+  void broadcast_parameters() {
+    proto::Envelope e = wire::make_envelope(run_id);
+    fill_parameters(e.mutable_parameters());
+    publisher.publish(wire::encode_envelope(e));
+  }
+
+  void on_hello(const net::Received& msg, const proto::Hello& h) {
+    if (!inbox.run_id().empty() && inbox.run_id() != run_id) {
+      reject(msg.peer, "wrong_run_id", "fatal: this learner runs " + run_id + ", not " + inbox.run_id());
+      return;
+    }
+    const int envs = h.num_envs() > 0 ? h.num_envs() : config.runtime().envs_per_actor();
+    if (envs > 4096) {
+      reject(msg.peer, "bad_hello", "fatal: too many envs in one actor");
+      return;
+    }
+    bool replaced = false;
+    ActorRecord& a =
+        actors.admit(h.actor_id(), h.actor_incarnation(), msg.peer, envs, h.hostname(), h.pid(), now_s(), &replaced);
+    proto::Envelope e;
+    auto* w = e.mutable_welcome();
+    w->set_actor_id(a.id);
+    w->set_actor_incarnation(a.incarnation);
+    *w->mutable_config() = config;
+    fill_parameters(w->mutable_parameters());
+    w->set_params_endpoint(params_endpoint);
+    w->set_learner_incarnation(incarnation);
+    send(msg.peer, e);
+    spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,
+                 replaced ? ", replacing its previous incarnation" : "");
+  }
+
+  void on_rollout(const net::Received& msg) {
+    const proto::Rollout& header = inbox.rollout();
+    ActorRecord* a = actors.by_peer(msg.peer);
+    if (!a || a->id != header.actor_id() || a->incarnation != header.actor_incarnation()) {
+      reject(msg.peer, "unknown_actor", "unknown actor: say hello");
+      return;
+    }
+    a->last_heard_s = now_s();
+    if (a->credits > 0) --a->credits;
+    if (header.param_version() > version) {
+      reject("", "future_version", "");
+      return;
+    }
+    // The queue owns the decoded message; the validated view points into it.
+    QueuedRollout q;
+    q.message = std::make_unique<proto::Envelope>();
+    q.message->Swap(&inbox);
+    const proto::Rollout& r = q.message->rollout();
+    try {
+      q.view = wire::validate_rollout(r, batcher->specs(), config.a2c().rollout_steps(), a->num_envs);
+    } catch (const wire::WireError& e) {
+      ++rejected[e.reason()];
+      spdlog::warn("dropped a rollout from actor {}: {}", a->id, e.what());
+      return;
+    }
+    const int capacity = (config.runtime().max_policy_lag() + 2) * batch_envs() + 4096;
+    if (queued_envs + r.num_envs() > capacity) {
+      ++dropped["queue_full"];
+      ++dropped_rollouts;
+      return;
+    }
+    q.actor_id = a->id;
+    q.param_version = r.param_version();
+    q.num_envs = r.num_envs();
+    ++a->rollouts;
+    for (const auto& ep : r.episodes()) {
+      episode_window.push_back({ep.episode_return(), ep.length(), ep.success()});
+      ++episodes;
+    }
+    while (static_cast<int>(episode_window.size()) > config.runtime().episode_window()) episode_window.pop_front();
+    queued_envs += q.num_envs;
+    queue.push_back(std::move(q));
+  }
+
+  void on_heartbeat(const net::Received& msg, const proto::Heartbeat& h) {
+    ActorRecord* a = actors.by_peer(msg.peer);
+    if (!a || a->id != h.actor_id() || a->incarnation != h.actor_incarnation()) {
+      reject(msg.peer, "unknown_actor", "unknown actor: say hello");
+      return;
+    }
+    a->last_heard_s = now_s();
+    a->env_steps = h.env_steps();
+    a->rate.sample(a->last_heard_s, a->env_steps);
+    proto::Envelope e;
+    *e.mutable_heartbeat() = h;
+    send(msg.peer, e);
+  }
+
+  void on_stats_request(const net::Received& msg) {
+    proto::Envelope e;
+    auto* s = e.mutable_stats_reply();
+    s->set_run_name(config.name());
+    s->set_version(version);
+    s->set_env_steps(env_steps);
+    s->set_total_env_steps(config.runtime().total_env_steps());
+    s->set_elapsed_s(elapsed());
+    s->set_steps_per_s_10s(step_rate.rate(10));
+    s->set_steps_per_s_60s(step_rate.rate(60));
+    s->set_updates_per_s_10s(update_rate.rate(10));
+    if (!recent_lags.empty()) {
+      uint64_t lo = UINT64_MAX, hi = 0, sum = 0;
+      for (uint64_t l : recent_lags) {
+        lo = std::min(lo, l);
+        hi = std::max(hi, l);
+        sum += l;
+      }
+      s->set_policy_lag_min(static_cast<double>(lo));
+      s->set_policy_lag_max(static_cast<double>(hi));
+      s->set_policy_lag_avg(static_cast<double>(sum) / recent_lags.size());
+    }
+    for (const auto& [lag, n] : lag_histogram) {
+      auto* c = s->add_lag_histogram();
+      c->set_name(std::to_string(lag));
+      c->set_value(n);
+    }
+    s->set_queue_depth(static_cast<uint32_t>(queue.size()));
+    s->set_queue_capacity(static_cast<uint32_t>((config.runtime().max_policy_lag() + 1) * batch_envs()));
+    for (const auto& [k, v] : dropped) {
+      auto* c = s->add_dropped();
+      c->set_name(k);
+      c->set_value(v);
+    }
+    for (const auto& [k, v] : rejected) {
+      auto* c = s->add_rejected();
+      c->set_name(k);
+      c->set_value(v);
+    }
+    s->set_bytes_in_per_s(bytes_in_rate.rate(10));
+    s->set_bytes_out_per_s(bytes_out_rate.rate(10));
+    const double now = now_s();
+    for (const auto& [id, a] : actors.all()) {
+      auto* as = s->add_actors();
+      as->set_actor_id(id);
+      as->set_hostname(a.hostname);
+      as->set_pid(a.pid);
+      as->set_num_envs(a.num_envs);
+      as->set_env_steps(a.env_steps);
+      as->set_steps_per_s_10s(a.rate.rate(10));
+      as->set_steps_per_s_60s(a.rate.rate(60));
+      as->set_heartbeat_age_s(now - a.last_heard_s);
+      as->set_rollouts(a.rollouts);
+      as->set_credits_outstanding(a.credits);
+    }
+    s->set_method_metric_name(method->headline_metric());
+    s->set_method_metric(headline_value());
+    send(msg.peer, e);
+  }
+
+  double success_rate() const {
+    if (episode_window.empty()) return NAN;
+    double n = 0;
+    for (const auto& e : episode_window) n += e.success;
+    return n / episode_window.size();
+  }
+  double mean_return() const {
+    if (episode_window.empty()) return NAN;
+    double sum = 0;
+    for (const auto& e : episode_window) sum += e.episode_return;
+    return sum / episode_window.size();
+  }
+  double mean_length() const {
+    if (episode_window.empty()) return NAN;
+    double sum = 0;
+    for (const auto& e : episode_window) sum += e.length;
+    return sum / episode_window.size();
+  }
+  double headline_value() const {
+    const std::string name = method->headline_metric();
+    if (name == "success_rate") return success_rate();
+    for (const auto& [k, v] : last_method_metrics) {
+      if (k == name) return v;
+    }
+    return NAN;
+  }
+
+  void handle(const net::Received& msg) {
+    if (msg.size > config.runtime().max_message_bytes()) {
+      reject("", "oversized", "");
+      return;
+    }
+    const auto status = wire::decode_envelope(msg.data, msg.size, "", &inbox);
+    if (status != wire::DecodeStatus::Ok) {
+      reject("", wire::decode_status_name(status), "");
+      return;
+    }
+    if (inbox.payload_case() == proto::Envelope::kHello) {
+      on_hello(msg, inbox.hello());
+      return;
+    }
+    if (inbox.payload_case() == proto::Envelope::kStatsRequest) {
+      on_stats_request(msg);
+      return;
+    }
+    if (inbox.run_id() != run_id) {
+      reject(msg.peer, "wrong_run_id", "unknown actor: wrong run id");
+      return;
+    }
+    switch (inbox.payload_case()) {
+      case proto::Envelope::kRollout:
+        on_rollout(msg);
+        break;
+      case proto::Envelope::kHeartbeat:
+        on_heartbeat(msg, inbox.heartbeat());
+        break;
+      default:
+        reject("", "unexpected_message", "");
+    }
+  }
+
+  void grant_credits() {
+    const int target = (1 + config.runtime().max_policy_lag()) * batch_envs();
+    int pipeline = queued_envs;
+    for (const auto& [id, a] : actors.all()) pipeline += static_cast<int>(a.credits) * a.num_envs;
+    const uint32_t per_actor = static_cast<uint32_t>(config.runtime().credits_per_actor());
+    while (pipeline < target && !actors.all().empty()) {
+      // Round-robin over actors with room for another credit.
+      ActorRecord* pick = nullptr;
+      auto it = actors.all().lower_bound(next_credit_actor);
+      for (size_t n = 0; n < actors.all().size(); ++n, ++it) {
+        if (it == actors.all().end()) it = actors.all().begin();
+        if (it->second.credits < per_actor) {
+          pick = &it->second;
+          break;
+        }
+      }
+      if (!pick) break;
+      ++pick->credits;
+      next_credit_actor = pick->id + 1;
+      pipeline += pick->num_envs;
+      proto::Envelope e;
+      auto* c = e.mutable_credit();
+      c->set_count(1);
+      c->set_min_version(version);
+      c->set_learner_version(version);
+      send(pick->peer, e);
+    }
+  }
+
+  bool try_update() {
+    // Rollouts sampled too many versions ago are dropped, not trained on.
+    while (!queue.empty() && version - queue.front().param_version >
+                                 static_cast<uint64_t>(config.runtime().max_policy_lag())) {
+      queued_envs -= queue.front().num_envs;
+      queue.pop_front();
+      ++dropped["stale"];
+      ++dropped_rollouts;
+    }
+    if (queued_envs < batch_envs()) return false;
+    std::vector<const QueuedRollout*> parts;
+    int envs = 0;
+    double lag_sum = 0;
+    for (const auto& q : queue) {
+      parts.push_back(&q);
+      envs += q.num_envs;
+      const uint64_t lag = version - q.param_version;
+      lag_sum += static_cast<double>(lag) * q.num_envs;
+      recent_lags.push_back(lag);
+      ++lag_histogram[lag];
+      if (envs >= batch_envs()) break;
+    }
+    while (recent_lags.size() > 200) recent_lags.pop_front();
+    const methods::Batch& batch = batcher->assemble(parts);
+    const methods::Metrics m = method->update(batch);
+    for (size_t i = 0; i < parts.size(); ++i) {
+      queued_envs -= queue.front().num_envs;
+      queue.pop_front();
+    }
+    ++version;
+    ++updates;
+    env_steps += static_cast<uint64_t>(envs) * config.a2c().rollout_steps();
+    broadcast_parameters();
+    last_method_metrics = m;
+    const double now = now_s();
+    step_rate.sample(now, env_steps);
+    update_rate.sample(now, updates);
+
+    MetricRow row{{"version", static_cast<double>(version)},
+                  {"env_steps", static_cast<double>(env_steps)},
+                  {"elapsed_s", elapsed()},
+                  {"steps_per_s", step_rate.rate(10)},
+                  {"policy_lag", lag_sum / envs},
+                  {"batch_envs", static_cast<double>(envs)},
+                  {"episodes", static_cast<double>(episodes)},
+                  {"success_rate", success_rate()},
+                  {"episode_return", mean_return()},
+                  {"episode_length", mean_length()},
+                  {"actors", static_cast<double>(actors.size())}};
+    row.insert(row.end(), m.begin(), m.end());
+    metrics->append(row);
+    return true;
+  }
+
+  wire::CheckpointData checkpoint_data() const {
+    wire::CheckpointData d;
+    d.run_id = run_id;
+    d.version = version;
+    d.env_steps = env_steps;
+    d.updates = updates;
+    d.episodes = episodes;
+    d.dropped_rollouts = dropped_rollouts;
+    d.elapsed_s = elapsed();
+    d.model_signature = method->model_signature();
+    d.parameters.assign(method->parameters(), method->parameters() + method->parameter_count());
+    d.method_state = method->checkpoint_state();
+    d.config_text = config::to_text(config);
+    const auto st = rng.state();
+    for (int i = 0; i < 4; ++i) d.rng_state[i] = st.s[i];
+    return d;
+  }
+
+  void checkpoint() {
+    const std::string path =
+        write_checkpoint(opt.run_dir + "/checkpoints", checkpoint_data(), config.runtime().keep_checkpoints());
+    metrics->flush();
+    last_checkpoint_s = now_s();
+    spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
+  }
+
+  void resume() {
+    std::string path;
+    const auto d = load_latest_checkpoint(opt.run_dir + "/checkpoints", &path);
+    if (!d) return;
+    if (d->model_signature != method->model_signature()) {
+      throw std::runtime_error("checkpoint " + path +
+                               " holds a different model than this config builds; use a new run dir");
+    }
+    method->restore(d->parameters, d->method_state);
+    version = d->version;
+    env_steps = d->env_steps;
+    updates = d->updates;
+    episodes = d->episodes;
+    dropped_rollouts = d->dropped_rollouts;
+    elapsed_before_s = d->elapsed_s;
+    env::Rng::State st;
+    for (int i = 0; i < 4; ++i) st.s[i] = d->rng_state[i];
+    rng.set_state(st);
+    spdlog::info("resumed from {}: version {}, {} env steps", path, version, env_steps);
+  }
+
+  void progress_line() {
+    const double rate = step_rate.rate(10);
+    const double total = static_cast<double>(config.runtime().total_env_steps());
+    const double remaining = total - static_cast<double>(env_steps);
+    double lag = 0;
+    for (uint64_t l : recent_lags) lag += static_cast<double>(l);
+    if (!recent_lags.empty()) lag /= recent_lags.size();
+    std::printf("[%s] v%llu | %s/%s steps (%.1f%%) | %s steps/s | %.1f upd/s | lag %.2f | %s %.3f | return %.3f | "
+                "%zu actors | ETA %s\n",
+                config.name().c_str(), static_cast<unsigned long long>(version), human(env_steps).c_str(),
+                human(total).c_str(), 100.0 * env_steps / total, human(rate).c_str(), update_rate.rate(10), lag,
+                method->headline_metric().c_str(), headline_value(), mean_return(), actors.size(),
+                duration(rate > 0 ? remaining / rate : NAN).c_str());
+    std::fflush(stdout);
+    last_progress_s = now_s();
+  }
+
+  void shutdown_actors(const std::string& reason) {
+    proto::Envelope e;
+    e.mutable_shutdown()->set_reason(reason);
+    for (const auto& [id, a] : actors.all()) send(a.peer, e);
+  }
+};
+
+Learner::Learner(LearnerOptions options) : s_(std::make_unique<State>()) {
+  s_->opt = std::move(options);
+  config::validate(s_->config);
+}
+
+Learner::~Learner() = default;
+
+std::string Learner::start() {
+  State& s = *s_;
+  fs::create_directories(s.opt.run_dir);
+  s.run_id = read_or_create_run_id(s.opt.run_dir);
+  std::random_device rd;
+  s.incarnation = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  config::save_run_config(s.config, s.opt.run_dir + "/config.pbtxt");
+  s.rng.seed_with(env::mix_seed(s.config.seed(), 7));
+  s.method = methods::make_learner_method(s.config);
+  auto specs = rollout::common_fields(config::env_spec(s.config).view_size);
+  for (auto& f : s.method->extra_fields()) specs.push_back(f);
+  s.batcher = std::make_unique<Batcher>(specs, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
+  s.resume();
+  s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir);
+
+  const uint64_t limit = s.config.runtime().max_message_bytes();
+  s.server = std::make_unique<net::ControlServer>(limit * 4);
+  s.control_endpoint = s.server->bind(s.config.runtime().learner_url());
+  s.params_endpoint = s.publisher.bind(net::params_url_for(s.config.runtime().learner_url()));
+  std::ofstream(s.opt.run_dir + "/endpoint") << s.control_endpoint << "\n";
+  spdlog::info("learner of run {} ({}) listening on {} (parameters on {})", s.config.name(), s.run_id,
+               s.control_endpoint, s.params_endpoint);
+  return s.control_endpoint;
+}
+
+int Learner::run() {
+  State& s = *s_;
+  if (!s.server) start();
+  s.started_s = now_s();
+  s.last_checkpoint_s = s.last_progress_s = s.last_expire_s = s.started_s;
+  s.step_rate.sample(s.started_s, s.env_steps);
+  s.update_rate.sample(s.started_s, s.updates);
+  const auto& rt = s.config.runtime();
+  net::Received msg;
+  std::string reason = "stopped";
+  while (true) {
+    if (s.opt.stop && s.opt.stop->load()) {
+      reason = "the learner was stopped";
+      break;
+    }
+    if (s.env_steps >= rt.total_env_steps()) {
+      reason = "the step budget is reached";
+      break;
+    }
+    const bool ready = s.queued_envs >= s.batch_envs();
+    if (s.server->receive(ready ? 0 : 20, msg)) {
+      s.handle(msg);
+      for (int i = 0; i < 512 && s.server->receive(0, msg); ++i) s.handle(msg);
+    }
+    s.try_update();
+    s.grant_credits();
+
+    const double now = now_s();
+    if (now - s.last_expire_s > 0.5) {
+      for (int id : s.actors.expire(now, rt.actor_timeout_s())) {
+        spdlog::warn("actor {} timed out after {:.0f} s of silence; its credits go to others", id,
+                     rt.actor_timeout_s());
+      }
+      s.bytes_in_rate.sample(now, s.server->traffic().bytes_in);
+      s.bytes_out_rate.sample(now, s.server->traffic().bytes_out + s.publisher.traffic().bytes_out);
+      s.last_expire_s = now;
+    }
+    if (now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.checkpoint();
+    if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
+  }
+  if (s.opt.progress) s.progress_line();
+  s.checkpoint();
+  s.shutdown_actors(reason);
+  spdlog::info("run {} ends: {} ({} env steps, version {})", s.config.name(), reason, s.env_steps, s.version);
+  return 0;
+}
+
+}  // namespace irvic::learner

@@ -1,0 +1,36 @@
+#pragma once
+// The learner: binds its endpoints, admits actors, grants rollout credits,
+// applies A2C updates with the method's objective, broadcasts versioned
+// parameters, writes metrics and checkpoints, and resumes from the latest
+// checkpoint of its run dir.
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "irvic/config.pb.h"
+
+namespace irvic::learner {
+
+struct LearnerOptions {
+  proto::RunConfig config;
+  std::string run_dir;
+  const std::atomic<bool>* stop = nullptr;  // set by signal handlers
+  bool progress = true;                      // print the live progress line
+};
+
+class Learner {
+ public:
+  explicit Learner(LearnerOptions options);
+  ~Learner();
+  // Binds the endpoints (so embedded actors can connect) and resumes; returns
+  // the control endpoint actually bound.
+  std::string start();
+  // Runs until the step budget is reached or `stop` is set. Returns 0.
+  int run();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace irvic::learner

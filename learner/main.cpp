@@ -1,0 +1,81 @@
+// irvic-learner --config FILE --run-dir DIR [--set field=value]...
+//   [--embedded-actors N]: the learner, optionally with N actors as threads of
+//   this process (use an inproc:// learner_url for the embedded default).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include "common/models/threads.h"
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <thread>
+
+#include "actor/actor.h"
+#include "common/config/run_config.h"
+#include "learner/learner.h"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"irvic learner: A2C updates, parameter broadcast, checkpoints, metrics"};
+  std::string config_path, run_dir;
+  std::vector<std::string> overrides;
+  int embedded_actors = 0;
+  bool quiet = false;
+  app.add_option("--config", config_path, "run config (protobuf text format); default: <run-dir>/config.pbtxt");
+  app.add_option("--run-dir", run_dir, "run directory: config, logs, metrics, checkpoints")->required();
+  app.add_option("--set", overrides, "override a config field, e.g. --set a2c.lr=1e-3 (repeatable)");
+  app.add_option("--embedded-actors", embedded_actors, "run N actors as threads of this process")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet", quiet, "no live progress line");
+  CLI11_PARSE(app, argc, argv);
+
+  irvic::models::use_single_thread();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    if (config_path.empty()) {
+      config_path = run_dir + "/config.pbtxt";
+      if (!std::filesystem::exists(config_path)) {
+        throw irvic::config::ConfigError("no --config given and " + config_path + " does not exist");
+      }
+    }
+    auto config = irvic::config::load_run_config(config_path);
+    irvic::config::apply_overrides(config, overrides);
+    irvic::config::validate(config);
+
+    irvic::learner::LearnerOptions opt;
+    opt.config = config;
+    opt.run_dir = run_dir;
+    opt.stop = &g_stop;
+    opt.progress = !quiet;
+    irvic::learner::Learner learner(opt);
+    const std::string endpoint = learner.start();
+
+    std::atomic<bool> actors_stop{false};
+    std::vector<std::thread> actors;
+    for (int i = 0; i < embedded_actors; ++i) {
+      actors.emplace_back([&, i] {
+        irvic::actor::ActorOptions a;
+        a.learner_url = endpoint;
+        a.actor_id = i;
+        a.stop = &actors_stop;
+        try {
+          irvic::actor::Actor(a).run();
+        } catch (const std::exception& e) {
+          spdlog::error("embedded actor {}: {}", i, e.what());
+        }
+      });
+    }
+    const int rc = learner.run();
+    actors_stop = true;
+    for (auto& t : actors) t.join();
+    return rc;
+  } catch (const std::exception& e) {
+    spdlog::error("irvic-learner: {}", e.what());
+    return 1;
+  }
+}

@@ -48,7 +48,6 @@ struct Actor::State {
   std::unique_ptr<methods::ActorPolicy> policy;
   std::unique_ptr<rollout::Rollout> rollout;
   std::unique_ptr<RolloutRecorder> recorder;
-  std::vector<int32_t> actions;
   bool welcomed = false;
   uint64_t param_version = 0;
   uint32_t credits = 0;
@@ -57,6 +56,7 @@ struct Actor::State {
   uint64_t env_steps = 0;
   double last_heard_s = 0.0;
   double last_heartbeat_s = 0.0;
+  double starved_since_s = 0.0;
   proto::Envelope inbox;
   proto::Envelope outbox;
 
@@ -123,7 +123,6 @@ struct Actor::State {
       for (auto& f : policy->extra_fields()) specs.push_back(f);
       rollout = std::make_unique<rollout::Rollout>(specs, config.a2c().rollout_steps(), m);
       recorder = std::make_unique<RolloutRecorder>(*envs, *rollout);
-      actions.assign(static_cast<size_t>(m), 0);
     }
     welcomed_before = true;
     load_parameters(w.parameters());
@@ -179,17 +178,7 @@ struct Actor::State {
   }
 
   void run_rollout() {
-    rollout->param_version = param_version;
-    rollout->episodes.clear();
-    recorder->record_observation(0);
-    policy->begin_rollout(*rollout);
-    for (int t = 0; t < rollout->num_steps(); ++t) {
-      policy->act(envs->observations(), t, actions.data(), *rollout);
-      envs->step(actions.data());
-      recorder->record_step(t, actions.data());
-      policy->after_step(envs->done(), t, *rollout);
-      recorder->record_observation(t + 1);
-    }
+    collect_rollout(*envs, *policy, *recorder, *rollout, param_version);
     env_steps += static_cast<uint64_t>(rollout->num_steps()) * rollout->num_envs();
     outbox.Clear();
     auto* r = outbox.mutable_rollout();
@@ -259,11 +248,21 @@ int Actor::run() {
     }
 
     const bool can_work = s.welcomed && s.credits > 0 && s.param_version >= s.min_version;
-    const int wait_ms = can_work ? 0 : 50;
-    const int ready = net::wait_for_any(s.client, s.params, wait_ms);
+    // Waiting on parameters that a lost broadcast never brought: a heartbeat
+    // tells the learner our version, and it answers with the parameters.
+    const bool starved = s.welcomed && s.credits > 0 && !can_work;
+    if (!starved) {
+      s.starved_since_s = 0.0;
+    } else if (s.starved_since_s == 0.0) {
+      s.starved_since_s = now;
+    } else if (now - s.starved_since_s > 0.05 && now - s.last_heartbeat_s > 0.05) {
+      s.heartbeat();
+    }
+    net::wait_for_any(s.client, s.params, can_work ? 0 : 20);
     try {
-      // Newest parameters first, so a credit is served with them.
-      if ((ready & 2) && s.params.receive(0, msg) && !s.handle(msg, true, exit_code)) return exit_code;
+      // Newest parameters first, so a credit is served with them. Read without
+      // trusting the poll result: a conflating socket may not signal readiness.
+      if (s.params.receive(0, msg) && !s.handle(msg, true, exit_code)) return exit_code;
       for (int i = 0; i < 64 && s.client.receive(0, msg); ++i) {
         if (!s.handle(msg, false, exit_code)) return exit_code;
       }

@@ -17,7 +17,8 @@ RolloutRecorder::RolloutRecorder(const env::VectorEnv& envs, rollout::Rollout& r
       goals_(rollout.field(field::kGoals).as<int16_t>()),
       actions_(rollout.field(field::kActions).as<uint8_t>()),
       rewards_(rollout.field(field::kRewards).as<float>()),
-      dones_(rollout.field(field::kDones).as<uint8_t>()) {}
+      dones_(rollout.field(field::kDones).as<uint8_t>()),
+      actions_buffer_(static_cast<size_t>(num_envs_), 0) {}
 
 void RolloutRecorder::record_observation(int t) {
   const size_t row = static_cast<size_t>(t) * num_envs_;
@@ -41,6 +42,22 @@ void RolloutRecorder::record_step(int t, const int32_t* actions) {
       rollout_.episodes.push_back(rollout::EpisodeRecord{envs_.episode_returns()[i], envs_.episode_lengths()[i],
                                                          envs_.terminated()[i] && envs_.rewards()[i] > 0.0f});
     }
+  }
+}
+
+void collect_rollout(env::VectorEnv& envs, methods::ActorPolicy& policy, RolloutRecorder& recorder,
+                     rollout::Rollout& rollout, uint64_t param_version) {
+  rollout.param_version = param_version;
+  rollout.episodes.clear();
+  recorder.record_observation(0);
+  policy.begin_rollout(rollout);
+  std::vector<int32_t>& actions = recorder.actions();
+  for (int t = 0; t < rollout.num_steps(); ++t) {
+    policy.act(envs.observations(), t, actions.data(), rollout);
+    envs.step(actions.data());
+    recorder.record_step(t, actions.data());
+    policy.after_step(envs.done(), t, rollout);
+    recorder.record_observation(t + 1);
   }
 }
 

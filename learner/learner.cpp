@@ -100,6 +100,7 @@ struct Learner::State {
   uint64_t updates = 0;
   uint64_t episodes = 0;
   uint64_t dropped_rollouts = 0;
+  uint64_t repaired_broadcasts = 0;  // parameters re-sent to actors that missed a broadcast
   double elapsed_before_s = 0.0;  // from earlier runs of this run dir
   double started_s = 0.0;
   double last_checkpoint_s = 0.0;
@@ -228,7 +229,13 @@ struct Learner::State {
     a->env_steps = h.env_steps();
     a->rate.sample(a->last_heard_s, a->env_steps);
     proto::Envelope e;
-    *e.mutable_heartbeat() = h;
+    if (h.param_version() < version) {
+      // The actor missed a broadcast: send it the parameters directly.
+      fill_parameters(e.mutable_parameters());
+      ++repaired_broadcasts;
+    } else {
+      *e.mutable_heartbeat() = h;
+    }
     send(msg.peer, e);
   }
 
@@ -261,6 +268,11 @@ struct Learner::State {
     }
     s->set_queue_depth(static_cast<uint32_t>(queue.size()));
     s->set_queue_capacity(static_cast<uint32_t>((config.runtime().max_policy_lag() + 1) * batch_envs()));
+    if (repaired_broadcasts > 0) {
+      auto* c = s->add_dropped();
+      c->set_name("parameters_resent");
+      c->set_value(repaired_broadcasts);
+    }
     for (const auto& [k, v] : dropped) {
       auto* c = s->add_dropped();
       c->set_name(k);

@@ -29,3 +29,20 @@ elseif(IRVIC_REQUIRE_FIXTURES)
 else()
   message(WARNING "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR}: the fixture checks are not registered")
 endif()
+
+add_executable(irvic_runtime_tests
+  config/run_config_test.cpp
+  wire/codec_test.cpp
+)
+target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(irvic_nn_tests
+  methods/a2c_test.cpp
+  models/models_test.cpp
+  learner/recompute_test.cpp
+  learner/bad_input_test.cpp
+)
+target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
+target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)
+gtest_discover_tests(irvic_nn_tests DISCOVERY_TIMEOUT 120)

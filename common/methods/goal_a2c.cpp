@@ -117,6 +117,8 @@ Metrics GoalLearner::update(const Batch& batch) {
           {"entropy", entropy.item<double>()},
           {"grad_norm", grad_norm},
           {"importance_weight", weights.mean().item<double>()},
+          // |log pi - log mu|: 0 up to rounding when the rollout is on-policy.
+          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
           {"value_mean", values.mean().item<double>()}};
 }
 

@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Starts a learner and N actor processes on this machine, all in one run dir:
+#   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--set field=value]...
+# The run dir holds the config, the learner's log and metrics, checkpoints and
+# actors/actor-K.log. An actor that dies is restarted; Ctrl-C stops everything
+# (the learner checkpoints first). Exits with the learner's status; a failing
+# learner's last log lines are printed. Starting on an existing run dir resumes it.
+set -uo pipefail
+
+usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+root="$(cd "$(dirname "$0")/.." && pwd)"
+bin="$root/build/bin"
+
+config="" actors=1 run_dir="" url="" sets=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --actors) actors="$2"; shift 2 ;;
+    --run-dir) run_dir="$2"; shift 2 ;;
+    --url) url="$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
+    -h|--help) usage ;;
+    -*) echo "launch.sh: unknown option $1" >&2; usage ;;
+    *) if [ -z "$config" ]; then config="$1"; shift; else echo "launch.sh: unexpected argument $1" >&2; usage; fi ;;
+  esac
+done
+[ -n "$config" ] || usage
+[ -f "$config" ] || { echo "launch.sh: no such config: $config" >&2; exit 2; }
+[[ "$actors" =~ ^[0-9]+$ ]] || { echo "launch.sh: --actors needs a number, got '$actors'" >&2; exit 2; }
+if [ ! -x "$bin/irvic-learner" ] || [ ! -x "$bin/irvic-actor" ]; then
+  echo "launch.sh: building irvic first" >&2
+  bash "$root/deploy/build.sh" >&2 || exit 1
+fi
+if [ -z "$run_dir" ]; then
+  run_dir="$root/runs/$(basename "$config" .pbtxt)-$(date +%Y%m%d-%H%M%S)"
+fi
+mkdir -p "$run_dir/actors"
+[ -n "$url" ] && sets+=(--set "runtime.learner_url=$url")
+rm -f "$run_dir/endpoint"
+
+echo "launch: run dir $run_dir"
+"$bin/irvic-learner" --config "$config" --run-dir "$run_dir" "${sets[@]}" \
+  > >(tee -a "$run_dir/learner.log") 2> >(tee -a "$run_dir/learner.log" >&2) &
+learner=$!
+
+stop_all() {
+  for pid in "${actor_pids[@]:-}"; do [ -n "$pid" ] && kill -TERM "$pid" 2>/dev/null; done
+  sleep 1
+  for pid in "${actor_pids[@]:-}"; do [ -n "$pid" ] && kill -KILL "$pid" 2>/dev/null; done
+}
+
+interrupted=0
+on_interrupt() {
+  interrupted=1
+  echo "launch: stopping (the learner writes a checkpoint first)" >&2
+  kill -TERM "$learner" 2>/dev/null
+}
+trap on_interrupt INT TERM
+
+# Wait until the learner has bound its endpoint (or failed).
+for _ in $(seq 1 600); do
+  [ -s "$run_dir/endpoint" ] && break
+  kill -0 "$learner" 2>/dev/null || break
+  sleep 0.1
+done
+if [ ! -s "$run_dir/endpoint" ]; then
+  wait "$learner"; rc=$?
+  echo "launch: the learner failed to start (exit $rc); its log ends with:" >&2
+  tail -n 5 "$run_dir/learner.log" >&2
+  exit $(( rc == 0 ? 1 : rc ))
+fi
+endpoint="$(head -n 1 "$run_dir/endpoint")"
+echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint"
+
+actor_pids=()
+start_actor() {
+  "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" >> "$run_dir/actors/actor-$1.log" 2>&1 &
+  actor_pids[$1]=$!
+}
+for ((k = 0; k < actors; k++)); do start_actor "$k"; done
+
+while kill -0 "$learner" 2>/dev/null; do
+  sleep 1
+  [ "$interrupted" = 1 ] && continue
+  for ((k = 0; k < actors; k++)); do
+    pid="${actor_pids[$k]}"
+    if ! kill -0 "$pid" 2>/dev/null; then
+      wait "$pid" 2>/dev/null; arc=$?
+      kill -0 "$learner" 2>/dev/null || break
+      if [ "$arc" -ne 0 ]; then
+        echo "launch: actor $k died (exit $arc); restarting it" >&2
+        start_actor "$k"
+      fi
+    fi
+  done
+done
+wait "$learner"; rc=$?
+stop_all
+if [ "$rc" -ne 0 ] && [ "$interrupted" = 0 ]; then
+  echo "launch: the learner failed (exit $rc); its log ends with:" >&2
+  tail -n 5 "$run_dir/learner.log" >&2
+  exit "$rc"
+fi
+[ "$interrupted" = 1 ] && exit 130
+echo "launch: done; metrics in $run_dir/metrics.csv"
+exit 0

@@ -1,0 +1,56 @@
+#include <gtest/gtest.h>
+
+#include "common/methods/a2c.h"
+
+using namespace irvic::methods;
+
+TEST(A2CTest, GaeMatchesHandComputedValuesAndStopsAtEpisodeEnds) {
+  // Column 0 by hand (gamma 0.9, lambda 0.8), done after step 1:
+  //   d0 = 1 + 0.9*0.2 - 0.5 = 0.68, d1 = 0 - 0.2 = -0.2 (no bootstrap), d2 = 2 + 0.9*0.3 - 0.1 = 2.17
+  //   A2 = 2.17, A1 = -0.2 (the trace stops), A0 = 0.68 + 0.72 * -0.2 = 0.536
+  const auto rewards = torch::tensor({{1.0f, 0.0f}, {0.0f, 0.0f}, {2.0f, 0.0f}});
+  const auto values = torch::tensor({{0.5f, 0.0f}, {0.2f, 0.0f}, {0.1f, 0.0f}, {0.3f, 0.0f}});
+  const auto dones = torch::tensor({{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 0.0f}});
+  const auto adv = gae(rewards, values, dones, 0.9, 0.8);
+  EXPECT_NEAR(adv[0][0].item<float>(), 0.536f, 1e-6);
+  EXPECT_NEAR(adv[1][0].item<float>(), -0.2f, 1e-6);
+  EXPECT_NEAR(adv[2][0].item<float>(), 2.17f, 1e-6);
+  for (int t = 0; t < 3; ++t) EXPECT_EQ(adv[t][1].item<float>(), 0.0f);
+}
+
+TEST(A2CTest, GaeWithLambdaOneIsTheDiscountedReturnMinusValue) {
+  const auto rewards = torch::tensor({{1.0f}, {1.0f}, {1.0f}});
+  const auto values = torch::tensor({{0.0f}, {0.0f}, {0.0f}, {10.0f}});
+  const auto dones = torch::zeros({3, 1});
+  const auto adv = gae(rewards, values, dones, 0.5, 1.0);
+  // 1 + 0.5 + 0.25 + 0.125 * 10
+  EXPECT_NEAR(adv[0][0].item<float>(), 3.0f, 1e-6);
+}
+
+TEST(A2CTest, AdvantagesAreNormalizedAtEachTimeStepAcrossTheBatch) {
+  const auto x = torch::tensor({{1.0f, 3.0f}, {2.0f, 2.0f}});
+  const auto n = normalize_per_step(x);
+  EXPECT_NEAR(n[0][0].item<float>(), -1.0f, 1e-6);
+  EXPECT_NEAR(n[0][1].item<float>(), 1.0f, 1e-6);
+  EXPECT_NEAR(n[1][0].item<float>(), 0.0f, 1e-6);
+  EXPECT_NEAR(n[1][1].item<float>(), 0.0f, 1e-6);
+}
+
+TEST(A2CTest, ImportanceWeightsAreTruncatedAndOffWhenClipIsZero) {
+  const auto logp = torch::tensor({-1.0f, -2.0f});
+  const auto behaviour = torch::tensor({-1.5f, -1.0f});
+  const auto w = truncated_importance_weights(logp, behaviour, 1.0);
+  EXPECT_NEAR(w[0].item<float>(), 1.0f, 1e-6);
+  EXPECT_NEAR(w[1].item<float>(), std::exp(-1.0f), 1e-6);
+  const auto off = truncated_importance_weights(logp, behaviour, 0.0);
+  EXPECT_EQ(off[1].item<float>(), 1.0f);
+}
+
+TEST(A2CTest, CategoricalSamplingInvertsTheCdf) {
+  const float lp[3] = {std::log(0.2f), std::log(0.5f), std::log(0.3f)};
+  EXPECT_EQ(sample_categorical(lp, 3, 0.1), 0);
+  EXPECT_EQ(sample_categorical(lp, 3, 0.25), 1);
+  EXPECT_EQ(sample_categorical(lp, 3, 0.69), 1);
+  EXPECT_EQ(sample_categorical(lp, 3, 0.71), 2);
+  EXPECT_EQ(sample_categorical(lp, 3, 0.9999999), 2);
+}

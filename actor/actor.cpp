@@ -57,6 +57,8 @@ struct Actor::State {
   double last_heard_s = 0.0;
   double last_heartbeat_s = 0.0;
   double starved_since_s = 0.0;
+  double last_hello_s = 0.0;
+  uint64_t learner_incarnation = 0;
   proto::Envelope inbox;
   proto::Envelope outbox;
 
@@ -125,6 +127,10 @@ struct Actor::State {
       recorder = std::make_unique<RolloutRecorder>(*envs, *rollout);
     }
     welcomed_before = true;
+    // The learner's state is authoritative: after a restart it may be at an
+    // older version than the credits we last saw.
+    learner_incarnation = w.learner_incarnation();
+    min_version = 0;
     load_parameters(w.parameters());
     params.connect(net::dialable(w.params_endpoint(), opt.learner_url));
     welcomed = true;
@@ -146,7 +152,10 @@ struct Actor::State {
         on_welcome(inbox.welcome());
         break;
       case proto::Envelope::kParameters:
-        if (welcomed && inbox.parameters().version() > param_version) load_parameters(inbox.parameters());
+        if (welcomed && inbox.parameters().learner_incarnation() == learner_incarnation &&
+            inbox.parameters().version() > param_version) {
+          load_parameters(inbox.parameters());
+        }
         break;
       case proto::Envelope::kCredit:
         if (welcomed) {
@@ -165,10 +174,14 @@ struct Actor::State {
           exit_code = 1;
           return false;
         }
-        spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
-        welcomed = false;
-        credits = 0;
-        send_hello();
+        // Until the hello is answered, further rejects are echoes of it.
+        if (welcomed) {
+          spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
+          welcomed = false;
+          credits = 0;
+          send_hello();
+          last_hello_s = now_s();
+        }
         break;
       }
       default:
@@ -217,7 +230,6 @@ int Actor::run() {
   net::parse_scheme(s.opt.learner_url);
   s.connect();
   const double started = now_s();
-  double last_hello = 0.0;
   s.last_heard_s = now_s();
   int exit_code = 0;
   net::Received msg;
@@ -228,9 +240,9 @@ int Actor::run() {
     const double timeout_s = s.welcomed ? s.config.runtime().actor_timeout_s() : 5.0;
 
     if (!s.welcomed) {
-      if (now - last_hello > 1.0) {
+      if (now - s.last_hello_s > 1.0) {
         s.send_hello();
-        last_hello = now;
+        s.last_hello_s = now;
       }
       if (s.opt.give_up_after_s > 0 && now - s.last_heard_s > s.opt.give_up_after_s &&
           now - started > s.opt.give_up_after_s) {

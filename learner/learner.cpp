@@ -141,6 +141,7 @@ struct Learner::State {
     for (const auto& a : arrays) state.push_back({a.name, a.shape, a.values.data(), a.values.size()});
     wire::encode_parameters(p, version, method->model_signature(), method->parameters(), method->parameter_count(),
                             state);
+    p->set_learner_incarnation(incarnation);
   }
 
   void broadcast_parameters() {
@@ -516,6 +517,11 @@ struct Learner::State {
     proto::Envelope e;
     e.mutable_shutdown()->set_reason(reason);
     for (const auto& [id, a] : actors.all()) send(a.peer, e);
+    // Give the notices time to leave (socket linger alone proved unreliable at
+    // process exit), answering nothing but still reading what arrives.
+    net::Received msg;
+    const double until = now_s() + 0.5;
+    while (now_s() < until) server->receive(20, msg);
   }
 };
 

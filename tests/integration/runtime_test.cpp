@@ -1,0 +1,207 @@
+// The runtime end to end with real processes: learning over TCP with two
+// actor processes and in embedded inproc mode, an actor killed mid-run, the
+// learner killed and restarted, and deploy/launch.sh with irvic-stats.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "tests/integration/process.h"
+
+namespace fs = std::filesystem;
+using irvic::testing::Process;
+using irvic::testing::read_text;
+
+namespace {
+
+const std::string kBin = IRVIC_BIN_DIR;
+const std::string kSource = IRVIC_SOURCE_DIR;
+const std::string kConfig = kSource + "/configs/goal_multiroom_n2s4.pbtxt";
+
+struct MetricRows {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+  }
+};
+
+MetricRows read_metrics(const std::string& run_dir) {
+  MetricRows m;
+  std::stringstream in(read_text(run_dir + "/metrics.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::stringstream header(line);
+  for (std::string c; std::getline(header, c, ',');) m.columns.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) row.push_back(c.empty() ? NAN : std::stod(c));
+    m.rows.push_back(row);
+  }
+  return m;
+}
+
+// The median training success rate over the last 40% of the run: robust to
+// the brief collapses A2C has, strict about having learned.
+double late_median_success(const std::string& run_dir, double total_steps) {
+  const MetricRows m = read_metrics(run_dir);
+  const int steps = m.column("env_steps"), success = m.column("success_rate");
+  std::vector<double> late;
+  for (const auto& r : m.rows) {
+    if (r.size() > static_cast<size_t>(success) && r[steps] >= 0.6 * total_steps && std::isfinite(r[success])) {
+      late.push_back(r[success]);
+    }
+  }
+  if (late.empty()) return 0.0;
+  std::sort(late.begin(), late.end());
+  return late[late.size() / 2];
+}
+
+uint64_t last_version(const std::string& run_dir) {
+  const MetricRows m = read_metrics(run_dir);
+  if (m.rows.empty()) return 0;
+  return static_cast<uint64_t>(m.rows.back()[m.column("version")]);
+}
+
+bool wait_for(const std::function<bool()>& ready, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
+nlohmann::json stats_json(const std::string& url, const std::string& run_dir) {
+  const std::string out = run_dir + "/stats.json";
+  Process stats({kBin + "/irvic-stats", url, "--once", "--json"}, out);
+  EXPECT_EQ(stats.wait(20), 0);
+  return nlohmann::json::parse(read_text(out));
+}
+
+class RuntimeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    run_dir_ = (fs::temp_directory_path() /
+                ("irvic_it_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                 std::to_string(::getpid())))
+                   .string();
+    fs::remove_all(run_dir_);
+    fs::create_directories(run_dir_);
+    port_ = irvic::testing::free_port_pair();
+    url_ = "tcp://127.0.0.1:" + std::to_string(port_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(run_dir_);
+  }
+
+  std::unique_ptr<Process> learner(const std::vector<std::string>& extra, const std::string& log = "learner.log") {
+    std::vector<std::string> argv = {kBin + "/irvic-learner", "--config", kConfig, "--run-dir", run_dir_,
+                                     "--set", "runtime.learner_url=" + url_, "--quiet"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(argv, run_dir_ + "/" + log);
+  }
+  std::unique_ptr<Process> actor(int id) {
+    return std::make_unique<Process>(
+        std::vector<std::string>{kBin + "/irvic-actor", "--learner", url_, "--actor-id", std::to_string(id)},
+        run_dir_ + "/actor-" + std::to_string(id) + ".log");
+  }
+
+  std::string run_dir_, url_;
+  int port_ = 0;
+};
+
+}  // namespace
+
+TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTask) {
+  auto l = learner({"--set", "runtime.total_env_steps=500000"});
+  auto a0 = actor(0);
+  auto a1 = actor(1);
+  ASSERT_TRUE(wait_for([&] { return last_version(run_dir_) >= 50; }, 120)) << read_text(run_dir_ + "/learner.log");
+  const auto s = stats_json(url_, run_dir_);
+  ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
+  for (const auto& a : s["actors"]) EXPECT_GT(a["steps_per_s_10s"].get<double>(), 0.0) << s.dump();
+  ASSERT_EQ(l->wait(300), 0) << read_text(run_dir_ + "/learner.log");
+  EXPECT_EQ(a0->wait(20), 0) << "actors exit when the learner ends the run";
+  EXPECT_EQ(a1->wait(20), 0);
+  EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+}
+
+TEST_F(RuntimeTest, EmbeddedInprocModeLearnsTheSameTask) {
+  Process l({kBin + "/irvic-learner", "--config", kConfig, "--run-dir", run_dir_, "--set",
+             "runtime.learner_url=inproc://embedded", "--set", "runtime.total_env_steps=500000", "--embedded-actors",
+             "2", "--quiet"},
+            run_dir_ + "/learner.log");
+  ASSERT_EQ(l.wait(300), 0) << read_text(run_dir_ + "/learner.log");
+  EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+}
+
+TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
+  auto l = learner({"--set", "runtime.total_env_steps=200000", "--set", "runtime.actor_timeout_s=3"});
+  auto a0 = actor(0);
+  auto a1 = actor(1);
+  ASSERT_TRUE(wait_for([&] { return last_version(run_dir_) >= 50; }, 120));
+  a1->signal(SIGKILL);
+  EXPECT_EQ(a1->wait(10), 128 + SIGKILL);
+  ASSERT_EQ(l->wait(240), 0) << read_text(run_dir_ + "/learner.log");
+  const std::string log = read_text(run_dir_ + "/learner.log");
+  EXPECT_NE(log.find("actor 1 timed out"), std::string::npos) << log;
+  EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
+}
+
+TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes) {
+  const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000", "--set",
+                                         "runtime.checkpoint_interval_s=1"};
+  auto l = learner(opts);
+  auto a0 = actor(0);
+  auto a1 = actor(1);
+  const std::string ckpts = run_dir_ + "/checkpoints";
+  auto latest_checkpoint = [&]() -> uint64_t {
+    uint64_t best = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(ckpts, ec)) {
+      std::smatch m;
+      const std::string name = e.path().filename().string();
+      if (std::regex_match(name, m, std::regex(R"(ckpt-(\d+)\.pb)"))) best = std::max<uint64_t>(best, std::stoull(m[1]));
+    }
+    return best;
+  };
+  ASSERT_TRUE(wait_for([&] { return latest_checkpoint() >= 100; }, 120));
+  l->signal(SIGKILL);
+  ASSERT_EQ(l->wait(10), 128 + SIGKILL);
+  const uint64_t saved = latest_checkpoint();
+  ASSERT_GE(saved, 100u);
+
+  auto again = learner(opts, "learner-restarted.log");
+  ASSERT_EQ(again->wait(240), 0) << read_text(run_dir_ + "/learner-restarted.log");
+  const std::string log = read_text(run_dir_ + "/learner-restarted.log");
+  EXPECT_NE(log.find("version " + std::to_string(saved) + ","), std::string::npos) << log;
+  EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
+  EXPECT_EQ(a0->wait(20), 0) << "the actors survived the learner restart and were told to exit";
+  EXPECT_EQ(a1->wait(20), 0);
+  // The metrics continue from the saved version.
+  const MetricRows m = read_metrics(run_dir_);
+  bool resumed_row = false;
+  for (const auto& r : m.rows) resumed_row = resumed_row || r[m.column("version")] == static_cast<double>(saved + 1);
+  EXPECT_TRUE(resumed_row);
+}
+
+TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsADeadOne) {
+  Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_, "--url",
+                  url_, "--set", "runtime.total_env_steps=500000"},
+                 run_dir_ + "/launch.log");
+  ASSERT_TRUE(wait_for([&] { return fs::exists(run_dir_ + "/metrics.csv") && last_version(run_dir_) >= 50; }, 120))
+      << read_text(run_dir_ + "/launch.log");
+  const auto s = stats_json(url_, run_dir_);
+  ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
+  for (const auto& a : s["actors"]) EXPECT_GT(a["steps_per_s_10s"].get<double>(), 0.0) << s.dump();
+  const int victim = s["actors"][0]["pid"].get<int>();
+  ::kill(victim, SIGKILL);
+  ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
+  EXPECT_NE(read_text(run_dir_ + "/launch.log").find("restarting it"), std::string::npos);
+  EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+}

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include "common/models/threads.h"
+#include "common/system/allocator.h"
 
 #include <atomic>
 #include <csignal>
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--give-up-after", opt.give_up_after_s, "exit with an error when no learner answers for this long (s)");
   CLI11_PARSE(app, argc, argv);
 
+  irvic::system::keep_freed_memory_mapped();
   irvic::models::use_single_thread();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

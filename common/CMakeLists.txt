@@ -29,6 +29,9 @@ target_include_directories(irvic_env PUBLIC "${PROJECT_SOURCE_DIR}")
 add_library(irvic_rollout STATIC rollout/rollout.cpp)
 target_include_directories(irvic_rollout PUBLIC "${PROJECT_SOURCE_DIR}")
 
+add_library(irvic_system STATIC system/allocator.cpp)
+target_include_directories(irvic_system PUBLIC "${PROJECT_SOURCE_DIR}")
+
 add_library(irvic_net STATIC net/sockets.cpp)
 target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(irvic_net PRIVATE cppzmq)

@@ -34,6 +34,9 @@ if [ -z "$run_dir" ]; then
   run_dir="$root/runs/$(basename "$config" .pbtxt)-$(date +%Y%m%d-%H%M%S)"
 fi
 mkdir -p "$run_dir/actors"
+# Requests wait for all N actors, so that (with max_policy_lag 0) a run is
+# reproducible from its seed; a later --set runtime.min_actors=... overrides.
+sets=(--set "runtime.min_actors=$actors" "${sets[@]}")
 [ -n "$url" ] && sets+=(--set "runtime.learner_url=$url")
 rm -f "$run_dir/endpoint"
 

@@ -14,6 +14,7 @@ namespace irvic::learner {
 struct QueuedRollout {
   int actor_id = -1;
   uint64_t param_version = 0;
+  uint64_t sequence = 0;
   int num_envs = 0;
   std::unique_ptr<proto::Envelope> message;  // owns the bytes `view` points into
   wire::RolloutView view;

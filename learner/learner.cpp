@@ -13,6 +13,7 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <tuple>
 
 #include "common/config/run_config.h"
 #include "common/env/random.h"
@@ -106,6 +107,7 @@ struct Learner::State {
   double last_checkpoint_s = 0.0;
   double last_progress_s = 0.0;
   double last_expire_s = 0.0;
+  double last_update_end_s = 0.0;
   int next_credit_actor = 0;
 
   std::map<std::string, uint64_t> dropped;   // used-to-be-valid input discarded (stale, queue_full)
@@ -209,6 +211,7 @@ struct Learner::State {
     }
     q.actor_id = a->id;
     q.param_version = r.param_version();
+    q.sequence = r.sequence();
     q.num_envs = r.num_envs();
     ++a->rollouts;
     for (const auto& ep : r.episodes()) {
@@ -367,6 +370,7 @@ struct Learner::State {
   }
 
   void grant_credits() {
+    if (static_cast<int>(actors.size()) < config.runtime().min_actors()) return;
     const int target = (1 + config.runtime().max_policy_lag()) * batch_envs();
     int pipeline = queued_envs;
     for (const auto& [id, a] : actors.all()) pipeline += static_cast<int>(a.credits) * a.num_envs;
@@ -418,8 +422,14 @@ struct Learner::State {
       if (envs >= batch_envs()) break;
     }
     while (recent_lags.size() > 200) recent_lags.pop_front();
+    // Arrival order is timing; the batch order must not be.
+    std::sort(parts.begin(), parts.end(), [](const QueuedRollout* a, const QueuedRollout* b) {
+      return std::tie(a->param_version, a->actor_id, a->sequence) < std::tie(b->param_version, b->actor_id, b->sequence);
+    });
+    const double t_start = now_s();
     const methods::Batch& batch = batcher->assemble(parts);
     const methods::Metrics m = method->update(batch);
+    const double t_updated = now_s();
     for (size_t i = 0; i < parts.size(); ++i) {
       queued_envs -= queue.front().num_envs;
       queue.pop_front();
@@ -430,6 +440,11 @@ struct Learner::State {
     broadcast_parameters();
     last_method_metrics = m;
     const double now = now_s();
+    // Where the time between updates goes: waiting for rollouts vs updating.
+    const double wait_ms = last_update_end_s > 0 ? 1e3 * (t_start - last_update_end_s) : 0.0;
+    const double update_ms = 1e3 * (t_updated - t_start);
+    const double broadcast_ms = 1e3 * (now - t_updated);
+    last_update_end_s = now;
     step_rate.sample(now, env_steps);
     update_rate.sample(now, updates);
 
@@ -443,7 +458,10 @@ struct Learner::State {
                   {"success_rate", success_rate()},
                   {"episode_return", mean_return()},
                   {"episode_length", mean_length()},
-                  {"actors", static_cast<double>(actors.size())}};
+                  {"actors", static_cast<double>(actors.size())},
+                  {"wait_ms", wait_ms},
+                  {"update_ms", update_ms},
+                  {"broadcast_ms", broadcast_ms}};
     row.insert(row.end(), m.begin(), m.end());
     metrics->append(row);
     return true;

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include "common/models/threads.h"
+#include "common/system/allocator.h"
 
 #include <atomic>
 #include <csignal>
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no live progress line");
   CLI11_PARSE(app, argc, argv);
 
+  irvic::system::keep_freed_memory_mapped();
   irvic::models::use_single_thread();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

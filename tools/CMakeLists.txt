@@ -12,3 +12,6 @@ target_link_libraries(irvic-envdemo PRIVATE irvic_env CLI11::CLI11)
 
 add_executable(irvic-stats stats/main.cpp)
 target_link_libraries(irvic-stats PRIVATE irvic_net irvic_wire nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_executable(irvic-bench-runtime bench/bench_runtime.cpp)
+target_link_libraries(irvic-bench-runtime PRIVATE irvic_learner irvic_actor CLI11::CLI11)

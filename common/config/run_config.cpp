@@ -196,6 +196,7 @@ void validate(const RunConfig& c) {
   require(r.max_message_bytes() >= 1024, "runtime.max_message_bytes", "must be at least 1024");
   require_finite_positive(r.progress_interval_s(), "runtime.progress_interval_s");
   require(r.episode_window() > 0, "runtime.episode_window", "must be positive");
+  require(r.min_actors() >= 1, "runtime.min_actors", "must be at least 1");
 }
 
 std::string to_text(const RunConfig& config) {

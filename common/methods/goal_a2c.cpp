@@ -63,8 +63,17 @@ void GoalActorPolicy::after_step(const uint8_t* done, int, rollout::Rollout&) {
   }
 }
 
+namespace {
+// The learner's initial weights follow the run seed.
+int seeded(uint64_t seed) {
+  torch::manual_seed(seed);
+  return 0;
+}
+}  // namespace
+
 GoalLearner::GoalLearner(const proto::RunConfig& config)
-    : a2c_(config.a2c()),
+    : seeded_((seeded(config.seed()))),
+      a2c_(config.a2c()),
       reward_scale_(config.method().goal().reward_scale()),
       layout_(layout_of(config)),
       net_(layout_, config.method().goal().hidden()),

@@ -46,6 +46,7 @@ class GoalLearner final : public LearnerMethod {
   std::string headline_metric() const override { return "success_rate"; }
 
  private:
+  int seeded_;  // first member: seeds torch before the network is built
   proto::A2CConfig a2c_;
   float reward_scale_;
   env::ObservationLayout layout_;

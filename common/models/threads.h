@@ -3,7 +3,8 @@
 
 namespace irvic::models {
 
-// One thread per process: two measured slower on these small networks.
+// One torch and one BLAS thread per process: more measured slower on these
+// small networks, and they steal cores from the actors.
 void use_single_thread();
 
 }  // namespace irvic::models

@@ -117,10 +117,16 @@ class RuntimeTest : public ::testing::Test {
 
 }  // namespace
 
-TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTask) {
-  auto l = learner({"--set", "runtime.total_env_steps=500000"});
+// With max_policy_lag 0, fixed actor ids and min_actors = 2, a run is a
+// function of its seed: two actor processes over TCP and two actor threads
+// over inproc train the very same network, update for update.
+TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTaskAndEmbeddedModeLearnsTheSame) {
+  const std::vector<std::string> run = {"--set", "runtime.total_env_steps=500000", "--set", "runtime.min_actors=2",
+                                        "--set", "seed=1"};
+  auto l = learner(run);
+  auto a1 = actor(1);  // joins first: the order must not matter
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   auto a0 = actor(0);
-  auto a1 = actor(1);
   ASSERT_TRUE(wait_for([&] { return last_version(run_dir_) >= 50; }, 120)) << read_text(run_dir_ + "/learner.log");
   const auto s = stats_json(url_, run_dir_);
   ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
@@ -129,15 +135,24 @@ TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTask) {
   EXPECT_EQ(a0->wait(20), 0) << "actors exit when the learner ends the run";
   EXPECT_EQ(a1->wait(20), 0);
   EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
-}
 
-TEST_F(RuntimeTest, EmbeddedInprocModeLearnsTheSameTask) {
-  Process l({kBin + "/irvic-learner", "--config", kConfig, "--run-dir", run_dir_, "--set",
-             "runtime.learner_url=inproc://embedded", "--set", "runtime.total_env_steps=500000", "--embedded-actors",
-             "2", "--quiet"},
-            run_dir_ + "/learner.log");
-  ASSERT_EQ(l.wait(300), 0) << read_text(run_dir_ + "/learner.log");
-  EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+  const std::string embedded_dir = run_dir_ + "/embedded";
+  std::vector<std::string> argv = {kBin + "/irvic-learner", "--config", kConfig, "--run-dir", embedded_dir, "--set",
+                                   "runtime.learner_url=inproc://embedded", "--embedded-actors", "2", "--quiet"};
+  argv.insert(argv.end(), run.begin(), run.end());
+  Process embedded(argv, run_dir_ + "/embedded.log");
+  ASSERT_EQ(embedded.wait(300), 0) << read_text(run_dir_ + "/embedded.log");
+  EXPECT_GE(late_median_success(embedded_dir, 500000), 0.8);
+
+  const MetricRows tcp = read_metrics(run_dir_), inproc = read_metrics(embedded_dir);
+  ASSERT_EQ(tcp.rows.size(), inproc.rows.size());
+  for (const char* column : {"env_steps", "policy_loss", "value_loss", "entropy", "grad_norm"}) {
+    const int c = tcp.column(column);
+    ASSERT_GE(c, 0) << column;
+    for (size_t i = 0; i < tcp.rows.size(); ++i) {
+      ASSERT_EQ(tcp.rows[i][c], inproc.rows[i][c]) << column << " differs at update " << i + 1;
+    }
+  }
 }
 
 TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {

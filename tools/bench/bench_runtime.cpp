@@ -1,0 +1,168 @@
+// irvic-bench-runtime [--json]: the runtime's parts in isolation, one core.
+//   learner: A2C updates of the goal policy on synthetic batches, alone and
+//            with the per-update intake work (rollout decode + validation,
+//            batch assembly with observation encoding, parameter encoding);
+//   actor:   sampling (envs + batched inference + rollout recording) and the
+//            rollout encoding, without the network.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "actor/rollout_recorder.h"
+#include "common/config/run_config.h"
+#include "common/methods/method.h"
+#include "common/models/threads.h"
+#include "common/system/allocator.h"
+#include "common/wire/envelope.h"
+#include "common/wire/parameters_codec.h"
+#include "common/wire/rollout_codec.h"
+#include "learner/batcher.h"
+
+using namespace irvic;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Actor {
+  std::unique_ptr<env::VectorEnv> envs;
+  std::unique_ptr<methods::ActorPolicy> policy;
+  std::unique_ptr<rollout::Rollout> rollout;
+  std::unique_ptr<actor::RolloutRecorder> recorder;
+  std::vector<rollout::FieldSpec> specs;
+};
+
+Actor make_actor(const proto::RunConfig& cfg, int envs, uint64_t seed) {
+  Actor a;
+  env::VectorEnvOptions vo;
+  vo.spec = config::env_spec(cfg);
+  vo.num_envs = envs;
+  vo.layouts = config::layout_choice(cfg);
+  vo.seed = seed;
+  a.envs = std::make_unique<env::VectorEnv>(vo);
+  a.envs->reset_all();
+  a.policy = methods::make_actor_policy(cfg, envs, seed);
+  a.specs = rollout::common_fields(vo.spec.view_size);
+  for (auto& f : a.policy->extra_fields()) a.specs.push_back(f);
+  a.rollout = std::make_unique<rollout::Rollout>(a.specs, cfg.a2c().rollout_steps(), envs);
+  a.recorder = std::make_unique<actor::RolloutRecorder>(*a.envs, *a.rollout);
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Learner and actor throughput of the irvic runtime, one core each"};
+  std::string config_path;
+  std::vector<std::string> overrides;
+  bool json = false;
+  double seconds = 5.0;
+  app.add_option("--config", config_path, "run config (default: configs/goal_multiroom_n2s4.pbtxt)");
+  app.add_option("--set", overrides, "config override (repeatable)");
+  app.add_option("--seconds", seconds, "time per measurement")->check(CLI::PositiveNumber);
+  app.add_flag("--json", json, "print one JSON object");
+  CLI11_PARSE(app, argc, argv);
+  system::keep_freed_memory_mapped();
+  models::use_single_thread();
+
+  auto cfg = config_path.empty() ? config::parse_run_config("", "defaults") : config::load_run_config(config_path);
+  config::apply_overrides(cfg, overrides);
+  config::validate(cfg);
+  const int T = cfg.a2c().rollout_steps();
+  const int B = cfg.a2c().batch_envs();
+  const int M = cfg.runtime().envs_per_actor();
+  const int rollouts_per_batch = (B + M - 1) / M;
+
+  // Real rollouts from an actor form the synthetic batches.
+  Actor a = make_actor(cfg, M, 1);
+  auto learner_method = methods::make_learner_method(cfg);
+  a.policy->set_parameters({0, learner_method->parameters(), learner_method->parameter_count(), {}});
+  std::vector<std::string> wire_rollouts;
+  for (int i = 0; i < rollouts_per_batch; ++i) {
+    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    proto::Envelope e = wire::make_envelope("bench");
+    wire::encode_rollout(*a.rollout, e.mutable_rollout());
+    wire_rollouts.push_back(wire::encode_envelope(e));
+  }
+  learner::Batcher batcher(a.specs, T, config::env_spec(cfg).view_size);
+
+  auto intake = [&](std::vector<learner::QueuedRollout>& queued) {
+    queued.clear();
+    for (const auto& bytes : wire_rollouts) {
+      learner::QueuedRollout q;
+      q.message = std::make_unique<proto::Envelope>();
+      wire::decode_envelope(bytes.data(), bytes.size(), "bench", q.message.get());
+      q.view = wire::validate_rollout(q.message->rollout(), a.specs, T, M);
+      q.num_envs = M;
+      queued.push_back(std::move(q));
+    }
+    std::vector<const learner::QueuedRollout*> parts;
+    for (const auto& q : queued) parts.push_back(&q);
+    return &batcher.assemble(parts);
+  };
+
+  std::vector<learner::QueuedRollout> queued;
+  const methods::Batch* batch = intake(queued);
+  for (int i = 0; i < 10; ++i) learner_method->update(*batch);
+  const int steps_per_update = T * M * rollouts_per_batch;
+
+  int updates = 0;
+  auto t0 = Clock::now();
+  while (since(t0) < seconds) {
+    learner_method->update(*batch);
+    ++updates;
+  }
+  const double update_only = updates * steps_per_update / since(t0);
+
+  updates = 0;
+  t0 = Clock::now();
+  while (since(t0) < seconds) {
+    batch = intake(queued);
+    learner_method->update(*batch);
+    proto::Envelope p = wire::make_envelope("bench");
+    wire::encode_parameters(p.mutable_parameters(), updates, learner_method->model_signature(),
+                            learner_method->parameters(), learner_method->parameter_count(), {});
+    const std::string bytes = wire::encode_envelope(p);
+    ++updates;
+  }
+  const double learner_full = updates * steps_per_update / since(t0);
+
+  int rollouts = 0;
+  t0 = Clock::now();
+  while (since(t0) < seconds) {
+    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    ++rollouts;
+  }
+  const double sampling = static_cast<double>(rollouts) * T * M / since(t0);
+
+  rollouts = 0;
+  t0 = Clock::now();
+  while (since(t0) < seconds) {
+    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    proto::Envelope e = wire::make_envelope("bench");
+    wire::encode_rollout(*a.rollout, e.mutable_rollout());
+    const std::string bytes = wire::encode_envelope(e);
+    ++rollouts;
+  }
+  const double actor_full = static_cast<double>(rollouts) * T * M / since(t0);
+
+  if (json) {
+    std::printf("{\"env\": \"%s\", \"batch_envs\": %d, \"rollout_steps\": %d, \"envs_per_actor\": %d, "
+                "\"parameters\": %lld, \"learner_update_steps_per_s\": %.0f, \"learner_with_intake_steps_per_s\": "
+                "%.0f, \"actor_sampling_steps_per_s\": %.0f, \"actor_with_encoding_steps_per_s\": %.0f}\n",
+                cfg.env().name().c_str(), B, T, M, static_cast<long long>(learner_method->parameter_count()),
+                update_only, learner_full, sampling, actor_full);
+  } else {
+    std::printf("%s, batch %d envs x %d steps, actors of %d envs, %lld parameters\n", cfg.env().name().c_str(), B, T,
+                M, static_cast<long long>(learner_method->parameter_count()));
+    std::printf("learner, update only            %10.0f env steps/s\n", update_only);
+    std::printf("learner, update + intake        %10.0f env steps/s\n", learner_full);
+    std::printf("actor, sampling                 %10.0f env steps/s\n", sampling);
+    std::printf("actor, sampling + encoding      %10.0f env steps/s\n", actor_full);
+  }
+  return 0;
+}

@@ -40,7 +40,6 @@ struct Actor::State {
   ActorOptions opt;
   uint64_t incarnation = fresh_incarnation();
   net::ControlClient client;
-  net::Subscriber params;
   std::string run_id;
   int actor_id = -1;
   proto::RunConfig config;
@@ -56,7 +55,6 @@ struct Actor::State {
   uint64_t env_steps = 0;
   double last_heard_s = 0.0;
   double last_heartbeat_s = 0.0;
-  double starved_since_s = 0.0;
   double last_hello_s = 0.0;
   uint64_t learner_incarnation = 0;
   proto::Envelope inbox;
@@ -84,7 +82,6 @@ struct Actor::State {
 
   void connect() {
     client.close();
-    params.close();
     client.connect(opt.learner_url);
     welcomed = false;
     credits = 0;
@@ -132,7 +129,6 @@ struct Actor::State {
     learner_incarnation = w.learner_incarnation();
     min_version = 0;
     load_parameters(w.parameters());
-    params.connect(net::dialable(w.params_endpoint(), opt.learner_url));
     welcomed = true;
     credits = 0;
     spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, envs->num_envs(),
@@ -140,9 +136,9 @@ struct Actor::State {
   }
 
   // Returns false when the actor must stop (shutdown or fatal reject).
-  bool handle(const net::Received& msg, bool from_params, int& exit_code) {
+  bool handle(const net::Received& msg, int& exit_code) {
     last_heard_s = now_s();
-    const auto status = wire::decode_envelope(msg.data, msg.size, from_params || welcomed ? run_id : "", &inbox);
+    const auto status = wire::decode_envelope(msg.data, msg.size, welcomed ? run_id : "", &inbox);
     if (status != wire::DecodeStatus::Ok) {
       spdlog::warn("{}: dropped a message from the learner ({})", tag(), wire::decode_status_name(status));
       return true;
@@ -260,23 +256,10 @@ int Actor::run() {
     }
 
     const bool can_work = s.welcomed && s.credits > 0 && s.param_version >= s.min_version;
-    // Waiting on parameters that a lost broadcast never brought: a heartbeat
-    // tells the learner our version, and it answers with the parameters.
-    const bool starved = s.welcomed && s.credits > 0 && !can_work;
-    if (!starved) {
-      s.starved_since_s = 0.0;
-    } else if (s.starved_since_s == 0.0) {
-      s.starved_since_s = now;
-    } else if (now - s.starved_since_s > 0.05 && now - s.last_heartbeat_s > 0.05) {
-      s.heartbeat();
-    }
-    net::wait_for_any(s.client, s.params, can_work ? 0 : 20);
+    if (!can_work) s.client.wait(20);
     try {
-      // Newest parameters first, so a credit is served with them. Read without
-      // trusting the poll result: a conflating socket may not signal readiness.
-      if (s.params.receive(0, msg) && !s.handle(msg, true, exit_code)) return exit_code;
       for (int i = 0; i < 64 && s.client.receive(0, msg); ++i) {
-        if (!s.handle(msg, false, exit_code)) return exit_code;
+        if (!s.handle(msg, exit_code)) return exit_code;
       }
     } catch (const std::exception& e) {
       spdlog::error("{}: {}", s.tag(), e.what());

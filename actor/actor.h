@@ -1,7 +1,7 @@
 #pragma once
-// An actor: M envs in a VectorEnv, batched inference with the newest
-// parameters, rollouts streamed to the learner as its credits allow. Joins
-// with a hello, survives learner restarts (re-hellos), exits when told.
+// An actor: M envs in a VectorEnv, batched inference with the parameters
+// its credits ask for, rollouts streamed to the learner as the credits allow.
+// Joins with a hello, survives learner restarts (re-hellos), exits when told.
 #include <atomic>
 #include <cstdint>
 #include <memory>

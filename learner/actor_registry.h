@@ -19,6 +19,7 @@ struct ActorRecord {
   double joined_s = 0.0;
   double last_heard_s = 0.0;
   uint32_t credits = 0;  // granted, rollout not yet received
+  uint64_t sent_version = 0;  // newest parameter version sent to it
   uint64_t env_steps = 0;
   uint64_t rollouts = 0;
   RateWindow rate;

@@ -86,9 +86,7 @@ struct Learner::State {
   uint64_t incarnation = 0;
   std::unique_ptr<methods::LearnerMethod> method;
   std::unique_ptr<net::ControlServer> server;
-  net::Publisher publisher;
   std::string control_endpoint;
-  std::string params_endpoint;
   ActorRegistry actors;
   std::deque<QueuedRollout> queue;
   int queued_envs = 0;
@@ -101,13 +99,14 @@ struct Learner::State {
   uint64_t updates = 0;
   uint64_t episodes = 0;
   uint64_t dropped_rollouts = 0;
-  uint64_t repaired_broadcasts = 0;  // parameters re-sent to actors that missed a broadcast
   double elapsed_before_s = 0.0;  // from earlier runs of this run dir
   double started_s = 0.0;
   double last_checkpoint_s = 0.0;
   double last_progress_s = 0.0;
   double last_expire_s = 0.0;
   double last_update_end_s = 0.0;
+  std::string params_message;
+  uint64_t params_message_version = 0;
   int next_credit_actor = 0;
 
   std::map<std::string, uint64_t> dropped;   // used-to-be-valid input discarded (stale, queue_full)
@@ -146,10 +145,15 @@ struct Learner::State {
     p->set_learner_incarnation(incarnation);
   }
 
-  void broadcast_parameters() {
-    proto::Envelope e = wire::make_envelope(run_id);
-    fill_parameters(e.mutable_parameters());
-    publisher.publish(wire::encode_envelope(e));
+  // The current version as a message, serialized once per version.
+  const std::string& parameters_message() {
+    if (params_message_version != version || params_message.empty()) {
+      proto::Envelope e = wire::make_envelope(run_id);
+      fill_parameters(e.mutable_parameters());
+      params_message = wire::encode_envelope(e);
+      params_message_version = version;
+    }
+    return params_message;
   }
 
   void on_hello(const net::Received& msg, const proto::Hello& h) {
@@ -171,9 +175,9 @@ struct Learner::State {
     w->set_actor_incarnation(a.incarnation);
     *w->mutable_config() = config;
     fill_parameters(w->mutable_parameters());
-    w->set_params_endpoint(params_endpoint);
     w->set_learner_incarnation(incarnation);
     send(msg.peer, e);
+    a.sent_version = version;
     spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,
                  replaced ? ", replacing its previous incarnation" : "");
   }
@@ -233,13 +237,7 @@ struct Learner::State {
     a->env_steps = h.env_steps();
     a->rate.sample(a->last_heard_s, a->env_steps);
     proto::Envelope e;
-    if (h.param_version() < version) {
-      // The actor missed a broadcast: send it the parameters directly.
-      fill_parameters(e.mutable_parameters());
-      ++repaired_broadcasts;
-    } else {
-      *e.mutable_heartbeat() = h;
-    }
+    *e.mutable_heartbeat() = h;
     send(msg.peer, e);
   }
 
@@ -272,11 +270,6 @@ struct Learner::State {
     }
     s->set_queue_depth(static_cast<uint32_t>(queue.size()));
     s->set_queue_capacity(static_cast<uint32_t>((config.runtime().max_policy_lag() + 1) * batch_envs()));
-    if (repaired_broadcasts > 0) {
-      auto* c = s->add_dropped();
-      c->set_name("parameters_resent");
-      c->set_value(repaired_broadcasts);
-    }
     for (const auto& [k, v] : dropped) {
       auto* c = s->add_dropped();
       c->set_name(k);
@@ -390,6 +383,11 @@ struct Learner::State {
       ++pick->credits;
       next_credit_actor = pick->id + 1;
       pipeline += pick->num_envs;
+      // Each version reaches each actor once, just before the credit that uses it.
+      if (pick->sent_version < version) {
+        server->send(pick->peer, parameters_message());
+        pick->sent_version = version;
+      }
       proto::Envelope e;
       auto* c = e.mutable_credit();
       c->set_count(1);
@@ -437,13 +435,11 @@ struct Learner::State {
     ++version;
     ++updates;
     env_steps += static_cast<uint64_t>(envs) * config.a2c().rollout_steps();
-    broadcast_parameters();
     last_method_metrics = m;
     const double now = now_s();
     // Where the time between updates goes: waiting for rollouts vs updating.
     const double wait_ms = last_update_end_s > 0 ? 1e3 * (t_start - last_update_end_s) : 0.0;
     const double update_ms = 1e3 * (t_updated - t_start);
-    const double broadcast_ms = 1e3 * (now - t_updated);
     last_update_end_s = now;
     step_rate.sample(now, env_steps);
     update_rate.sample(now, updates);
@@ -460,8 +456,7 @@ struct Learner::State {
                   {"episode_length", mean_length()},
                   {"actors", static_cast<double>(actors.size())},
                   {"wait_ms", wait_ms},
-                  {"update_ms", update_ms},
-                  {"broadcast_ms", broadcast_ms}};
+                  {"update_ms", update_ms}};
     row.insert(row.end(), m.begin(), m.end());
     metrics->append(row);
     return true;
@@ -568,10 +563,8 @@ std::string Learner::start() {
   const uint64_t limit = s.config.runtime().max_message_bytes();
   s.server = std::make_unique<net::ControlServer>(limit * 4);
   s.control_endpoint = s.server->bind(s.config.runtime().learner_url());
-  s.params_endpoint = s.publisher.bind(net::params_url_for(s.config.runtime().learner_url()));
   std::ofstream(s.opt.run_dir + "/endpoint") << s.control_endpoint << "\n";
-  spdlog::info("learner of run {} ({}) listening on {} (parameters on {})", s.config.name(), s.run_id,
-               s.control_endpoint, s.params_endpoint);
+  spdlog::info("learner of run {} ({}) listening on {}", s.config.name(), s.run_id, s.control_endpoint);
   return s.control_endpoint;
 }
 
@@ -609,7 +602,7 @@ int Learner::run() {
                      rt.actor_timeout_s());
       }
       s.bytes_in_rate.sample(now, s.server->traffic().bytes_in);
-      s.bytes_out_rate.sample(now, s.server->traffic().bytes_out + s.publisher.traffic().bytes_out);
+      s.bytes_out_rate.sample(now, s.server->traffic().bytes_out);
       s.last_expire_s = now;
     }
     if (now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.checkpoint();

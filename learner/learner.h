@@ -1,8 +1,8 @@
 #pragma once
-// The learner: binds its endpoints, admits actors, grants rollout credits,
-// applies A2C updates with the method's objective, broadcasts versioned
-// parameters, writes metrics and checkpoints, and resumes from the latest
-// checkpoint of its run dir.
+// The learner: binds its endpoint, admits actors, grants rollout credits,
+// applies A2C updates with the method's objective, sends every new parameter
+// version to the actors that sample with it, writes metrics and checkpoints,
+// and resumes from the latest checkpoint of its run dir.
 #include <atomic>
 #include <memory>
 #include <string>
@@ -22,8 +22,8 @@ class Learner {
  public:
   explicit Learner(LearnerOptions options);
   ~Learner();
-  // Binds the endpoints (so embedded actors can connect) and resumes; returns
-  // the control endpoint actually bound.
+  // Binds the endpoint (so embedded actors can connect) and resumes; returns
+  // the endpoint actually bound.
   std::string start();
   // Runs until the step budget is reached or `stop` is set. Returns 0.
   int run();

@@ -43,29 +43,6 @@ Scheme parse_scheme(const std::string& url) {
                               "inproc://name)");
 }
 
-std::string params_url_for(const std::string& control_url) {
-  switch (parse_scheme(control_url)) {
-    case Scheme::Tcp: {
-      std::smatch m;
-      std::regex_match(control_url, m, kTcp);
-      const std::string port = m[2];
-      return "tcp://" + std::string(m[1]) + ":" + (port == "*" ? "*" : std::to_string(std::stoi(port) + 1));
-    }
-    case Scheme::Ipc:
-    case Scheme::Inproc:
-      return control_url + "-params";
-  }
-  return control_url;
-}
-
-std::string dialable(const std::string& bound, const std::string& control_url) {
-  std::smatch b, c;
-  if (!std::regex_match(bound, b, kTcp) || !std::regex_match(control_url, c, kTcp)) return bound;
-  const std::string host = b[1];
-  if (host == "0.0.0.0" || host == "*" || host == "[::]") return "tcp://" + std::string(c[1]) + ":" + std::string(b[2]);
-  return bound;
-}
-
 struct ControlServer::Impl {
   zmq::socket_t socket{context(), zmq::socket_type::router};
   zmq::message_t identity, body;
@@ -151,6 +128,12 @@ bool ControlClient::send(const std::string& body) {
   return true;
 }
 
+bool ControlClient::wait(int timeout_ms) {
+  if (!impl_->socket) return false;
+  zmq::pollitem_t item{impl_->socket->handle(), 0, ZMQ_POLLIN, 0};
+  return poll_items(&item, 1, timeout_ms) > 0;
+}
+
 bool ControlClient::receive(int timeout_ms, Received& out) {
   if (!impl_->socket) return false;
   zmq::pollitem_t item{impl_->socket->handle(), 0, ZMQ_POLLIN, 0};
@@ -160,80 +143,6 @@ bool ControlClient::receive(int timeout_ms, Received& out) {
   out.size = impl_->body.size();
   traffic_.bytes_in += out.size;
   return true;
-}
-
-struct Publisher::Impl {
-  zmq::socket_t socket{context(), zmq::socket_type::pub};
-};
-
-Publisher::Publisher() : impl_(std::make_unique<Impl>()) {
-  set_common(impl_->socket);
-  impl_->socket.set(zmq::sockopt::sndhwm, 4);
-}
-Publisher::~Publisher() = default;
-
-std::string Publisher::bind(const std::string& url) {
-  parse_scheme(url);
-  impl_->socket.bind(url);
-  return impl_->socket.get(zmq::sockopt::last_endpoint);
-}
-
-void Publisher::publish(const std::string& body) {
-  if (impl_->socket.send(zmq::buffer(body), zmq::send_flags::dontwait)) {
-    traffic_.bytes_out += body.size();
-  } else {
-    ++traffic_.send_failures;
-  }
-}
-
-struct Subscriber::Impl {
-  std::unique_ptr<zmq::socket_t> socket;
-  zmq::message_t body;
-};
-
-Subscriber::Subscriber() : impl_(std::make_unique<Impl>()) {}
-Subscriber::~Subscriber() = default;
-
-void Subscriber::connect(const std::string& url) {
-  parse_scheme(url);
-  impl_->socket = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::sub);
-  set_common(*impl_->socket);
-  impl_->socket->set(zmq::sockopt::conflate, 1);
-  impl_->socket->set(zmq::sockopt::subscribe, "");
-  impl_->socket->connect(url);
-}
-
-void Subscriber::close() { impl_->socket.reset(); }
-
-bool Subscriber::receive(int timeout_ms, Received& out) {
-  if (!impl_->socket) return false;
-  zmq::pollitem_t item{impl_->socket->handle(), 0, ZMQ_POLLIN, 0};
-  if (poll_items(&item, 1, timeout_ms) <= 0) return false;
-  if (!impl_->socket->recv(impl_->body, zmq::recv_flags::dontwait)) return false;
-  out.data = impl_->body.data();
-  out.size = impl_->body.size();
-  return true;
-}
-
-int wait_for_any(ControlClient& client, Subscriber& subscriber, int timeout_ms) {
-  zmq::pollitem_t items[2];
-  int n = 0;
-  int bits[2];
-  if (client.impl_->socket) {
-    items[n] = {client.impl_->socket->handle(), 0, ZMQ_POLLIN, 0};
-    bits[n++] = 1;
-  }
-  if (subscriber.impl_->socket) {
-    items[n] = {subscriber.impl_->socket->handle(), 0, ZMQ_POLLIN, 0};
-    bits[n++] = 2;
-  }
-  if (n == 0) return 0;
-  if (poll_items(items, static_cast<size_t>(n), timeout_ms) <= 0) return 0;
-  int mask = 0;
-  for (int i = 0; i < n; ++i) {
-    if (items[i].revents & ZMQ_POLLIN) mask |= bits[i];
-  }
-  return mask;
 }
 
 }  // namespace irvic::net

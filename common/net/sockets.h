@@ -1,7 +1,6 @@
 #pragma once
-// The only code that knows ZeroMQ. A ROUTER/DEALER control channel (hello,
-// credits, rollouts, heartbeats, stats) and a PUB/SUB parameter broadcast,
-// over tcp://, ipc:// or inproc:// alike.
+// The only code that knows ZeroMQ: the learner's ROUTER and the actors' (and
+// irvic-stats') DEALERs, over tcp://, ipc:// or inproc:// alike.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -13,14 +12,6 @@ enum class Scheme { Tcp, Ipc, Inproc };
 // Throws std::invalid_argument for anything but tcp://host:port (port may be
 // * when binding), ipc://path and inproc://name.
 Scheme parse_scheme(const std::string& url);
-
-// The broadcast endpoint next to a control endpoint: the same host with the
-// next port, "<path>-params" or "<name>-params". `*` stays `*`.
-std::string params_url_for(const std::string& control_url);
-
-// An endpoint the learner bound (e.g. "tcp://0.0.0.0:41235") as an actor that
-// reached the learner at `control_url` must dial it.
-std::string dialable(const std::string& bound, const std::string& control_url);
 
 // A received message: its bytes stay valid until the next receive.
 struct Received {
@@ -68,21 +59,8 @@ class ControlClient {
   void close();
   bool send(const std::string& body);
   bool receive(int timeout_ms, Received& out);
-  const Traffic& traffic() const { return traffic_; }
-
- private:
-  friend int wait_for_any(ControlClient&, class Subscriber&, int);
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  Traffic traffic_;
-};
-
-class Publisher {
- public:
-  Publisher();
-  ~Publisher();
-  std::string bind(const std::string& url);
-  void publish(const std::string& body);
+  // Waits until a message is there to receive; false on timeout.
+  bool wait(int timeout_ms);
   const Traffic& traffic() const { return traffic_; }
 
  private:
@@ -90,24 +68,5 @@ class Publisher {
   std::unique_ptr<Impl> impl_;
   Traffic traffic_;
 };
-
-// Keeps only the newest message (ZMQ_CONFLATE): stale parameters never queue up.
-class Subscriber {
- public:
-  Subscriber();
-  ~Subscriber();
-  void connect(const std::string& url);
-  void close();
-  bool receive(int timeout_ms, Received& out);
-
- private:
-  friend int wait_for_any(ControlClient&, Subscriber&, int);
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
-// Waits until the client or the subscriber has a message; returns a bit mask
-// (1: client, 2: subscriber), 0 on timeout.
-int wait_for_any(ControlClient& client, Subscriber& subscriber, int timeout_ms);
 
 }  // namespace irvic::net

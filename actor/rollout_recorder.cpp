@@ -15,6 +15,7 @@ RolloutRecorder::RolloutRecorder(const env::VectorEnv& envs, rollout::Rollout& r
       directions_(rollout.field(field::kDirections).as<uint8_t>()),
       positions_(rollout.field(field::kPositions).as<int16_t>()),
       goals_(rollout.field(field::kGoals).as<int16_t>()),
+      end_positions_(rollout.field(field::kEndPositions).as<int16_t>()),
       actions_(rollout.field(field::kActions).as<uint8_t>()),
       rewards_(rollout.field(field::kRewards).as<float>()),
       dones_(rollout.field(field::kDones).as<uint8_t>()),
@@ -36,6 +37,8 @@ void RolloutRecorder::record_step(int t, const int32_t* actions) {
   const size_t row = static_cast<size_t>(t) * num_envs_;
   for (int i = 0; i < num_envs_; ++i) {
     actions_[row + i] = static_cast<uint8_t>(actions[i]);
+    end_positions_[2 * (row + i)] = static_cast<int16_t>(envs_.step_end_positions()[2 * i]);
+    end_positions_[2 * (row + i) + 1] = static_cast<int16_t>(envs_.step_end_positions()[2 * i + 1]);
     rewards_[row + i] = envs_.rewards()[i];
     dones_[row + i] = envs_.done()[i];
     if (envs_.done()[i]) {

@@ -26,6 +26,7 @@ class RolloutRecorder {
   uint8_t* directions_;
   int16_t* positions_;
   int16_t* goals_;
+  int16_t* end_positions_;
   uint8_t* actions_;
   float* rewards_;
   uint8_t* dones_;

@@ -55,10 +55,13 @@ add_library(irvic_nn STATIC
   models/gru.cpp
   models/init.cpp
   models/observation.cpp
+  models/option_nets.cpp
   models/threads.cpp
   methods/a2c.cpp
   methods/goal_a2c.cpp
   methods/method.cpp
+  methods/option_discovery.cpp
+  methods/option_schedules.cpp
 )
 target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout "${TORCH_LIBRARIES}")
 target_precompile_headers(irvic_nn PRIVATE <torch/torch.h>)

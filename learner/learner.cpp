@@ -459,6 +459,9 @@ struct Learner::State {
                   {"update_ms", update_ms}};
     row.insert(row.end(), m.begin(), m.end());
     metrics->append(row);
+    if (method->checkpoint_requested()) checkpoint();
+    std::string why;
+    if (method->artifact_improved(&why)) write_artifact(why);
     return true;
   }
 
@@ -486,6 +489,20 @@ struct Learner::State {
     metrics->flush();
     last_checkpoint_s = now_s();
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
+  }
+
+  // The best parameters so far for transfer: <run dir>/artifact/{model.pb,artifact.json}.
+  void write_artifact(const std::string& description) {
+    const std::string dir = opt.run_dir + "/artifact";
+    write_checkpoint(dir, checkpoint_data(), 1);
+    const std::string json = dir + "/artifact.json";
+    {
+      std::ofstream f(json + ".tmp");
+      f << "{\"version\": " << version << ", \"env_steps\": " << env_steps << ", \"method\": " << description
+        << "}\n";
+    }
+    fs::rename(json + ".tmp", json);
+    spdlog::info("transfer artifact v{}: {}", version, description);
   }
 
   void resume() {

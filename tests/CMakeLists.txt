@@ -39,6 +39,8 @@ gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_nn_tests
   methods/a2c_test.cpp
+  methods/option_schedules_test.cpp
+  models/option_nets_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/bad_input_test.cpp
@@ -48,10 +50,10 @@ target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)
 gtest_discover_tests(irvic_nn_tests DISCOVERY_TIMEOUT 120)
 
 # End-to-end tests with real learner and actor processes.
-add_executable(irvic_integration_tests integration/runtime_test.cpp)
+add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp)
 target_link_libraries(irvic_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(irvic_integration_tests PRIVATE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(irvic_integration_tests PRIVATE
   IRVIC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats)
+add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap)
 gtest_discover_tests(irvic_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)

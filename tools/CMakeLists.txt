@@ -15,3 +15,7 @@ target_link_libraries(irvic-stats PRIVATE irvic_net irvic_wire nlohmann_json::nl
 
 add_executable(irvic-bench-runtime bench/bench_runtime.cpp)
 target_link_libraries(irvic-bench-runtime PRIVATE irvic_learner irvic_actor CLI11::CLI11)
+
+add_executable(irvic-heatmap heatmap/main.cpp)
+target_link_libraries(irvic-heatmap PRIVATE irvic_learner nlohmann_json::nlohmann_json CLI11::CLI11)
+target_precompile_headers(irvic-heatmap PRIVATE <torch/torch.h>)

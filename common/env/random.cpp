@@ -1,5 +1,6 @@
 #include "common/env/random.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace irvic::env {
@@ -28,6 +29,20 @@ void Rng::set_state(const State& st) {
     throw std::invalid_argument("Rng state must not be all zero (xoshiro256** would stay at zero)");
   }
   for (int i = 0; i < 4; ++i) s_[i] = st.s[i];
+}
+
+double Rng::normal() {
+  if (has_spare_normal_) {
+    has_spare_normal_ = false;
+    return spare_normal_;
+  }
+  const double u1 = 1.0 - uniform01();  // (0, 1]: the log stays finite
+  const double u2 = uniform01();
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  constexpr double kTwoPi = 6.283185307179586;
+  spare_normal_ = r * std::sin(kTwoPi * u2);
+  has_spare_normal_ = true;
+  return r * std::cos(kTwoPi * u2);
 }
 
 int Rng::uniform_int(int low, int high, DrawSite) {

@@ -65,6 +65,8 @@ class Rng final : public RandomSource {
   }
   // Uniform double in [0, 1).
   double uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+  // Standard normal (Box-Muller; the second value of each pair is kept for the next call).
+  double normal();
 
   int uniform_int(int low, int high, DrawSite site) override;
 
@@ -74,6 +76,8 @@ class Rng final : public RandomSource {
  private:
   static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   uint64_t s_[4];
+  bool has_spare_normal_ = false;
+  double spare_normal_ = 0.0;
 };
 
 // Derives independent seeds (per env, per actor, per purpose) from one run seed.

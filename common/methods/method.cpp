@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "common/methods/goal_a2c.h"
+#include "common/methods/option_discovery.h"
 
 namespace irvic::methods {
 
@@ -10,6 +11,8 @@ std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, i
   switch (config.method().method_case()) {
     case proto::MethodConfig::kGoal:
       return std::make_unique<GoalActorPolicy>(config, num_envs, seed);
+    case proto::MethodConfig::kOptions:
+      return std::make_unique<OptionActorPolicy>(config, num_envs, seed);
     case proto::MethodConfig::METHOD_NOT_SET:
       break;
   }
@@ -20,6 +23,8 @@ std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& confi
   switch (config.method().method_case()) {
     case proto::MethodConfig::kGoal:
       return std::make_unique<GoalLearner>(config);
+    case proto::MethodConfig::kOptions:
+      return std::make_unique<OptionLearner>(config);
     case proto::MethodConfig::METHOD_NOT_SET:
       break;
   }

@@ -69,6 +69,15 @@ class LearnerMethod {
   virtual void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) = 0;
   // The metric the progress line shows for this method.
   virtual std::string headline_metric() const = 0;
+  // True once after an update whose parameters deserve a checkpoint of their
+  // own (the option count grew).
+  virtual bool checkpoint_requested() { return false; }
+  // True when the current parameters are the best transfer artifact so far;
+  // `description` gets a JSON object saying why (K, options reached, ...).
+  virtual bool artifact_improved(std::string* description) {
+    (void)description;
+    return false;
+  }
 };
 
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed);

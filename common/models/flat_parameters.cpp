@@ -15,7 +15,14 @@ FlatParameters::FlatParameters(torch::nn::Module& module) {
   std::ostringstream sig;
   int64_t offset = 0;
   torch::NoGradGuard no_grad;
+  std::string network;
   for (const auto& p : named) {
+    const std::string top = p.key().substr(0, p.key().find('.'));
+    if (networks_.empty() || top != network) {
+      networks_.push_back({offset, 0});
+      network = top;
+    }
+    networks_.back().size += p.value().numel();
     torch::Tensor param = p.value();
     const int64_t n = param.numel();
     torch::Tensor value_view = values_.narrow(0, offset, n).view(param.sizes());
@@ -33,6 +40,18 @@ float FlatParameters::clip_grad_norm(float max_norm) {
   const float norm = grads_.norm().item<float>();
   if (std::isfinite(norm) && norm > max_norm) grads_.mul_(max_norm / (norm + 1e-6f));
   return norm;
+}
+
+std::vector<float> FlatParameters::clip_grad_norm_per_network(float max_norm) {
+  torch::NoGradGuard no_grad;
+  std::vector<float> norms;
+  for (const Range& r : networks_) {
+    auto g = grads_.narrow(0, r.offset, r.size);
+    const float norm = g.norm().item<float>();
+    if (std::isfinite(norm) && norm > max_norm) g.mul_(max_norm / (norm + 1e-6f));
+    norms.push_back(norm);
+  }
+  return norms;
 }
 
 void FlatParameters::load(const float* data, int64_t n) {

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <string>
+#include <vector>
 
 namespace irvic::models {
 
@@ -24,13 +25,21 @@ class FlatParameters {
   void zero_grad() { grads_.zero_(); }
   // Scales the gradient to norm <= max_norm; returns the norm before.
   float clip_grad_norm(float max_norm);
+  // The same per top-level submodule ("network"), each clipped on its own;
+  // returns their norms before clipping, in module order.
+  std::vector<float> clip_grad_norm_per_network(float max_norm);
   // Copies `n` floats (must equal size()) into the parameters.
   void load(const float* data, int64_t n);
 
  private:
+  struct Range {
+    int64_t offset;
+    int64_t size;
+  };
   torch::Tensor values_;
   torch::Tensor grads_;
   std::string signature_;
+  std::vector<Range> networks_;
 };
 
 // RMSprop (PyTorch's update rule, no momentum, not centered) on one flat buffer.

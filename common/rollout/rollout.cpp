@@ -21,6 +21,7 @@ std::vector<FieldSpec> common_fields(int view_size) {
       {field::kDirections, ElementType::U8, Axis::StepsPlusOne, {}, ValueCheck::Direction},
       {field::kPositions, ElementType::I16, Axis::StepsPlusOne, {2}},
       {field::kGoals, ElementType::I16, Axis::StepsPlusOne, {2}},
+      {field::kEndPositions, ElementType::I16, Axis::Steps, {2}},
       {field::kActions, ElementType::U8, Axis::Steps, {}, ValueCheck::Action},
       {field::kRewards, ElementType::F32, Axis::Steps, {}, ValueCheck::Finite},
       {field::kDones, ElementType::U8, Axis::Steps, {}, ValueCheck::Flag},

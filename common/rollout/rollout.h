@@ -27,6 +27,7 @@ enum class ValueCheck : uint8_t {
   Flag,       // u8 0 or 1
   Direction,  // u8 < 4
   ViewCells,  // u8 triples (type < 11, colour < 6, state < 3)
+  Index,      // i32 in [0, index_bound)
 };
 
 struct FieldSpec {
@@ -35,6 +36,7 @@ struct FieldSpec {
   Axis axis;
   std::vector<int64_t> trailing;
   ValueCheck check = ValueCheck::None;
+  int32_t index_bound = 0;  // ValueCheck::Index
 };
 
 // Field names shared by every method.
@@ -43,6 +45,9 @@ constexpr const char* kViews = "views";                     // u8 [T+1][M][V*V*3
 constexpr const char* kDirections = "directions";           // u8 [T+1][M]
 constexpr const char* kPositions = "positions";             // i16 [T+1][M][2] agent (x, y)
 constexpr const char* kGoals = "goals";                     // i16 [T+1][M][2] goal (x, y), -1 when none
+// The agent cell right after step t, before an ended episode is reset (so
+// the last entry of an episode is its final state s_f).
+constexpr const char* kEndPositions = "end_positions";      // i16 [T][M][2]
 constexpr const char* kActions = "actions";                 // u8 [T][M]
 constexpr const char* kRewards = "rewards";                 // f32 [T][M] extrinsic reward R_e
 constexpr const char* kDones = "dones";                     // u8 [T][M] the episode ended with this step

@@ -55,7 +55,18 @@ Actor make_actor(const proto::RunConfig& cfg, int envs, uint64_t seed) {
 
 }  // namespace
 
+int run(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "irvic-bench-runtime: %s\n", e.what());
+    return 1;
+  }
+}
+
+int run(int argc, char** argv) {
   CLI::App app{"Learner and actor throughput of the irvic runtime, one core each"};
   std::string config_path;
   std::vector<std::string> overrides;
@@ -80,7 +91,8 @@ int main(int argc, char** argv) {
   // Real rollouts from an actor form the synthetic batches.
   Actor a = make_actor(cfg, M, 1);
   auto learner_method = methods::make_learner_method(cfg);
-  a.policy->set_parameters({0, learner_method->parameters(), learner_method->parameter_count(), {}});
+  a.policy->set_parameters(
+      {0, learner_method->parameters(), learner_method->parameter_count(), learner_method->actor_state()});
   std::vector<std::string> wire_rollouts;
   for (int i = 0; i < rollouts_per_batch; ++i) {
     actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);

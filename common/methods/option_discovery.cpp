@@ -1,0 +1,336 @@
+#include "common/methods/option_discovery.h"
+
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <sstream>
+
+#include "common/config/run_config.h"
+#include "common/methods/a2c.h"
+
+namespace irvic::methods {
+namespace {
+
+namespace of = option_field;
+
+env::ObservationLayout layout_of(const proto::RunConfig& config) {
+  return env::ObservationLayout(config::env_spec(config).view_size);
+}
+
+int seed_torch(uint64_t seed) {
+  torch::manual_seed(seed);
+  return 0;
+}
+
+torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
+                           std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
+}
+
+}  // namespace
+
+std::vector<rollout::FieldSpec> option_fields(const proto::OptionConfig& c) {
+  using rollout::Axis;
+  using rollout::ElementType;
+  using rollout::ValueCheck;
+  return {{of::kOption, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options()},
+          {of::kNumOptions, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options() + 1},
+          {of::kNoise, ElementType::F32, Axis::Steps, {c.z_dim()}, ValueCheck::Finite}};
+}
+
+OptionActorPolicy::OptionActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
+    : config_(config.method().options()),
+      layout_(layout_of(config)),
+      num_envs_(num_envs),
+      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
+      params_(*agent_),
+      num_options_(config_.initial_options()),
+      state_(torch::zeros({num_envs, config_.hidden()})),
+      one_hot_(torch::zeros({num_envs, config_.max_options()})),
+      rng_(seed) {}
+
+std::string OptionActorPolicy::model_signature() const { return "options:" + params_.signature(); }
+
+void OptionActorPolicy::set_parameters(const ParameterView& params) {
+  params_.load(params.flat, params.size);
+  num_options_ = static_cast<int>(find_array(params.state, kStateNumOptions).values.at(0));
+  noise_ = find_array(params.state, kStateNoise).values.at(0) > 0.5f;
+}
+
+void OptionActorPolicy::begin_rollout(rollout::Rollout& rollout) {
+  auto* options = rollout.field(of::kOption).as<int32_t>();
+  auto* ks = rollout.field(of::kNumOptions).as<int32_t>();
+  torch::InferenceMode inference;
+  one_hot_.zero_();
+  state_.zero_();
+  float* hot = one_hot_.data_ptr<float>();
+  for (int i = 0; i < num_envs_; ++i) {
+    options[i] = static_cast<int32_t>(rng_.below(static_cast<uint32_t>(num_options_)));
+    ks[i] = num_options_;
+    hot[static_cast<size_t>(i) * config_.max_options() + options[i]] = 1.0f;
+  }
+}
+
+void OptionActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
+  torch::InferenceMode inference;
+  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
+  auto& encoder = agent_->encoder;
+  state_ = encoder->gru()->step(encoder->inputs(x, one_hot_), state_);
+  const models::Gaussian g = encoder->head(state_);
+  const int z_dim = config_.z_dim();
+  float* noise = rollout.field(of::kNoise).as<float>() + static_cast<size_t>(t) * num_envs_ * z_dim;
+  for (int k = 0; k < num_envs_ * z_dim; ++k) noise[k] = noise_ ? static_cast<float>(rng_.normal()) : 0.0f;
+  const auto eps = torch::from_blob(noise, {num_envs_, z_dim});
+  const auto z = g.mu + g.sigma * eps;
+  const auto log_probs = torch::log_softmax(agent_->policy->logits(agent_->policy->features(x), z), 1).contiguous();
+  const float* lp = log_probs.data_ptr<float>();
+  float* behaviour = rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_;
+  for (int i = 0; i < num_envs_; ++i) {
+    const float* row = lp + static_cast<size_t>(i) * env::kNumActions;
+    const int a = sample_categorical(row, env::kNumActions, rng_.uniform01());
+    actions[i] = a;
+    behaviour[i] = row[a];
+  }
+}
+
+OptionLearner::OptionLearner(const proto::RunConfig& config)
+    : config_(config.method().options()),
+      a2c_(config.a2c()),
+      layout_(layout_of(config)),
+      diayn_(config_.objective() == proto::OptionConfig::DIAYN),
+      seeded_(seed_torch(config.seed())),
+      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
+      params_(*agent_),
+      optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()),
+      inference_(diayn_ ? 1 : 2, 128, config_.max_options()),
+      inference_params_(*inference_),
+      inference_optimizer_(inference_params_, config_.inference_lr(), config_.inference_eps()),
+      curriculum_(config_),
+      beta_(config_),
+      decoded_right_(static_cast<size_t>(config_.max_options())) {}
+
+std::string OptionLearner::model_signature() const { return "options:" + params_.signature(); }
+
+std::vector<NamedArray> OptionLearner::actor_state() const {
+  return {{kStateNumOptions, {1}, {static_cast<float>(curriculum_.num_options())}},
+          {kStateNoise, {1}, {beta_.noise_on() ? 1.0f : 0.0f}}};
+}
+
+void OptionLearner::record_decoding(const torch::Tensor& options, const torch::Tensor& decoded) {
+  const auto o = options.contiguous();
+  const auto d = decoded.contiguous();
+  const auto* op = o.data_ptr<int64_t>();
+  const auto* dp = d.data_ptr<int64_t>();
+  for (int64_t i = 0; i < o.numel(); ++i) {
+    auto& window = decoded_right_[static_cast<size_t>(op[i])];
+    window.push_back(op[i] == dp[i]);
+    while (static_cast<int>(window.size()) > config_.accuracy_window_episodes()) window.pop_front();
+  }
+}
+
+int OptionLearner::options_reached() const {
+  int n = 0;
+  for (int k = 0; k < curriculum_.num_options(); ++k) {
+    const auto& w = decoded_right_[static_cast<size_t>(k)];
+    if (w.empty()) continue;
+    const double acc = std::accumulate(w.begin(), w.end(), 0.0) / w.size();
+    n += acc > config_.reliable_accuracy();
+  }
+  return n;
+}
+
+Metrics OptionLearner::update(const Batch& batch) {
+  const rollout::Rollout& d = batch.data;
+  const int64_t T = d.num_steps();
+  const int64_t B = d.num_envs();
+  const int max_k = config_.max_options();
+  const double beta = beta_.beta(updates_, episodes_);
+
+  const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {T + 1, B, layout_.size});
+  const auto obs_steps = obs.narrow(0, 0, T).reshape({T * B, layout_.size});
+  const auto options = field_tensor(d, of::kOption, torch::kInt32, {B}).to(torch::kLong);
+  const auto ks = field_tensor(d, of::kNumOptions, torch::kInt32, {B}).to(torch::kFloat32);
+  const auto eps = field_tensor(d, of::kNoise, torch::kFloat32, {T, B, config_.z_dim()});
+  const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
+  const auto dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
+  const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
+  // s0: where each episode started; after each step: where the agent ended up
+  // (the final entry is s_f; the observation after it already shows the next episode).
+  const auto start = field_tensor(d, rollout::field::kPositions, torch::kInt16, {T + 1, B, 2})[0].to(torch::kFloat32);
+  const auto after = field_tensor(d, rollout::field::kEndPositions, torch::kInt16, {T, B, 2}).to(torch::kFloat32);
+  // The prior every episode sampled from: p(omega) = 1 / K of that episode.
+  const int k_sampled = static_cast<int>(ks.max().item<float>());
+  const auto log_prior = -ks.log();  // [B]
+
+  // Encoder over the option episode, from a zero state.
+  auto& encoder = agent_->encoder;
+  const auto one_hot = torch::one_hot(options, max_k).to(torch::kFloat32);  // [B, K_max]
+  const auto enc_in = encoder->inputs(obs_steps, one_hot.repeat({T, 1})).view({T, B, -1});
+  const auto states = encoder->gru()->sequence(enc_in, torch::zeros({B, config_.hidden()}), torch::ones({T, B, 1}));
+  const models::Gaussian g = encoder->head(states);  // [T, B, z]
+  const auto z = g.mu + g.sigma * eps;               // eps is 0 where z stayed at its mean
+  const auto kl = models::kl_to_standard_normal(g);  // [T, B]
+
+  auto& policy = agent_->policy;
+  const auto features = policy->features(obs_steps).view({T, B, -1});
+  const auto log_probs = torch::log_softmax(policy->logits(features, z), -1);
+  const auto logp = log_probs.gather(-1, actions.unsqueeze(-1)).squeeze(-1);
+  const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
+  const auto values = policy->value(features, z);  // [T, B]
+
+  // Option inference on positions: q(omega | s0, sf), or DIAYN's q(omega | s_t+1).
+  torch::Tensor log_q_all, log_q_taken, log_q_final, decoded;
+  if (diayn_) {
+    log_q_all = models::masked_log_softmax(inference_->logits({after.reshape({T * B, 2})}), k_sampled)
+                    .view({T, B, max_k});
+    log_q_taken = log_q_all.gather(-1, options.view({1, B, 1}).expand({T, B, 1})).squeeze(-1);  // [T, B]
+    log_q_final = log_q_taken[T - 1];
+    decoded = log_q_all[T - 1].argmax(-1);
+  } else {
+    log_q_all = models::masked_log_softmax(inference_->logits({start, after[T - 1]}), k_sampled);  // [B, K]
+    log_q_taken = log_q_all.gather(-1, options.unsqueeze(-1)).squeeze(-1);                             // [B]
+    log_q_final = log_q_taken;
+    decoded = log_q_all.argmax(-1);
+  }
+
+  // Rewards: max-entropy and bottleneck per step; the VIC reward log q - log p
+  // added undiscounted to every step's return (DIAYN: per step instead).
+  torch::Tensor rewards = -a2c_.entropy_reward_alpha() * logp.detach() - beta * kl.detach();
+  torch::Tensor empowerment_per_episode;
+  double empowerment;
+  if (diayn_) {
+    const auto r = log_q_taken.detach() - log_prior.unsqueeze(0);  // [T, B]
+    rewards = rewards + r;
+    empowerment = r.mean(1).max().item<double>();  // the step most informative of the option
+  } else {
+    empowerment_per_episode = log_q_taken.detach() - log_prior;  // [B]
+    empowerment = empowerment_per_episode.mean().item<double>();
+  }
+  auto advantages = gae(rewards, torch::cat({values.detach(), torch::zeros({1, B})}, 0), dones, a2c_.gamma(),
+                        a2c_.gae_lambda());
+  if (!diayn_) advantages = advantages + empowerment_per_episode.unsqueeze(0);
+  const auto returns = advantages + values.detach();
+  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
+
+  const auto policy_loss = -(weights * policy_advantages * logp).mean();
+  const auto value_loss = (returns - values).pow(2).mean();
+  const auto kl_loss = beta * kl.mean();
+  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss + kl_loss;
+  const auto inference_loss = -log_q_taken.mean();
+
+  params_.zero_grad();
+  inference_params_.zero_grad();
+  (loss + inference_loss).backward();
+  const std::vector<float> norms = params_.clip_grad_norm_per_network(a2c_.max_grad_norm());
+  const float inference_norm = inference_params_.clip_grad_norm(a2c_.max_grad_norm());
+  optimizer_.step();
+  inference_optimizer_.step();
+
+  ++updates_;
+  episodes_ += static_cast<uint64_t>(B);
+  record_decoding(options, decoded);
+  const double mean_log_q = log_q_final.mean().item<double>();
+  if (curriculum_.after_update(updates_, mean_log_q)) checkpoint_requested_ = true;
+  beta_.after_update(updates_, empowerment);
+  recent_empowerment_.push_back(empowerment);
+  while (recent_empowerment_.size() > 100) recent_empowerment_.pop_front();
+
+  Metrics m{{"empowerment", empowerment},
+            {"log_K", std::log(static_cast<double>(k_sampled))},
+            {"K", static_cast<double>(curriculum_.num_options())},
+            {"options_reached", static_cast<double>(options_reached())},
+            {"mean_log_q", mean_log_q},
+            {"kl_mean", kl.mean().item<double>()},
+            {"beta", beta},
+            {"z_noise", beta_.noise_on() ? 1.0 : 0.0},
+            {"entropy", entropy.item<double>()},
+            {"policy_loss", policy_loss.item<double>()},
+            {"value_loss", value_loss.item<double>()},
+            {"inference_loss", inference_loss.item<double>()},
+            {"grad_norm_encoder", norms.at(0)},
+            {"grad_norm_policy", norms.at(1)},
+            {"grad_norm_inference", inference_norm},
+            {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()}};
+  for (int k = 0; k < max_k; ++k) {
+    const auto& w = decoded_right_[static_cast<size_t>(k)];
+    const double acc = (k < curriculum_.num_options() && !w.empty())
+                           ? std::accumulate(w.begin(), w.end(), 0.0) / w.size()
+                           : NAN;
+    m.push_back({"decode_accuracy_" + std::to_string(k), acc});
+  }
+  return m;
+}
+
+bool OptionLearner::checkpoint_requested() {
+  const bool r = checkpoint_requested_;
+  checkpoint_requested_ = false;
+  return r;
+}
+
+bool OptionLearner::artifact_improved(std::string* description) {
+  if (updates_ % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || recent_empowerment_.empty()) {
+    return false;
+  }
+  const double reached = options_reached();
+  const double emp = std::accumulate(recent_empowerment_.begin(), recent_empowerment_.end(), 0.0) /
+                     recent_empowerment_.size();
+  if (reached < best_reached_ || (reached == best_reached_ && emp <= best_empowerment_)) return false;
+  best_reached_ = reached;
+  best_empowerment_ = emp;
+  std::ostringstream os;
+  os << "{\"update\": " << updates_ << ", \"K\": " << curriculum_.num_options() << ", \"options_reached\": " << reached
+     << ", \"empowerment\": " << emp << ", \"beta\": " << beta_.beta(updates_, episodes_)
+     << ", \"objective\": \"" << (diayn_ ? "diayn" : "irvic") << "\"}";
+  *description = os.str();
+  return true;
+}
+
+std::vector<NamedArray> OptionLearner::checkpoint_state() const {
+  auto flat = [](const std::string& name, const torch::Tensor& t) {
+    NamedArray a{name, {t.numel()}, {}};
+    a.values.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
+    return a;
+  };
+  auto& self = const_cast<OptionLearner&>(*this);
+  std::vector<NamedArray> s{
+      flat("rmsprop.square_avg", self.optimizer_.square_avg()),
+      flat("inference.parameters", self.inference_params_.values()),
+      flat("inference.adam.exp_avg", self.inference_optimizer_.exp_avg()),
+      flat("inference.adam.exp_avg_sq", self.inference_optimizer_.exp_avg_sq()),
+      {"inference.adam.steps", {1}, {static_cast<float>(self.inference_optimizer_.steps())}},
+      {"curriculum", {}, curriculum_.save()},
+      {"beta_schedule", {}, beta_.save()},
+      {"counters", {2}, {static_cast<float>(updates_), static_cast<float>(episodes_)}},
+      {"best_artifact", {2}, {static_cast<float>(best_reached_), static_cast<float>(best_empowerment_)}}};
+  for (auto& a : s) {
+    if (a.shape.empty()) a.shape = {static_cast<int64_t>(a.values.size())};
+  }
+  return s;
+}
+
+void OptionLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+  params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
+  auto copy_into = [&](const std::string& name, torch::Tensor& t) {
+    const NamedArray& a = find_array(state, name);
+    if (static_cast<int64_t>(a.values.size()) != t.numel()) {
+      throw std::invalid_argument("checkpoint entry " + name + " does not match the model");
+    }
+    std::memcpy(t.data_ptr<float>(), a.values.data(), sizeof(float) * a.values.size());
+  };
+  copy_into("rmsprop.square_avg", optimizer_.square_avg());
+  copy_into("inference.parameters", inference_params_.values());
+  copy_into("inference.adam.exp_avg", inference_optimizer_.exp_avg());
+  copy_into("inference.adam.exp_avg_sq", inference_optimizer_.exp_avg_sq());
+  inference_optimizer_.steps() = static_cast<int64_t>(find_array(state, "inference.adam.steps").values.at(0));
+  curriculum_.restore(find_array(state, "curriculum").values);
+  beta_.restore(find_array(state, "beta_schedule").values);
+  const auto& counters = find_array(state, "counters").values;
+  updates_ = static_cast<uint64_t>(counters.at(0));
+  episodes_ = static_cast<uint64_t>(counters.at(1));
+  const auto& best = find_array(state, "best_artifact").values;
+  best_reached_ = best.at(0);
+  best_empowerment_ = best.at(1);
+}
+
+}  // namespace irvic::methods

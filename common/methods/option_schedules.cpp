@@ -1,0 +1,98 @@
+#include "common/methods/option_schedules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace irvic::methods {
+namespace {
+
+double mean(const std::deque<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); }
+
+}  // namespace
+
+OptionCurriculum::OptionCurriculum(const proto::OptionConfig& config)
+    : config_(config), options_(config.initial_options()) {}
+
+bool OptionCurriculum::after_update(uint64_t update, double mean_log_q) {
+  history_.push_back(mean_log_q);
+  const auto window = static_cast<size_t>(config_.curriculum_window());
+  while (history_.size() > window) history_.pop_front();
+  if (!config_.curriculum() || options_ >= config_.max_options()) return false;
+  if (update % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || history_.size() < window) return false;
+  if (mean(history_) <= std::log(config_.curriculum_threshold())) return false;
+  options_ = std::min(static_cast<int>(1.5 * options_ + 1), config_.max_options());
+  history_.clear();  // the next decision judges the new K only
+  return true;
+}
+
+std::vector<float> OptionCurriculum::save() const {
+  std::vector<float> s{static_cast<float>(options_)};
+  s.insert(s.end(), history_.begin(), history_.end());
+  return s;
+}
+
+void OptionCurriculum::restore(const std::vector<float>& s) {
+  if (s.empty()) throw std::invalid_argument("empty curriculum state");
+  options_ = static_cast<int>(s[0]);
+  history_.assign(s.begin() + 1, s.end());
+}
+
+BetaSchedule::BetaSchedule(const proto::OptionConfig& config) : config_(config) {}
+
+bool BetaSchedule::noise_on() const {
+  if (config_.objective() == proto::OptionConfig::DIAYN) return false;
+  return config_.beta_schedule().kind() != proto::BetaScheduleConfig::REFERENCE || gate_opened_at_ > 0;
+}
+
+double BetaSchedule::beta(uint64_t updates, uint64_t episodes) const {
+  const double target = config_.objective() == proto::OptionConfig::DIAYN ? 0.0 : config_.beta();
+  if (target <= 0.0) return 0.0;
+  const auto& s = config_.beta_schedule();
+  switch (s.kind()) {
+    case proto::BetaScheduleConfig::CONSTANT:
+      return target;
+    case proto::BetaScheduleConfig::PAPER: {
+      if (episodes < static_cast<uint64_t>(s.delay_episodes())) return 0.0;
+      const double ramp = std::max<double>(1.0, static_cast<double>(s.ramp_episodes()));
+      return target * std::min(1.0, static_cast<double>(episodes - s.delay_episodes()) / ramp);
+    }
+    case proto::BetaScheduleConfig::REFERENCE: {
+      if (gate_opened_at_ == 0) return 0.0;
+      const uint64_t on = gate_opened_at_ + static_cast<uint64_t>(s.delay_updates());
+      if (updates < on) return 0.0;
+      const double ramp = std::max<double>(1.0, s.ramp_updates());
+      const double b = target * std::min(1.0, static_cast<double>(updates - on) / ramp);
+      return std::max<double>(b, std::min<double>(s.floor(), target));
+    }
+  }
+  return target;
+}
+
+void BetaSchedule::after_update(uint64_t update, double empowerment) {
+  const auto& s = config_.beta_schedule();
+  if (s.kind() != proto::BetaScheduleConfig::REFERENCE || gate_opened_at_ > 0) return;
+  empowerment_.push_back(empowerment);
+  const auto window = static_cast<size_t>(s.gate_window_updates());
+  while (empowerment_.size() > window) empowerment_.pop_front();
+  if (update % static_cast<uint64_t>(s.gate_check_interval()) == 0 && empowerment_.size() >= window &&
+      mean(empowerment_) > s.gate_empowerment()) {
+    gate_opened_at_ = update;
+    empowerment_.clear();
+  }
+}
+
+std::vector<float> BetaSchedule::save() const {
+  std::vector<float> s{static_cast<float>(gate_opened_at_)};
+  s.insert(s.end(), empowerment_.begin(), empowerment_.end());
+  return s;
+}
+
+void BetaSchedule::restore(const std::vector<float>& s) {
+  if (s.empty()) throw std::invalid_argument("empty beta schedule state");
+  gate_opened_at_ = static_cast<uint64_t>(s[0]);
+  empowerment_.assign(s.begin() + 1, s.end());
+}
+
+}  // namespace irvic::methods

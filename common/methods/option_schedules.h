@@ -1,0 +1,52 @@
+#pragma once
+// The schedules of option discovery (shared/design/algorithm.md section 3):
+// the VALOR option curriculum and the beta schedules. Plain C++, stepped once
+// per update, so their rules can be tested step by step.
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include "irvic/config.pb.h"
+
+namespace irvic::methods {
+
+class OptionCurriculum {
+ public:
+  explicit OptionCurriculum(const proto::OptionConfig& config);
+  int num_options() const { return options_; }
+  // After update number `update` (1, 2, ...) with its batch-mean log q.
+  // Returns true when K grew.
+  bool after_update(uint64_t update, double mean_log_q);
+
+  std::vector<float> save() const;
+  void restore(const std::vector<float>& state);
+
+ private:
+  proto::OptionConfig config_;
+  int options_;
+  std::deque<double> history_;  // since the last change, at most `window` values
+};
+
+class BetaSchedule {
+ public:
+  explicit BetaSchedule(const proto::OptionConfig& config);
+  // Weight of the bottleneck for the next update, after `updates` updates and
+  // `episodes` episodes.
+  double beta(uint64_t updates, uint64_t episodes) const;
+  // Whether z is sampled (mu + sigma * eps) or stays at its mean.
+  bool noise_on() const;
+  // After update number `update` with its batch-mean empowerment (nats).
+  void after_update(uint64_t update, double empowerment);
+  // The update at which the reference gate opened (0: not yet).
+  uint64_t gate_opened_at() const { return gate_opened_at_; }
+
+  std::vector<float> save() const;
+  void restore(const std::vector<float>& state);
+
+ private:
+  proto::OptionConfig config_;
+  uint64_t gate_opened_at_ = 0;
+  std::deque<double> empowerment_;
+};
+
+}  // namespace irvic::methods

@@ -1,0 +1,55 @@
+// Option discovery end to end: VIC in a small room reaches at least 4
+// options reliably, writes its transfer artifact, and the heatmap tool reads
+// it. Deterministic: max_policy_lag 0 with min_actors 2 and a fixed seed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+
+namespace fs = std::filesystem;
+using irvic::testing::Process;
+using irvic::testing::read_text;
+
+namespace {
+const std::string kBin = IRVIC_BIN_DIR;
+const std::string kSource = IRVIC_SOURCE_DIR;
+}  // namespace
+
+TEST(OptionsTest, VicReachesAtLeastFourOptionsReliablyInASmallRoom) {
+  const std::string run_dir = (fs::temp_directory_path() / ("irvic_vic_room_" + std::to_string(::getpid()))).string();
+  fs::remove_all(run_dir);
+  fs::create_directories(run_dir);
+  // The map path in the config is relative to the source tree.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(kSource);
+  Process learner({kBin + "/irvic-learner", "--config", kSource + "/configs/vic_room_smoke.pbtxt", "--run-dir", run_dir,
+                   "--set", "runtime.learner_url=inproc://vic-room", "--embedded-actors", "2", "--quiet"},
+                  run_dir + "/learner.log");
+  const int rc = learner.wait(400);
+  fs::current_path(cwd);
+  ASSERT_EQ(rc, 0) << read_text(run_dir + "/learner.log");
+
+  const auto artifact = nlohmann::json::parse(read_text(run_dir + "/artifact/artifact.json"));
+  EXPECT_GE(artifact["method"]["options_reached"].get<double>(), 4.0) << artifact.dump();
+  EXPECT_GT(artifact["method"]["empowerment"].get<double>(), std::log(4.0) * 0.7) << artifact.dump();
+
+  fs::current_path(kSource);
+  Process heatmap({kBin + "/irvic-heatmap", "--run-dir", run_dir, "--episodes", "256"}, run_dir + "/heatmap.log");
+  const int heatmap_rc = heatmap.wait(120);
+  fs::current_path(cwd);
+  ASSERT_EQ(heatmap_rc, 0) << read_text(run_dir + "/heatmap.log");
+  const auto h = nlohmann::json::parse(read_text(run_dir + "/heatmap.json"));
+  EXPECT_EQ(h["K"].get<int>(), 8);
+  EXPECT_GT(h["empowerment"].get<double>(), 1.0) << "the heatmap tool measures what the run reached";
+  ASSERT_EQ(h["value"].size(), 7u);
+  double max_value = 0.0;
+  for (const auto& row : h["value"]) {
+    for (const auto& v : row) {
+      if (!v.is_null()) max_value = std::max(max_value, v.get<double>());
+    }
+  }
+  EXPECT_EQ(max_value, 1.0) << "the map is normalized to [0, 1]";
+  fs::remove_all(run_dir);
+}

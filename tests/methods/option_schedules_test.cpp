@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/methods/option_schedules.h"
+
+using namespace irvic;
+using methods::BetaSchedule;
+using methods::OptionCurriculum;
+
+namespace {
+
+proto::OptionConfig small_config() {
+  proto::OptionConfig c;
+  c.set_initial_options(2);
+  c.set_max_options(32);
+  c.set_curriculum_threshold(0.8f);
+  c.set_curriculum_interval(10);
+  c.set_curriculum_window(20);
+  c.set_beta(1e-3f);
+  auto* s = c.mutable_beta_schedule();
+  s->set_gate_empowerment(0.5f);
+  s->set_gate_window_updates(4);
+  s->set_gate_check_interval(2);
+  s->set_delay_updates(3);
+  s->set_ramp_updates(10);
+  s->set_floor(1e-6f);
+  s->set_delay_episodes(100);
+  s->set_ramp_episodes(200);
+  return c;
+}
+
+}  // namespace
+
+TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
+  OptionCurriculum c(small_config());
+  const double good = std::log(0.9), bad = std::log(0.7);
+  uint64_t u = 0;
+  for (; u < 19; ++u) EXPECT_FALSE(c.after_update(u + 1, good)) << "window not full at " << u + 1;
+  EXPECT_TRUE(c.after_update(++u, good));  // update 20: interval, full window, mean log q > log 0.8
+  EXPECT_EQ(c.num_options(), 4);          // int(1.5 * 2 + 1)
+  // The window restarts for the new K: update 30 is a check but holds only
+  // 10 fresh values; 40 holds 20.
+  for (int i = 0; i < 19; ++i) EXPECT_FALSE(c.after_update(++u, good)) << "update " << u;
+  EXPECT_EQ(c.num_options(), 4);
+  EXPECT_TRUE(c.after_update(++u, good));
+  EXPECT_EQ(u, 40u);
+  EXPECT_EQ(c.num_options(), 7);
+}
+
+TEST(OptionCurriculumTest, FollowsTheVALORSequenceAndStopsAtTheMaximum) {
+  auto cfg = small_config();
+  cfg.set_curriculum_window(1);
+  cfg.set_curriculum_interval(1);
+  OptionCurriculum c(cfg);
+  const int expected[] = {4, 7, 11, 17, 26, 32, 32};
+  for (int i = 0; i < 7; ++i) {
+    c.after_update(i + 1, std::log(0.95));
+    EXPECT_EQ(c.num_options(), expected[i]) << i;
+  }
+}
+
+TEST(OptionCurriculumTest, StaysAtKWhenBelowThresholdOrDisabledAndRestoresItsState) {
+  OptionCurriculum below(small_config());
+  for (uint64_t u = 1; u <= 100; ++u) below.after_update(u, std::log(0.79));
+  EXPECT_EQ(below.num_options(), 2);
+  auto cfg = small_config();
+  cfg.set_curriculum(false);
+  OptionCurriculum off(cfg);
+  for (uint64_t u = 1; u <= 100; ++u) off.after_update(u, 0.0);
+  EXPECT_EQ(off.num_options(), 2);
+
+  OptionCurriculum a(small_config());
+  for (uint64_t u = 1; u <= 25; ++u) a.after_update(u, std::log(0.95));
+  OptionCurriculum b(small_config());
+  b.restore(a.save());
+  EXPECT_EQ(b.num_options(), a.num_options());
+  for (uint64_t u = 26; u <= 60; ++u) EXPECT_EQ(a.after_update(u, std::log(0.95)), b.after_update(u, std::log(0.95)));
+}
+
+TEST(BetaScheduleTest, ReferenceGateThenDelayThenLinearRampWithFloor) {
+  BetaSchedule s(small_config());
+  EXPECT_FALSE(s.noise_on());
+  EXPECT_EQ(s.beta(0, 0), 0.0);
+  s.after_update(1, 0.6);
+  s.after_update(2, 0.6);  // a check, but only 2 of 4 values
+  EXPECT_EQ(s.gate_opened_at(), 0u);
+  s.after_update(3, 0.6);
+  s.after_update(4, 0.6);  // check with a full window, mean 0.6 > 0.5
+  EXPECT_EQ(s.gate_opened_at(), 4u);
+  EXPECT_TRUE(s.noise_on());
+  for (uint64_t u = 4; u < 7; ++u) EXPECT_EQ(s.beta(u, 0), 0.0) << "delay of 3 updates";
+  EXPECT_NEAR(s.beta(7, 0), 1e-6, 1e-12) << "the floor once on";
+  EXPECT_NEAR(s.beta(12, 0), 5e-4, 1e-9);
+  EXPECT_NEAR(s.beta(17, 0), 1e-3, 1e-9);
+  EXPECT_NEAR(s.beta(1000, 0), 1e-3, 1e-9);
+}
+
+TEST(BetaScheduleTest, ReferenceGateNeedsTheAverageAboveTheThreshold) {
+  BetaSchedule s(small_config());
+  for (uint64_t u = 1; u <= 40; ++u) s.after_update(u, u % 2 ? 0.9 : 0.05);  // mean 0.475
+  EXPECT_EQ(s.gate_opened_at(), 0u);
+  EXPECT_FALSE(s.noise_on());
+}
+
+TEST(BetaScheduleTest, PaperScheduleCountsEpisodesAndKeepsNoiseOn) {
+  auto cfg = small_config();
+  cfg.mutable_beta_schedule()->set_kind(proto::BetaScheduleConfig::PAPER);
+  BetaSchedule s(cfg);
+  EXPECT_TRUE(s.noise_on());
+  EXPECT_EQ(s.beta(5, 50), 0.0);
+  EXPECT_EQ(s.beta(5, 100), 0.0);
+  EXPECT_NEAR(s.beta(5, 200), 5e-4, 1e-9);
+  EXPECT_NEAR(s.beta(5, 300), 1e-3, 1e-9);
+  EXPECT_NEAR(s.beta(5, 10000), 1e-3, 1e-9);
+}
+
+TEST(BetaScheduleTest, VicHasNoBottleneckAndDiaynNoNoise) {
+  auto vic = small_config();
+  vic.set_beta(0.0f);
+  BetaSchedule v(vic);
+  for (uint64_t u = 1; u <= 8; ++u) v.after_update(u, 1.0);
+  EXPECT_TRUE(v.noise_on());
+  EXPECT_EQ(v.beta(100, 0), 0.0) << "no floor when beta is 0";
+  auto diayn = small_config();
+  diayn.set_objective(proto::OptionConfig::DIAYN);
+  BetaSchedule d(diayn);
+  for (uint64_t u = 1; u <= 8; ++u) d.after_update(u, 1.0);
+  EXPECT_FALSE(d.noise_on());
+  EXPECT_EQ(d.beta(100, 0), 0.0);
+}
+
+TEST(BetaScheduleTest, StateRoundTrip) {
+  BetaSchedule a(small_config());
+  for (uint64_t u = 1; u <= 4; ++u) a.after_update(u, 0.7);
+  BetaSchedule b(small_config());
+  b.restore(a.save());
+  EXPECT_EQ(b.gate_opened_at(), a.gate_opened_at());
+  EXPECT_EQ(b.beta(20, 0), a.beta(20, 0));
+}

@@ -1,0 +1,311 @@
+// irvic-heatmap --run-dir DIR [--episodes N] [--out FILE.json]: necessary
+// option information per cell of an option-discovery run
+// (shared/design/algorithm.md section 3), written as JSON for
+// tools/plot_heatmap.py:
+//   value   on-policy, uniformly random spawns and options: per cell the
+//           total information over visits / visits, per option, averaged over
+//           options, normalized to [0, 1]. IR-VIC: KL(p(z | omega, x_1..t) ||
+//           N(0, I)); DIAYN: KL(pi(. | x, omega) || mean over omega of pi)
+//   exact   the same from every free cell, direction and option, the encoder
+//           on the single observation from a zero state (no sampling)
+//   final   per option, how often each cell is the final state
+// It prints the empowerment (with the spawns the run trained with) and, for
+// FourRooms, the ratio of the mean value over the doorway cells to the mean
+// over all visited cells.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/config/run_config.h"
+#include "common/env/encoding.h"
+#include "common/env/env.h"
+#include "common/methods/option_schedules.h"
+#include "common/models/flat_parameters.h"
+#include "common/models/option_nets.h"
+#include "common/models/threads.h"
+#include "learner/checkpoints.h"
+
+using namespace irvic;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Grid2 {
+  int w, h;
+  std::vector<double> v;
+  Grid2(int width, int height) : w(width), h(height), v(static_cast<size_t>(width) * height, 0.0) {}
+  double& at(env::Vec2 p) { return v[static_cast<size_t>(p.y) * w + p.x]; }
+  nlohmann::json rows() const {
+    nlohmann::json j = nlohmann::json::array();
+    for (int y = 0; y < h; ++y) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int x = 0; x < w; ++x) {
+        const double x_v = v[static_cast<size_t>(y) * w + x];
+        row.push_back(std::isfinite(x_v) ? nlohmann::json(x_v) : nlohmann::json());
+      }
+      j.push_back(row);
+    }
+    return j;
+  }
+};
+
+// Mean over options of (sum / visits) per cell; NaN where never visited.
+Grid2 per_option_mean(const std::vector<Grid2>& sums, const std::vector<Grid2>& visits) {
+  Grid2 out(sums[0].w, sums[0].h);
+  for (size_t c = 0; c < out.v.size(); ++c) {
+    double total = 0.0;
+    int options = 0;
+    for (size_t k = 0; k < sums.size(); ++k) {
+      if (visits[k].v[c] > 0) {
+        total += sums[k].v[c] / visits[k].v[c];
+        ++options;
+      }
+    }
+    out.v[c] = options > 0 ? total / options : NAN;
+  }
+  return out;
+}
+
+void normalize(Grid2& g) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double x : g.v) {
+    if (std::isfinite(x)) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  for (double& x : g.v) {
+    if (std::isfinite(x)) x = hi > lo ? (x - lo) / (hi - lo) : 0.0;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Heatmaps of necessary option information of an irvic option-discovery run"};
+  std::string run_dir, out_path, checkpoint_dir;
+  int episodes = 4096;
+  uint64_t seed = 12345;
+  app.add_option("--run-dir", run_dir, "the pretraining run")->required();
+  app.add_option("--checkpoint-dir", checkpoint_dir, "where to load parameters (default: <run-dir>/artifact)");
+  app.add_option("--episodes", episodes, "on-policy option episodes")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "spawns, options and actions");
+  app.add_option("--out", out_path, "output JSON (default: <run-dir>/heatmap.json)");
+  CLI11_PARSE(app, argc, argv);
+  models::use_single_thread();
+  if (checkpoint_dir.empty()) checkpoint_dir = run_dir + "/artifact";
+  if (out_path.empty()) out_path = run_dir + "/heatmap.json";
+
+  try {
+    const auto cfg = config::load_run_config(run_dir + "/config.pbtxt");
+    if (!cfg.method().has_options()) throw std::runtime_error(run_dir + " is not an option-discovery run");
+    const auto& oc = cfg.method().options();
+    std::string loaded;
+    auto ckpt = learner::load_latest_checkpoint(checkpoint_dir, &loaded);
+    if (!ckpt) throw std::runtime_error("no checkpoint in " + checkpoint_dir);
+    const bool diayn = oc.objective() == proto::OptionConfig::DIAYN;
+
+    env::EnvSpec spec = config::env_spec(cfg);
+    spec.spawn = env::Spawn::Anywhere;  // uniformly random spawns
+    const env::ObservationLayout layout(spec.view_size);
+    env::ObservationEncoder encoder(spec.view_size);
+    models::OptionAgent agent(layout, oc.hidden(), oc.z_dim(), oc.max_options());
+    models::FlatParameters params(*agent);
+    params.load(ckpt->parameters.data(), static_cast<int64_t>(ckpt->parameters.size()));
+    models::OptionInference inference(diayn ? 1 : 2, 128, oc.max_options());
+    models::FlatParameters inference_params(*inference);
+    const auto& q = rollout::find_array(ckpt->method_state, "inference.parameters").values;
+    inference_params.load(q.data(), static_cast<int64_t>(q.size()));
+    methods::OptionCurriculum curriculum(oc);
+    curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+    methods::BetaSchedule beta(oc);
+    beta.restore(rollout::find_array(ckpt->method_state, "beta_schedule").values);
+    const int K = curriculum.num_options();
+    const bool noise = beta.noise_on();
+
+    env::LayoutPool pool(config::env_spec(cfg), config::layout_choice(cfg), 4);
+    env::Rng rng(seed);
+    const env::Layout& base = pool.layout(pool.next_seed(rng));
+    const int W = base.grid.width(), H = base.grid.height();
+    const int steps = spec.max_steps;
+
+    std::vector<Grid2> sums(K, Grid2(W, H)), visits(K, Grid2(W, H)), finals(K, Grid2(W, H));
+    torch::InferenceMode inference_mode;
+    std::vector<float> obs(static_cast<size_t>(layout.size));
+    auto options_hot = torch::zeros({K, oc.max_options()});
+    options_hot.narrow(1, 0, K).copy_(torch::eye(K));
+
+    // One pass of on-policy option episodes; returns the empowerment (nats).
+    // With `record`, the information per cell and the final states are summed.
+    auto run_episodes = [&](env::Env& env, bool record) {
+      double empowerment_sum = 0.0;
+      std::vector<double> diayn_step(steps, 0.0);
+      for (int e = 0; e < episodes; ++e) {
+        env.reset(base);
+        const int omega = static_cast<int>(rng.below(static_cast<uint32_t>(K)));
+        const env::Vec2 s0 = env.world().agent_pos();
+        // All K options run their encoder over the same observations, so that
+        // DIAYN's mixture over options is exact.
+        auto state = torch::zeros({K, oc.hidden()});
+        for (int t = 0; t < steps; ++t) {
+          encoder.encode(env.world(), obs.data());
+          const auto x = torch::from_blob(obs.data(), {1, layout.size}).expand({K, layout.size});
+          state = agent->encoder->gru()->step(agent->encoder->inputs(x, options_hot), state);
+          const models::Gaussian g = agent->encoder->head(state);
+          const auto eps = noise ? torch::randn_like(g.mu) : torch::zeros_like(g.mu);
+          const auto z = g.mu + g.sigma * eps;
+          const auto log_pi = torch::log_softmax(agent->policy->logits(agent->policy->features(x), z), -1);  // [K, A]
+          if (record) {
+            double info;
+            if (diayn) {
+              const auto mixture = log_pi.exp().mean(0, true).log();
+              info = (log_pi[omega].exp() * (log_pi[omega] - mixture[0])).sum().item<double>();
+            } else {
+              info = models::kl_to_standard_normal({g.mu[omega], g.sigma[omega]}).item<double>();
+            }
+            const env::Vec2 cell = env.world().agent_pos();
+            sums[omega].at(cell) += info;
+            visits[omega].at(cell) += 1.0;
+          }
+          const float* lp = log_pi[omega].contiguous().data_ptr<float>();
+          const double u = rng.uniform01();
+          double cum = 0.0;
+          int a = env::kNumActions - 1;
+          for (int i = 0; i < env::kNumActions; ++i) {
+            cum += std::exp(lp[i]);
+            if (u < cum) {
+              a = i;
+              break;
+            }
+          }
+          env.step(static_cast<env::Action>(a));
+          if (diayn) {
+            const env::Vec2 p = env.world().agent_pos();
+            const auto pos = torch::tensor({{static_cast<float>(p.x), static_cast<float>(p.y)}});
+            const auto lq = models::masked_log_softmax(inference->logits({pos}), K);
+            diayn_step[t] += lq[0][omega].item<double>() + std::log(K);
+          }
+        }
+        const env::Vec2 sf = env.world().agent_pos();
+        if (record) finals[omega].at(sf) += 1.0;
+        if (!diayn) {
+          const auto a0 = torch::tensor({{static_cast<float>(s0.x), static_cast<float>(s0.y)}});
+          const auto af = torch::tensor({{static_cast<float>(sf.x), static_cast<float>(sf.y)}});
+          const auto lq = models::masked_log_softmax(inference->logits({a0, af}), K);
+          empowerment_sum += lq[0][omega].item<double>() + std::log(K);
+        }
+      }
+      if (!diayn) return empowerment_sum / episodes;
+      double best = -INFINITY;
+      for (double v : diayn_step) best = std::max(best, v / episodes);
+      return best;
+    };
+
+    env::Env random_spawns(spec, seed + 1);
+    run_episodes(random_spawns, true);
+    // The empowerment is measured where the options were trained to start.
+    env::Env training_spawns(config::env_spec(cfg), seed + 2);
+    const double empowerment = run_episodes(training_spawns, false);
+
+    Grid2 value = per_option_mean(sums, visits);
+    normalize(value);
+
+    // Every free cell, direction and option, from a zero state.
+    Grid2 exact(W, H);
+    for (double& x : exact.v) x = NAN;
+    env::GridWorld world;
+    env::Layout open = base;  // the episode variants: doors open, no goal
+    if (spec.doors_open) open.grid.open_all_doors();
+    if (!spec.goal && open.has_goal()) {
+      open.grid.set(open.goal_pos, env::kEmptyCell);
+      open.goal_pos = env::kNoPosition;
+    }
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        if (!env::can_overlap(open.grid.at({x, y}))) continue;
+        double total = 0.0;
+        for (int dir = 0; dir < 4; ++dir) {
+          env::Layout l = open;
+          l.agent_pos = {x, y};
+          l.agent_dir = dir;
+          world.load(l, steps);
+          encoder.encode(world, obs.data());
+          const auto xo = torch::from_blob(obs.data(), {1, layout.size}).expand({K, layout.size});
+          auto options_hot = torch::zeros({K, oc.max_options()});
+          options_hot.narrow(1, 0, K).copy_(torch::eye(K));
+          const auto h = agent->encoder->gru()->step(agent->encoder->inputs(xo, options_hot), torch::zeros({K, oc.hidden()}));
+          const models::Gaussian g = agent->encoder->head(h);
+          if (diayn) {
+            const auto log_pi = torch::log_softmax(agent->policy->logits(agent->policy->features(xo), g.mu), -1);
+            const auto mixture = log_pi.exp().mean(0, true).log();
+            total += (log_pi.exp() * (log_pi - mixture)).sum(-1).mean().item<double>();
+          } else {
+            total += models::kl_to_standard_normal(g).mean().item<double>();
+          }
+        }
+        exact.at({x, y}) = total / 4.0;
+      }
+    }
+    normalize(exact);
+
+    // Doorways of FourRooms: the gaps in the internal walls.
+    double doorway_ratio = NAN;
+    if (spec.family == env::Family::FourRooms) {
+      const int m = W / 2;
+      double door_sum = 0.0, all_sum = 0.0;
+      int doors = 0, cells = 0;
+      for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+          const double v = value.v[static_cast<size_t>(y) * W + x];
+          if (!std::isfinite(v)) continue;
+          all_sum += v;
+          ++cells;
+          if (x == m || y == m) {
+            door_sum += v;
+            ++doors;
+          }
+        }
+      }
+      if (doors > 0 && cells > 0 && all_sum > 0) doorway_ratio = (door_sum / doors) / (all_sum / cells);
+    }
+
+    nlohmann::json out;
+    out["run"] = cfg.name();
+    out["env"] = spec.name();
+    out["objective"] = diayn ? "DIAYN" : (oc.beta() > 0 ? "IR-VIC" : "VIC");
+    out["beta"] = oc.beta();
+    out["checkpoint"] = loaded;
+    out["K"] = K;
+    out["episodes"] = episodes;
+    out["empowerment"] = empowerment;
+    out["doorway_ratio"] = std::isfinite(doorway_ratio) ? nlohmann::json(doorway_ratio) : nlohmann::json();
+    std::vector<std::string> ascii;
+    for (int y = 0; y < H; ++y) {
+      std::string row;
+      for (int x = 0; x < W; ++x) {
+        const env::Cell c = base.grid.at({x, y});
+        row += c.type == env::ObjectType::Wall ? '#' : c.type == env::ObjectType::Door ? 'D' : '.';
+      }
+      ascii.push_back(row);
+    }
+    out["layout"] = ascii;
+    out["value"] = value.rows();
+    out["exact"] = exact.rows();
+    nlohmann::json fin = nlohmann::json::array();
+    for (int k = 0; k < K; ++k) fin.push_back(finals[k].rows());
+    out["final_states"] = fin;
+    std::ofstream(out_path) << out.dump() << "\n";
+    std::printf("%s: %s (beta %g), K %d, empowerment %.3f nats over %d episodes", cfg.name().c_str(),
+                out["objective"].get<std::string>().c_str(), oc.beta(), K, empowerment, episodes);
+    if (std::isfinite(doorway_ratio)) std::printf(", doorway ratio %.2f", doorway_ratio);
+    std::printf("\nwrote %s\n", out_path.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "irvic-heatmap: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

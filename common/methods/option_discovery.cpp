@@ -98,8 +98,11 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
       a2c_(config.a2c()),
       layout_(layout_of(config)),
       diayn_(config_.objective() == proto::OptionConfig::DIAYN),
+      position_scale_(config_.scale_inference_positions()
+                          ? 1.0f / static_cast<float>(env::make_generator(config::env_spec(config))->width())
+                          : 1.0f),
       seeded_(seed_torch(config.seed())),
-      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
+      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options(), config_.policy_init_scale()),
       params_(*agent_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()),
       inference_(diayn_ ? 1 : 2, 128, config_.max_options()),
@@ -156,8 +159,10 @@ Metrics OptionLearner::update(const Batch& batch) {
   const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
   // s0: where each episode started; after each step: where the agent ended up
   // (the final entry is s_f; the observation after it already shows the next episode).
-  const auto start = field_tensor(d, rollout::field::kPositions, torch::kInt16, {T + 1, B, 2})[0].to(torch::kFloat32);
-  const auto after = field_tensor(d, rollout::field::kEndPositions, torch::kInt16, {T, B, 2}).to(torch::kFloat32);
+  const auto start =
+      field_tensor(d, rollout::field::kPositions, torch::kInt16, {T + 1, B, 2})[0].to(torch::kFloat32) * position_scale_;
+  const auto after =
+      field_tensor(d, rollout::field::kEndPositions, torch::kInt16, {T, B, 2}).to(torch::kFloat32) * position_scale_;
   // The prior every episode sampled from: p(omega) = 1 / K of that episode.
   const int k_sampled = static_cast<int>(ks.max().item<float>());
   const auto log_prior = -ks.log();  // [B]

@@ -74,6 +74,7 @@ class OptionLearner final : public LearnerMethod {
   proto::A2CConfig a2c_;
   env::ObservationLayout layout_;
   bool diayn_;
+  float position_scale_;  // multiplies positions on their way into q
   int seeded_;
   models::OptionAgent agent_;
   models::FlatParameters params_;

@@ -33,7 +33,7 @@ Gaussian OptionEncoderImpl::head(const torch::Tensor& state) {
   return {mu_(u), torch::nn::functional::softplus(std_(u)) + 1e-6};
 }
 
-ReactivePolicyImpl::ReactivePolicyImpl(const env::ObservationLayout& layout, int hidden, int z_dim)
+ReactivePolicyImpl::ReactivePolicyImpl(const env::ObservationLayout& layout, int hidden, int z_dim, double init_scale)
     : layout_(layout) {
   namespace nn = torch::nn;
   trunk_ = register_module("trunk", ConvTrunk(env::kCellChannels, layout.view_size, hidden));
@@ -43,7 +43,7 @@ ReactivePolicyImpl::ReactivePolicyImpl(const env::ObservationLayout& layout, int
   critic_hidden_ = register_module("critic_hidden", nn::Linear(in, 128));
   critic_out_ = register_module("critic_out", nn::Linear(128, 1));
   init_linear_normalized_rows(actor_hidden_);
-  init_linear_normalized_rows(actor_out_, 0.01);
+  init_linear_normalized_rows(actor_out_, init_scale);
   init_linear_normalized_rows(critic_hidden_);
   init_linear_normalized_rows(critic_out_);
 }
@@ -62,9 +62,10 @@ torch::Tensor ReactivePolicyImpl::value(const torch::Tensor& features, const tor
   return critic_out_(torch::tanh(critic_hidden_(in))).squeeze(-1);
 }
 
-OptionAgentImpl::OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options) {
+OptionAgentImpl::OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
+                                 double policy_init_scale) {
   encoder = register_module("encoder", OptionEncoder(layout, hidden, z_dim, max_options));
-  policy = register_module("policy", ReactivePolicy(layout, hidden, z_dim));
+  policy = register_module("policy", ReactivePolicy(layout, hidden, z_dim, policy_init_scale));
 }
 
 OptionInferenceImpl::OptionInferenceImpl(int positions, int hidden, int max_options) {

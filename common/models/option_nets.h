@@ -42,7 +42,7 @@ TORCH_MODULE(OptionEncoder);
 
 class ReactivePolicyImpl : public torch::nn::Module {
  public:
-  ReactivePolicyImpl(const env::ObservationLayout& layout, int hidden, int z_dim);
+  ReactivePolicyImpl(const env::ObservationLayout& layout, int hidden, int z_dim, double init_scale = 0.01);
   // trunk(x) + direction: [N, hidden + 4]
   torch::Tensor features(const torch::Tensor& obs);
   torch::Tensor logits(const torch::Tensor& features, const torch::Tensor& z);
@@ -59,7 +59,8 @@ TORCH_MODULE(ReactivePolicy);
 // What actors run: encoder + policy, broadcast as one parameter buffer.
 class OptionAgentImpl : public torch::nn::Module {
  public:
-  OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options);
+  OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
+                  double policy_init_scale = 0.01);
   OptionEncoder encoder{nullptr};
   ReactivePolicy policy{nullptr};
 };

@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
     env::Rng rng(seed);
     const env::Layout& base = pool.layout(pool.next_seed(rng));
     const int W = base.grid.width(), H = base.grid.height();
+    const float scale = oc.scale_inference_positions() ? 1.0f / static_cast<float>(W) : 1.0f;
     const int steps = spec.max_steps;
 
     std::vector<Grid2> sums(K, Grid2(W, H)), visits(K, Grid2(W, H)), finals(K, Grid2(W, H));
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
           env.step(static_cast<env::Action>(a));
           if (diayn) {
             const env::Vec2 p = env.world().agent_pos();
-            const auto pos = torch::tensor({{static_cast<float>(p.x), static_cast<float>(p.y)}});
+            const auto pos = torch::tensor({{static_cast<float>(p.x), static_cast<float>(p.y)}}) * scale;
             const auto lq = models::masked_log_softmax(inference->logits({pos}), K);
             diayn_step[t] += lq[0][omega].item<double>() + std::log(K);
           }
@@ -193,8 +194,8 @@ int main(int argc, char** argv) {
         const env::Vec2 sf = env.world().agent_pos();
         if (record) finals[omega].at(sf) += 1.0;
         if (!diayn) {
-          const auto a0 = torch::tensor({{static_cast<float>(s0.x), static_cast<float>(s0.y)}});
-          const auto af = torch::tensor({{static_cast<float>(sf.x), static_cast<float>(sf.y)}});
+          const auto a0 = torch::tensor({{static_cast<float>(s0.x), static_cast<float>(s0.y)}}) * scale;
+          const auto af = torch::tensor({{static_cast<float>(sf.x), static_cast<float>(sf.y)}}) * scale;
           const auto lq = models::masked_log_softmax(inference->logits({a0, af}), K);
           empowerment_sum += lq[0][omega].item<double>() + std::log(K);
         }

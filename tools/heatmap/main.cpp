@@ -253,15 +253,16 @@ int main(int argc, char** argv) {
     }
     normalize(exact);
 
-    // Doorways of FourRooms: the gaps in the internal walls.
-    double doorway_ratio = NAN;
-    if (spec.family == env::Family::FourRooms) {
+    // Doorways of FourRooms: the gaps in the internal walls. Mean value over
+    // the doorway cells / mean over all cells with a value.
+    auto doorway_ratio = [&](const Grid2& g) {
+      if (spec.family != env::Family::FourRooms) return static_cast<double>(NAN);
       const int m = W / 2;
       double door_sum = 0.0, all_sum = 0.0;
       int doors = 0, cells = 0;
       for (int y = 0; y < H; ++y) {
         for (int x = 0; x < W; ++x) {
-          const double v = value.v[static_cast<size_t>(y) * W + x];
+          const double v = g.v[static_cast<size_t>(y) * W + x];
           if (!std::isfinite(v)) continue;
           all_sum += v;
           ++cells;
@@ -271,8 +272,10 @@ int main(int argc, char** argv) {
           }
         }
       }
-      if (doors > 0 && cells > 0 && all_sum > 0) doorway_ratio = (door_sum / doors) / (all_sum / cells);
-    }
+      return doors > 0 && all_sum > 0 ? (door_sum / doors) / (all_sum / cells) : static_cast<double>(NAN);
+    };
+    const double ratio = doorway_ratio(value);
+    const double ratio_exact = doorway_ratio(exact);
 
     nlohmann::json out;
     out["run"] = cfg.name();
@@ -283,7 +286,8 @@ int main(int argc, char** argv) {
     out["K"] = K;
     out["episodes"] = episodes;
     out["empowerment"] = empowerment;
-    out["doorway_ratio"] = std::isfinite(doorway_ratio) ? nlohmann::json(doorway_ratio) : nlohmann::json();
+    out["doorway_ratio"] = std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json();
+    out["doorway_ratio_exact"] = std::isfinite(ratio_exact) ? nlohmann::json(ratio_exact) : nlohmann::json();
     std::vector<std::string> ascii;
     for (int y = 0; y < H; ++y) {
       std::string row;
@@ -302,7 +306,7 @@ int main(int argc, char** argv) {
     std::ofstream(out_path) << out.dump() << "\n";
     std::printf("%s: %s (beta %g), K %d, empowerment %.3f nats over %d episodes", cfg.name().c_str(),
                 out["objective"].get<std::string>().c_str(), oc.beta(), K, empowerment, episodes);
-    if (std::isfinite(doorway_ratio)) std::printf(", doorway ratio %.2f", doorway_ratio);
+    if (std::isfinite(ratio)) std::printf(", doorway ratio %.2f (exact map %.2f)", ratio, ratio_exact);
     std::printf("\nwrote %s\n", out_path.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-heatmap: %s\n", e.what());

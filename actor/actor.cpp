@@ -13,6 +13,7 @@
 #include "common/methods/method.h"
 #include "common/net/sockets.h"
 #include "common/wire/envelope.h"
+#include "common/wire/frozen_model_codec.h"
 #include "common/wire/parameters_codec.h"
 #include "common/wire/rollout_codec.h"
 
@@ -117,7 +118,11 @@ struct Actor::State {
       vo.seed = env::mix_seed(config.seed(), 1000 + static_cast<uint64_t>(actor_id));
       envs = std::make_unique<env::VectorEnv>(vo);
       envs->reset_all();
-      policy = methods::make_actor_policy(config, m, env::mix_seed(config.seed(), 2000 + static_cast<uint64_t>(actor_id)));
+      // Decoded once: the frozen model never changes during a run.
+      std::unique_ptr<bonus::FrozenModel> frozen;
+      if (w.has_frozen_model()) frozen = std::make_unique<bonus::FrozenModel>(wire::decode_frozen_model(w.frozen_model()));
+      policy = methods::make_actor_policy(config, m, env::mix_seed(config.seed(), 2000 + static_cast<uint64_t>(actor_id)),
+                                          frozen.get());
       auto specs = rollout::common_fields(vo.spec.view_size);
       for (auto& f : policy->extra_fields()) specs.push_back(f);
       rollout = std::make_unique<rollout::Rollout>(specs, config.a2c().rollout_steps(), m);

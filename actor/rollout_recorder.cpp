@@ -53,13 +53,13 @@ void collect_rollout(env::VectorEnv& envs, methods::ActorPolicy& policy, Rollout
   rollout.param_version = param_version;
   rollout.episodes.clear();
   recorder.record_observation(0);
-  policy.begin_rollout(rollout);
+  policy.begin_rollout(envs, rollout);
   std::vector<int32_t>& actions = recorder.actions();
   for (int t = 0; t < rollout.num_steps(); ++t) {
     policy.act(envs.observations(), t, actions.data(), rollout);
     envs.step(actions.data());
     recorder.record_step(t, actions.data());
-    policy.after_step(envs.done(), t, rollout);
+    policy.after_step(envs, t, rollout);
     recorder.record_observation(t + 1);
   }
 }

@@ -42,13 +42,24 @@ target_link_libraries(irvic_config PUBLIC irvic_env irvic_proto)
 add_library(irvic_wire STATIC
   wire/checkpoint_codec.cpp
   wire/envelope.cpp
+  wire/frozen_model_codec.cpp
   wire/parameters_codec.cpp
   wire/rollout_codec.cpp
   wire/tensor_codec.cpp
 )
 target_link_libraries(irvic_wire PUBLIC irvic_rollout irvic_proto)
 
+# The torch-free parts of the exploration bonus.
+add_library(irvic_bonus STATIC
+  bonus/exploration_bonus.cpp
+  bonus/frozen_model.cpp
+  bonus/heuristic_cells.cpp
+  bonus/visit_counts.cpp
+)
+target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
+
 add_library(irvic_nn STATIC
+  bonus/option_bonus_models.cpp
   models/conv_trunk.cpp
   models/flat_parameters.cpp
   models/goal_policy_net.cpp
@@ -63,5 +74,5 @@ add_library(irvic_nn STATIC
   methods/option_discovery.cpp
   methods/option_schedules.cpp
 )
-target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout "${TORCH_LIBRARIES}")
+target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout irvic_bonus "${TORCH_LIBRARIES}")
 target_precompile_headers(irvic_nn PRIVATE <torch/torch.h>)

@@ -2,6 +2,8 @@ add_library(irvic_learner STATIC
   actor_registry.cpp
   batcher.cpp
   checkpoints.cpp
+  evaluator.cpp
+  frozen_models.cpp
   learner.cpp
   metrics_log.cpp
 )

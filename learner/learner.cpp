@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <tuple>
@@ -20,11 +21,14 @@
 #include "common/methods/method.h"
 #include "common/net/sockets.h"
 #include "common/wire/envelope.h"
+#include "common/wire/frozen_model_codec.h"
 #include "common/wire/parameters_codec.h"
 #include "common/wire/rollout_codec.h"
 #include "learner/actor_registry.h"
 #include "learner/batcher.h"
 #include "learner/checkpoints.h"
+#include "learner/evaluator.h"
+#include "learner/frozen_models.h"
 #include "learner/metrics_log.h"
 #include "learner/rate_window.h"
 
@@ -105,6 +109,7 @@ struct Learner::State {
   double last_progress_s = 0.0;
   double last_expire_s = 0.0;
   double last_update_end_s = 0.0;
+  std::optional<proto::FrozenModel> frozen_model;  // served with every welcome
   std::string params_message;
   uint64_t params_message_version = 0;
   int next_credit_actor = 0;
@@ -118,6 +123,16 @@ struct Learner::State {
   methods::Metrics last_method_metrics;
   proto::Envelope inbox;
   bool stopping_for_budget = false;
+
+  // Held-out evaluation (goal-driven runs with evaluation.interval_env_steps).
+  std::unique_ptr<Evaluator> validator, tester;
+  uint64_t next_validation_steps = 0;
+  struct BestByValidation {
+    bool have = false;
+    uint64_t version = 0, env_steps = 0;
+    EvaluationResult validation;
+    std::vector<float> parameters;
+  } best;
 
   double elapsed() const { return elapsed_before_s + (now_s() - started_s); }
   int batch_envs() const { return config.a2c().batch_envs(); }
@@ -176,6 +191,7 @@ struct Learner::State {
     *w->mutable_config() = config;
     fill_parameters(w->mutable_parameters());
     w->set_learner_incarnation(incarnation);
+    if (frozen_model) *w->mutable_frozen_model() = *frozen_model;
     send(msg.peer, e);
     a.sent_version = version;
     spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,
@@ -465,6 +481,72 @@ struct Learner::State {
     return true;
   }
 
+  methods::ParameterView view_of(const float* flat, uint64_t v) const {
+    methods::ParameterView p;
+    p.version = v;
+    p.flat = flat;
+    p.size = method->parameter_count();
+    p.state = method->actor_state();
+    return p;
+  }
+
+  void append_evaluation(const std::string& split, const std::string& parameters, uint64_t v, uint64_t steps,
+                         const EvaluationResult& r) {
+    const std::string path = opt.run_dir + "/evaluation.csv";
+    const bool fresh = !fs::exists(path);
+    std::ofstream f(path, std::ios::app);
+    if (fresh) f << "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s\n";
+    f << steps << ',' << v << ',' << split << ',' << parameters << ',' << r.episodes << ',' << r.success_rate << ','
+      << r.average_return << ',' << r.episode_length << ',' << elapsed() << '\n';
+  }
+
+  void maybe_validate() {
+    if (!validator || env_steps < next_validation_steps) return;
+    const uint64_t interval = config.evaluation().interval_env_steps();
+    next_validation_steps = (env_steps / interval + 1) * interval;
+    const EvaluationResult r = validator->run(view_of(method->parameters(), version), env::mix_seed(config.seed(), env_steps));
+    append_evaluation("validation", "current", version, env_steps, r);
+    spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f} over {} episodes", env_steps, version,
+                 r.success_rate, r.average_return, r.episodes);
+    if (!best.have || r.average_return > best.validation.average_return) {
+      best.have = true;
+      best.version = version;
+      best.env_steps = env_steps;
+      best.validation = r;
+      best.parameters.assign(method->parameters(), method->parameters() + method->parameter_count());
+    }
+  }
+
+  // At the end of the budget: the final and the best-by-validation parameters
+  // on the test layouts, into evaluation.csv and evaluation.json.
+  void final_test() {
+    if (!tester) return;
+    const uint64_t seed = env::mix_seed(config.seed(), 1u << 30);
+    const EvaluationResult final_r = tester->run(view_of(method->parameters(), version), seed);
+    append_evaluation("test", "final", version, env_steps, final_r);
+    auto result_json = [](const EvaluationResult& r) {
+      std::ostringstream o;
+      o << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << r.success_rate
+        << ", \"average_return\": " << r.average_return << ", \"episode_length\": " << r.episode_length << "}";
+      return o.str();
+    };
+    std::ostringstream json;
+    json << "{\"run\": \"" << config.name() << "\", \"env_steps\": " << env_steps << ", \"elapsed_s\": " << elapsed()
+         << ", \"final\": {\"version\": " << version << ", \"test\": " << result_json(final_r) << "}";
+    if (best.have) {
+      const EvaluationResult best_r = tester->run(view_of(best.parameters.data(), best.version), seed);
+      append_evaluation("test", "best_validation", best.version, best.env_steps, best_r);
+      json << ", \"best\": {\"version\": " << best.version << ", \"env_steps\": " << best.env_steps
+           << ", \"validation\": " << result_json(best.validation) << ", \"test\": " << result_json(best_r) << "}";
+    }
+    json << "}\n";
+    const std::string path = opt.run_dir + "/evaluation.json";
+    std::ofstream(path + ".tmp") << json.str();
+    fs::rename(path + ".tmp", path);
+    spdlog::info("test: final success {:.3f}, return {:.3f}; written to {}", final_r.success_rate,
+                 final_r.average_return, path);
+  }
+
   wire::CheckpointData checkpoint_data() const {
     wire::CheckpointData d;
     d.run_id = run_id;
@@ -477,6 +559,18 @@ struct Learner::State {
     d.model_signature = method->model_signature();
     d.parameters.assign(method->parameters(), method->parameters() + method->parameter_count());
     d.method_state = method->checkpoint_state();
+    if (best.have) {
+      // Counters as (high, low) 24-bit halves: floats hold them exactly.
+      auto split24 = [](uint64_t v) { return std::vector<float>{static_cast<float>(v >> 24), static_cast<float>(v & 0xffffff)}; };
+      std::vector<float> b = split24(best.version);
+      for (float x : split24(best.env_steps)) b.push_back(x);
+      b.push_back(static_cast<float>(best.validation.episodes));
+      b.push_back(static_cast<float>(best.validation.success_rate));
+      b.push_back(static_cast<float>(best.validation.average_return));
+      b.push_back(static_cast<float>(best.validation.episode_length));
+      d.method_state.push_back({"evaluation.best", {static_cast<int64_t>(b.size())}, b});
+      d.method_state.push_back({"evaluation.best_parameters", {static_cast<int64_t>(best.parameters.size())}, best.parameters});
+    }
     d.config_text = config::to_text(config);
     const auto st = rng.state();
     for (int i = 0; i < 4; ++i) d.rng_state[i] = st.s[i];
@@ -514,6 +608,18 @@ struct Learner::State {
                                " holds a different model than this config builds; use a new run dir");
     }
     method->restore(d->parameters, d->method_state);
+    for (const auto& a : d->method_state) {
+      if (a.name == "evaluation.best" && a.values.size() == 8) {
+        const auto& b = a.values;
+        best.have = true;
+        best.version = (static_cast<uint64_t>(b[0]) << 24) + static_cast<uint64_t>(b[1]);
+        best.env_steps = (static_cast<uint64_t>(b[2]) << 24) + static_cast<uint64_t>(b[3]);
+        best.validation = {static_cast<int>(b[4]), b[5], b[6], b[7]};
+      } else if (a.name == "evaluation.best_parameters") {
+        best.parameters = a.values;
+      }
+    }
+    if (best.have && static_cast<int64_t>(best.parameters.size()) != method->parameter_count()) best = {};
     version = d->version;
     env_steps = d->env_steps;
     updates = d->updates;
@@ -576,6 +682,18 @@ std::string Learner::start() {
   s.batcher = std::make_unique<Batcher>(specs, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
   s.resume();
   s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir);
+  if (const uint64_t interval = s.config.evaluation().interval_env_steps(); interval > 0) {
+    s.validator = std::make_unique<Evaluator>(s.config, env::LayoutSplit::Validation);
+    s.tester = std::make_unique<Evaluator>(s.config, env::LayoutSplit::Test);
+    s.next_validation_steps = (s.env_steps / interval + 1) * interval;
+  }
+  if (auto frozen = load_frozen_model(s.config)) {
+    s.frozen_model.emplace();
+    wire::encode_frozen_model(*frozen, &*s.frozen_model);
+    spdlog::info("serving a frozen {} model ({} parameters, {} options) for the exploration bonus",
+                 proto::BonusConfig::Kind_Name(s.config.method().goal().bonus().kind()), frozen->parameters.size(),
+                 bonus::frozen_option_count(*frozen));
+  }
 
   const uint64_t limit = s.config.runtime().max_message_bytes();
   s.server = std::make_unique<net::ControlServer>(limit * 4);
@@ -602,6 +720,7 @@ int Learner::run() {
     }
     if (s.env_steps >= rt.total_env_steps()) {
       reason = "the step budget is reached";
+      s.final_test();
       break;
     }
     const bool ready = s.queued_envs >= s.batch_envs();
@@ -609,7 +728,7 @@ int Learner::run() {
       s.handle(msg);
       for (int i = 0; i < 512 && s.server->receive(0, msg); ++i) s.handle(msg);
     }
-    s.try_update();
+    if (s.try_update()) s.maybe_validate();
     s.grant_credits();
 
     const double now = now_s();

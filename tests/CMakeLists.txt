@@ -13,6 +13,10 @@ add_executable(irvic_env_tests
   env/view_test.cpp
 )
 target_link_libraries(irvic_env_tests PRIVATE irvic_env GTest::gtest GTest::gtest_main)
+
+add_executable(irvic_bonus_tests bonus/exploration_bonus_test.cpp)
+target_link_libraries(irvic_bonus_tests PRIVATE irvic_bonus GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_bonus_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(irvic_env_tests DISCOVERY_TIMEOUT 60)
 
 # Fixture-based checks need shared/fixtures/minigrid beside the checkout.
@@ -38,6 +42,8 @@ target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire GTest:
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_nn_tests
+  bonus/option_bonus_models_test.cpp
+  learner/frozen_model_test.cpp
   methods/a2c_test.cpp
   methods/option_schedules_test.cpp
   models/option_nets_test.cpp
@@ -50,7 +56,8 @@ target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)
 gtest_discover_tests(irvic_nn_tests DISCOVERY_TIMEOUT 120)
 
 # End-to-end tests with real learner and actor processes.
-add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp)
+add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp
+  integration/transfer_test.cpp)
 target_link_libraries(irvic_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(irvic_integration_tests PRIVATE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(irvic_integration_tests PRIVATE

@@ -177,6 +177,20 @@ void validate(const RunConfig& c) {
       require(c.method().goal().hidden() > 0, "method.goal.hidden", "must be positive");
       require(std::isfinite(c.method().goal().reward_scale()), "method.goal.reward_scale", "must be finite");
       require(c.env().goal(), "env.goal", "the goal policy needs a goal (env.goal = true)");
+      {
+        const auto& b = c.method().goal().bonus();
+        require(std::isfinite(b.kappa()) && b.kappa() >= 0, "method.goal.bonus.kappa", "must be >= 0");
+        require(std::isfinite(b.heuristic_kappa()) && b.heuristic_kappa() >= 0, "method.goal.bonus.heuristic_kappa",
+                "must be >= 0");
+        const bool pretrained =
+            b.kind() == proto::BonusConfig::IRVIC || b.kind() == proto::BonusConfig::DIAYN;
+        require(!pretrained || !b.pretrained_run().empty(), "method.goal.bonus.pretrained_run",
+                "must name the pretraining run directory for an IRVIC or DIAYN bonus");
+        require(b.random_options() >= 1 && b.random_options() <= 32, "method.goal.bonus.random_options",
+                "must be in [1, 32]");
+        require(b.random_hidden() > 0 && b.random_z_dim() > 0, "method.goal.bonus.random_hidden",
+                "random_hidden and random_z_dim must be positive");
+      }
       break;
     case proto::MethodConfig::kOptions: {
       const auto& o = c.method().options();
@@ -219,6 +233,10 @@ void validate(const RunConfig& c) {
   require_finite_positive(r.progress_interval_s(), "runtime.progress_interval_s");
   require(r.episode_window() > 0, "runtime.episode_window", "must be positive");
   require(r.min_actors() >= 1, "runtime.min_actors", "must be at least 1");
+  require(c.evaluation().episodes() >= 1 && c.evaluation().episodes() <= 4096, "evaluation.episodes",
+          "must be in [1, 4096]");
+  require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal(), "evaluation.interval_env_steps",
+          "held-out evaluation needs a goal-driven method (method.goal)");
 }
 
 std::string to_text(const RunConfig& config) {

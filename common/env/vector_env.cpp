@@ -22,6 +22,7 @@ VectorEnv::VectorEnv(const VectorEnvOptions& options)
   layout_seeds_.assign(m, 0);
   running_returns_.assign(m, 0.0f);
   observations_.assign(m * static_cast<size_t>(encoder_.size()), 0.0f);
+  final_observations_.assign(m * static_cast<size_t>(encoder_.size()), 0.0f);
   views_.assign(m * static_cast<size_t>(spec_.view_size * spec_.view_size), kUnseenCell);
   goals_.assign(2 * m, -1);
   rewards_.assign(m, 0.0f);
@@ -82,6 +83,7 @@ void VectorEnv::step(const int32_t* actions) {
     if (done) {
       episode_returns_[i] = running_returns_[i];
       episode_lengths_[i] = env.world().step_count();
+      encoder_.encode(env.world(), final_observations_.data() + static_cast<size_t>(i) * encoder_.size());
       start_episode(i);
     }
     write_observation(i);

@@ -49,6 +49,11 @@ class VectorEnv {
   const int32_t* positions() const { return positions_.data(); }
   // Agent cell at the end of the step, before any reset (the final state of a finished episode).
   const int32_t* step_end_positions() const { return step_end_positions_.data(); }
+  // The observation right after the step, before any reset: where done(),
+  // the finished episode's final observation, else observations()'s row.
+  const float* step_end_observation(int i) const {
+    return (done_[i] ? final_observations_.data() : observations_.data()) + static_cast<size_t>(i) * encoder_.size();
+  }
   // Valid where done(): the finished episode's summed reward and length.
   const float* episode_returns() const { return episode_returns_.data(); }
   const int32_t* episode_lengths() const { return episode_lengths_.data(); }
@@ -70,6 +75,7 @@ class VectorEnv {
   std::vector<float> running_returns_;
 
   std::vector<float> observations_;
+  std::vector<float> final_observations_;  // rows of envs done this step
   std::vector<Cell> views_;
   std::vector<int32_t> goals_;
   std::vector<float> rewards_;

@@ -20,23 +20,35 @@ torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, t
 
 }  // namespace
 
-GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
+namespace {
+std::vector<rollout::FieldSpec> goal_fields(int hidden) {
+  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {hidden}, rollout::ValueCheck::Finite},
+          {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite}};
+}
+}  // namespace
+
+GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                                 const bonus::FrozenModel* frozen)
     : layout_(layout_of(config)),
       num_envs_(num_envs),
       net_(layout_, config.method().goal().hidden()),
       params_(*net_),
       state_(torch::zeros({num_envs, config.method().goal().hidden()})),
-      rng_(seed) {}
-
-std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const {
-  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {net_->hidden()}, rollout::ValueCheck::Finite}};
+      rng_(seed) {
+  const proto::BonusConfig& b = config.method().goal().bonus();
+  if (b.kind() != proto::BonusConfig::NONE) {
+    bonus_ = std::make_unique<bonus::ExplorationBonus>(b, bonus::make_state_bonus_model(b, frozen, layout_));
+  }
 }
+
+std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const { return goal_fields(net_->hidden()); }
 
 std::string GoalActorPolicy::model_signature() const { return "goal_a2c:" + params_.signature(); }
 
 void GoalActorPolicy::set_parameters(const ParameterView& params) { params_.load(params.flat, params.size); }
 
-void GoalActorPolicy::begin_rollout(rollout::Rollout& rollout) {
+void GoalActorPolicy::begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) {
+  if (bonus_ && !bonus_->started()) bonus_->start(envs);
   std::memcpy(rollout.field(kInitialState).bytes.data(), state_.data_ptr<float>(),
               sizeof(float) * static_cast<size_t>(state_.numel()));
 }
@@ -56,10 +68,16 @@ void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Ro
   }
 }
 
-void GoalActorPolicy::after_step(const uint8_t* done, int, rollout::Rollout&) {
+void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) {
+  float* bonus = rollout.field(kExplorationBonus).as<float>() + static_cast<size_t>(t) * num_envs_;
+  if (bonus_) {
+    bonus_->after_step(envs, bonus);
+  } else {
+    std::fill(bonus, bonus + num_envs_, 0.0f);
+  }
   torch::InferenceMode inference;
   for (int i = 0; i < num_envs_; ++i) {
-    if (done[i]) state_[i].zero_();
+    if (envs.done()[i]) state_[i].zero_();
   }
 }
 
@@ -80,9 +98,7 @@ GoalLearner::GoalLearner(const proto::RunConfig& config)
       params_(*net_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
 
-std::vector<rollout::FieldSpec> GoalLearner::extra_fields() const {
-  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {net_->hidden()}, rollout::ValueCheck::Finite}};
-}
+std::vector<rollout::FieldSpec> GoalLearner::extra_fields() const { return goal_fields(net_->hidden()); }
 
 std::string GoalLearner::model_signature() const { return "goal_a2c:" + params_.signature(); }
 
@@ -96,6 +112,7 @@ Metrics GoalLearner::update(const Batch& batch) {
   const auto rewards = field_tensor(d, rollout::field::kRewards, torch::kFloat32, {T, B});
   const auto dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
   const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
+  const auto bonus = field_tensor(d, kExplorationBonus, torch::kFloat32, {T, B});
 
   // keep[t] zeroes the state where an episode started: after a done at t - 1.
   const auto keep = torch::cat({torch::ones({1, B}), 1.0 - dones}, 0).unsqueeze(-1);
@@ -106,7 +123,7 @@ Metrics GoalLearner::update(const Batch& batch) {
   const auto logp = log_probs.gather(-1, actions.unsqueeze(-1)).squeeze(-1);            // [T, B]
   const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
 
-  const auto shaped = reward_scale_ * rewards - a2c_.entropy_reward_alpha() * logp.detach();
+  const auto shaped = reward_scale_ * rewards + bonus - a2c_.entropy_reward_alpha() * logp.detach();
   const auto advantages = gae(shaped, values.detach(), dones, a2c_.gamma(), a2c_.gae_lambda());
   const auto returns = advantages + values.narrow(0, 0, T).detach();
   const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
@@ -128,7 +145,8 @@ Metrics GoalLearner::update(const Batch& batch) {
           {"importance_weight", weights.mean().item<double>()},
           // |log pi - log mu|: 0 up to rounding when the rollout is on-policy.
           {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
-          {"value_mean", values.mean().item<double>()}};
+          {"value_mean", values.mean().item<double>()},
+          {"bonus_mean", bonus.mean().item<double>()}};
 }
 
 std::vector<NamedArray> GoalLearner::checkpoint_state() const {

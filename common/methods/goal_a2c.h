@@ -1,9 +1,11 @@
 #pragma once
 // The goal-conditioned transfer policy trained with A2C
 // (shared/design/algorithm.md section 4): recurrent, goal vector input,
-// reward scale * R_e minus the max-entropy term; no exploration bonus yet.
+// reward scale * R_e plus the exploration bonus (which actors compute, from a
+// frozen model the learner serves) minus the max-entropy term.
 #include <torch/torch.h>
 
+#include "common/bonus/exploration_bonus.h"
 #include "common/env/random.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
@@ -12,16 +14,19 @@
 namespace irvic::methods {
 
 constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
+// f32 [T][M]: kappa(s) b(s) / sqrt(c(s)) of the state step t reached (0 without a bonus)
+constexpr const char* kExplorationBonus = "exploration_bonus";
 
 class GoalActorPolicy final : public ActorPolicy {
  public:
-  GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+  GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                  const bonus::FrozenModel* frozen = nullptr);
   std::vector<rollout::FieldSpec> extra_fields() const override;
   std::string model_signature() const override;
   void set_parameters(const ParameterView& params) override;
-  void begin_rollout(rollout::Rollout& rollout) override;
+  void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) override;
   void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
-  void after_step(const uint8_t* done, int t, rollout::Rollout& rollout) override;
+  void after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) override;
 
  private:
   env::ObservationLayout layout_;
@@ -30,6 +35,7 @@ class GoalActorPolicy final : public ActorPolicy {
   models::FlatParameters params_;
   torch::Tensor state_;  // [M, hidden]
   env::Rng rng_;
+  std::unique_ptr<bonus::ExplorationBonus> bonus_;  // none without a bonus
 };
 
 class GoalLearner final : public LearnerMethod {

@@ -7,10 +7,11 @@
 
 namespace irvic::methods {
 
-std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed) {
+std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                                               const bonus::FrozenModel* frozen) {
   switch (config.method().method_case()) {
     case proto::MethodConfig::kGoal:
-      return std::make_unique<GoalActorPolicy>(config, num_envs, seed);
+      return std::make_unique<GoalActorPolicy>(config, num_envs, seed, frozen);
     case proto::MethodConfig::kOptions:
       return std::make_unique<OptionActorPolicy>(config, num_envs, seed);
     case proto::MethodConfig::METHOD_NOT_SET:

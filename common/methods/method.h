@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "common/bonus/frozen_model.h"
 #include "common/env/encoding.h"
+#include "common/env/vector_env.h"
 #include "common/rollout/named_array.h"
 #include "common/rollout/rollout.h"
 #include "irvic/config.pb.h"
@@ -35,12 +37,13 @@ class ActorPolicy {
   virtual std::string model_signature() const = 0;
   virtual void set_parameters(const ParameterView& params) = 0;
   // Before step 0 of a rollout (e.g. record the recurrent state).
-  virtual void begin_rollout(rollout::Rollout& rollout) = 0;
+  virtual void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) = 0;
   // obs: [M][obs_size] at step t. Writes M actions and the behaviour log-prob
   // (and any extra field) of step t.
   virtual void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) = 0;
-  // After the envs stepped; done[i]: env i's episode ended and it was reset.
-  virtual void after_step(const uint8_t* done, int t, rollout::Rollout& rollout) = 0;
+  // After the envs stepped (envs.done()[i]: env i's episode ended and it was
+  // reset).
+  virtual void after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) = 0;
 };
 
 // B env trajectories of T steps: every field concatenated along the env axis,
@@ -80,7 +83,10 @@ class LearnerMethod {
   }
 };
 
-std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+// `frozen`: the model behind a transfer run's exploration bonus, as the
+// learner served it (nullptr when there is none).
+std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                                               const bonus::FrozenModel* frozen = nullptr);
 std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config);
 
 }  // namespace irvic::methods

@@ -57,7 +57,7 @@ void OptionActorPolicy::set_parameters(const ParameterView& params) {
   noise_ = find_array(params.state, kStateNoise).values.at(0) > 0.5f;
 }
 
-void OptionActorPolicy::begin_rollout(rollout::Rollout& rollout) {
+void OptionActorPolicy::begin_rollout(const env::VectorEnv&, rollout::Rollout& rollout) {
   auto* options = rollout.field(of::kOption).as<int32_t>();
   auto* ks = rollout.field(of::kNumOptions).as<int32_t>();
   torch::InferenceMode inference;

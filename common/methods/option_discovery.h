@@ -32,9 +32,9 @@ class OptionActorPolicy final : public ActorPolicy {
   std::vector<rollout::FieldSpec> extra_fields() const override { return option_fields(config_); }
   std::string model_signature() const override;
   void set_parameters(const ParameterView& params) override;
-  void begin_rollout(rollout::Rollout& rollout) override;
+  void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) override;
   void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
-  void after_step(const uint8_t*, int, rollout::Rollout&) override {}
+  void after_step(const env::VectorEnv&, int, rollout::Rollout&) override {}
 
  private:
   proto::OptionConfig config_;

@@ -75,6 +75,10 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
   check("env.name=MultiRoom-N2", "env");
   check("env.spawn=everywhere", "env");
   check("env.goal=false", "env");
+  check("method.goal.bonus.kind=IRVIC", "method.goal.bonus.pretrained_run");
+  check("method.goal.bonus.kappa=-0.1", "method.goal.bonus.kappa");
+  check("method.goal.bonus.random_options=0", "method.goal.bonus.random_options");
+  check("evaluation.episodes=0", "evaluation.episodes");
 }
 
 TEST(RunConfigTest, TextRoundTripKeepsEveryValue) {

@@ -1,0 +1,58 @@
+#include "common/bonus/exploration_bonus.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "common/bonus/heuristic_cells.h"
+
+namespace irvic::bonus {
+
+ExplorationBonus::ExplorationBonus(const proto::BonusConfig& config, std::unique_ptr<StateBonusModel> model)
+    : config_(config), model_(std::move(model)) {}
+
+void ExplorationBonus::mark_cells(const env::VectorEnv& envs, int i) {
+  mark_doorways_and_corners(envs.env(i).world().grid(),
+                            heuristic_cells_.data() + static_cast<size_t>(i) * width_ * height_);
+}
+
+void ExplorationBonus::start(const env::VectorEnv& envs) {
+  const int n = envs.num_envs();
+  width_ = envs.env(0).world().grid().width();
+  height_ = envs.env(0).world().grid().height();
+  counts_ = std::make_unique<EpisodeVisitCounts>(n, width_, height_);
+  if (config_.kind() == proto::BonusConfig::HEURISTIC) {
+    heuristic_cells_.assign(static_cast<size_t>(n) * width_ * height_, 0);
+    for (int i = 0; i < n; ++i) mark_cells(envs, i);
+  }
+  observations_.assign(static_cast<size_t>(n) * envs.observation_size(), 0.0f);
+  values_.assign(static_cast<size_t>(n), 1.0f);
+}
+
+void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
+  if (!started()) start(envs);
+  const int n = envs.num_envs();
+  const size_t obs_size = static_cast<size_t>(envs.observation_size());
+  if (model_) {
+    for (int i = 0; i < n; ++i) {
+      std::memcpy(observations_.data() + i * obs_size, envs.step_end_observation(i), sizeof(float) * obs_size);
+    }
+    model_->compute(observations_.data(), n, values_.data());
+  }
+  const bool heuristic = config_.kind() == proto::BonusConfig::HEURISTIC;
+  for (int i = 0; i < n; ++i) {
+    const int x = envs.step_end_positions()[2 * i];
+    const int y = envs.step_end_positions()[2 * i + 1];
+    const int c = counts_->visit(i, x, y);
+    float kappa = config_.kappa();
+    if (heuristic && heuristic_cells_[(static_cast<size_t>(i) * height_ + y) * width_ + x]) {
+      kappa = config_.heuristic_kappa();
+    }
+    out[i] = kappa * values_[i] / std::sqrt(static_cast<float>(c));
+    if (envs.done()[i]) {
+      counts_->reset(i);
+      if (heuristic) mark_cells(envs, i);
+    }
+  }
+}
+
+}  // namespace irvic::bonus

@@ -1,0 +1,46 @@
+#pragma once
+// The frozen-model bonuses of shared/design/algorithm.md section 4, all z at
+// its mean and the encoder run on the single current observation from a zero
+// GRU state:
+//   OptionInformationBonus  IR-VIC (and the random network): mean over the K
+//                           options of KL(p(z | omega, x) || N(0, I))
+//   DiaynBonus              mean over omega of KL(pi(. | x, omega) || mixture)
+#include <torch/torch.h>
+
+#include "common/bonus/state_bonus.h"
+#include "common/models/flat_parameters.h"
+#include "common/models/option_nets.h"
+
+namespace irvic::bonus {
+
+// log_pi [n, K, A] (each option's action log-probabilities) -> [n]: the mean
+// over options of KL(pi(. | omega) || mean over omega of pi(. | omega)).
+torch::Tensor mean_kl_to_mixture(const torch::Tensor& log_pi);
+
+class OptionModelBonus : public StateBonusModel {
+ protected:
+  OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout);
+  // Encoder outputs for every (observation, option): Gaussian [n, K, z].
+  models::Gaussian option_codes(const torch::Tensor& obs);
+
+  env::ObservationLayout layout_;
+  int max_options_;
+  int num_options_;
+  models::OptionAgent agent_{nullptr};
+  std::unique_ptr<models::FlatParameters> params_;
+};
+
+class OptionInformationBonus final : public OptionModelBonus {
+ public:
+  OptionInformationBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
+      : OptionModelBonus(frozen, layout) {}
+  void compute(const float* obs, int n, float* out) override;
+};
+
+class DiaynBonus final : public OptionModelBonus {
+ public:
+  DiaynBonus(const FrozenModel& frozen, const env::ObservationLayout& layout) : OptionModelBonus(frozen, layout) {}
+  void compute(const float* obs, int n, float* out) override;
+};
+
+}  // namespace irvic::bonus

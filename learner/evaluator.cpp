@@ -1,0 +1,55 @@
+#include "learner/evaluator.h"
+
+#include <vector>
+
+#include "common/config/run_config.h"
+#include "common/env/vector_env.h"
+
+namespace irvic::learner {
+
+Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split) : config_(config), split_(split) {
+  // The policy acts without the bonus: it needs neither the frozen model nor counts.
+  config_.mutable_method()->mutable_goal()->mutable_bonus()->set_kind(proto::BonusConfig::NONE);
+}
+
+EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64_t seed) const {
+  const int n = config_.evaluation().episodes();
+  env::VectorEnvOptions vo;
+  vo.spec = config::env_spec(config_);
+  vo.num_envs = n;
+  vo.layouts = config::evaluation_layout_choice(config_, split_);
+  vo.seed = env::mix_seed(config_.seed(), 9000 + static_cast<uint64_t>(split_));
+  env::VectorEnv envs(vo);
+  envs.reset_all();
+  auto policy = methods::make_actor_policy(config_, n, seed);
+  policy->set_parameters(parameters);
+  auto specs = rollout::common_fields(vo.spec.view_size);
+  for (auto& f : policy->extra_fields()) specs.push_back(f);
+  rollout::Rollout scratch(specs, 1, n);  // every step is written as step 0
+  policy->begin_rollout(envs, scratch);
+
+  std::vector<uint8_t> finished(static_cast<size_t>(n), 0);
+  std::vector<int32_t> actions(static_cast<size_t>(n), 0);
+  EvaluationResult r;
+  r.episodes = n;
+  int remaining = n;
+  while (remaining > 0) {
+    policy->act(envs.observations(), 0, actions.data(), scratch);
+    envs.step(actions.data());
+    policy->after_step(envs, 0, scratch);
+    for (int i = 0; i < n; ++i) {
+      if (!envs.done()[i] || finished[i]) continue;
+      finished[i] = 1;
+      --remaining;
+      r.success_rate += envs.terminated()[i] && envs.rewards()[i] > 0.0f ? 1.0 : 0.0;
+      r.average_return += envs.episode_returns()[i];
+      r.episode_length += envs.episode_lengths()[i];
+    }
+  }
+  r.success_rate /= n;
+  r.average_return /= n;
+  r.episode_length /= n;
+  return r;
+}
+
+}  // namespace irvic::learner

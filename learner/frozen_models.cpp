@@ -1,0 +1,57 @@
+#include "learner/frozen_models.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "common/bonus/state_bonus.h"
+#include "common/config/run_config.h"
+#include "common/methods/option_schedules.h"
+#include "learner/checkpoints.h"
+
+namespace irvic::learner {
+
+std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& config) {
+  if (!config.method().has_goal()) return std::nullopt;
+  const proto::BonusConfig& b = config.method().goal().bonus();
+  const int view_size = config::env_spec(config).view_size;
+  std::optional<bonus::FrozenModel> model;
+  switch (b.kind()) {
+    case proto::BonusConfig::NONE:
+    case proto::BonusConfig::COUNT:
+    case proto::BonusConfig::HEURISTIC:
+      return std::nullopt;
+    case proto::BonusConfig::RANDOM_NETWORK:
+      model = bonus::make_random_option_encoder(b, view_size);
+      break;
+    case proto::BonusConfig::IRVIC:
+    case proto::BonusConfig::DIAYN: {
+      const std::string run = b.pretrained_run();
+      const std::string artifact_dir = run + "/artifact";
+      if (!std::filesystem::exists(run + "/config.pbtxt") || !std::filesystem::is_directory(artifact_dir)) {
+        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run +
+                                 " is not a finished pretraining run (it needs config.pbtxt and artifact/); "
+                                 "run the pretraining first (tools/run_option_results.sh)");
+      }
+      bonus::FrozenModel m;
+      m.source = config::load_run_config(run + "/config.pbtxt");
+      if (!m.source.method().has_options()) {
+        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an option-discovery run");
+      }
+      std::string path;
+      auto ckpt = load_latest_checkpoint(artifact_dir, &path);
+      if (!ckpt) throw std::runtime_error("method.goal.bonus.pretrained_run: no readable checkpoint in " + artifact_dir);
+      m.signature = ckpt->model_signature;
+      m.parameters = std::move(ckpt->parameters);
+      methods::OptionCurriculum curriculum(m.source.method().options());
+      curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+      m.state.push_back({"options", {1}, {static_cast<float>(curriculum.num_options())}});
+      model = std::move(m);
+      break;
+    }
+  }
+  // Built once here so that an unusable model fails the learner, not every actor.
+  bonus::make_state_bonus_model(b, &*model, env::ObservationLayout(view_size));
+  return model;
+}
+
+}  // namespace irvic::learner

@@ -1,0 +1,108 @@
+// The frozen-model bonuses: IR-VIC's from an encoder with known weights,
+// DIAYN's KL on known action distributions, the random network's init.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/bonus/option_bonus_models.h"
+#include "common/models/flat_parameters.h"
+
+using namespace irvic;
+
+namespace {
+
+// An encoder whose every weight is 0: the GRU state stays 0, so z's mean is
+// mu's bias and its pre-softplus std is std's bias, whatever the input.
+bonus::FrozenModel constant_encoder(const std::vector<float>& mu, float pre_std, int options) {
+  bonus::FrozenModel m;
+  auto* oc = m.source.mutable_method()->mutable_options();
+  oc->set_hidden(8);
+  oc->set_z_dim(static_cast<int>(mu.size()));
+  oc->set_max_options(4);
+  m.source.mutable_env()->set_name("MultiRoom-N2-S4-V3");
+  m.source.mutable_env()->set_goal(false);
+  models::OptionAgent agent(env::ObservationLayout(3), 8, static_cast<int>(mu.size()), 4);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : agent->named_parameters()) {
+      p.value().zero_();
+      if (p.key() == "encoder.mu.bias") p.value().copy_(torch::tensor(mu));
+      if (p.key() == "encoder.std.bias") p.value().fill_(pre_std);
+    }
+  }
+  models::FlatParameters flat(*agent);
+  m.signature = "options:" + flat.signature();
+  m.parameters.assign(flat.data(), flat.data() + flat.size());
+  m.state.push_back({"options", {1}, {static_cast<float>(options)}});
+  return m;
+}
+
+std::vector<float> some_observations(int n) {
+  const env::ObservationLayout layout(3);
+  std::vector<float> obs(static_cast<size_t>(n) * layout.size);
+  for (size_t i = 0; i < obs.size(); ++i) obs[i] = static_cast<float>((i * 7) % 3 == 0);
+  return obs;
+}
+
+}  // namespace
+
+TEST(OptionInformationBonus, IsTheKlOfTheEncodersGaussianToTheStandardNormal) {
+  const float pre_std = 0.2f;
+  const double sigma = std::log1p(std::exp(pre_std)) + 1e-6;
+  const std::vector<float> mu{1.0f, -0.5f};
+  const auto frozen = constant_encoder(mu, pre_std, 3);
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::IRVIC);
+  auto model = bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(3));
+  ASSERT_NE(model, nullptr);
+  const auto obs = some_observations(5);
+  std::vector<float> b(5);
+  model->compute(obs.data(), 5, b.data());
+  double expected = 0.0;
+  for (float m : mu) expected += 0.5 * (m * m + sigma * sigma - 1.0 - std::log(sigma * sigma));
+  for (float v : b) EXPECT_NEAR(v, expected, 1e-5);
+}
+
+TEST(DiaynBonus, MeanKlToTheMixtureMatchesHandComputedValues) {
+  // One state, two options: pi_1 = (0.5, 0.5), pi_2 = (0.9, 0.1); mixture (0.7, 0.3).
+  const auto log_pi = torch::tensor({0.5f, 0.5f, 0.9f, 0.1f}).log().view({1, 2, 2});
+  const double kl1 = 0.5 * std::log(0.5 / 0.7) + 0.5 * std::log(0.5 / 0.3);
+  const double kl2 = 0.9 * std::log(0.9 / 0.7) + 0.1 * std::log(0.1 / 0.3);
+  EXPECT_NEAR(bonus::mean_kl_to_mixture(log_pi).item<double>(), 0.5 * (kl1 + kl2), 1e-6);
+  const auto same = torch::tensor({0.2f, 0.8f, 0.2f, 0.8f}).log().view({1, 2, 2});
+  EXPECT_NEAR(bonus::mean_kl_to_mixture(same).item<double>(), 0.0, 1e-7) << "options that act alike carry no information";
+}
+
+TEST(DiaynBonus, NeedsADiaynModel) {
+  const auto frozen = constant_encoder({0.0f}, 0.0f, 2);
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::DIAYN);
+  EXPECT_THROW(bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(3)), std::invalid_argument);
+}
+
+TEST(RandomNetworkBonus, IsAnUntrainedEncoderFixedByItsSeed) {
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::RANDOM_NETWORK);
+  const auto a = bonus::make_random_option_encoder(config, 3);
+  const auto b = bonus::make_random_option_encoder(config, 3);
+  config.set_random_seed(2);
+  const auto c = bonus::make_random_option_encoder(config, 3);
+  EXPECT_EQ(a.parameters, b.parameters) << "every learner serves the same network for a seed";
+  EXPECT_NE(a.parameters, c.parameters);
+  EXPECT_EQ(bonus::frozen_option_count(a), 2);
+  auto model = bonus::make_state_bonus_model(config, &a, env::ObservationLayout(3));
+  const auto obs = some_observations(4);
+  std::vector<float> v(4);
+  model->compute(obs.data(), 4, v.data());
+  for (float x : v) {
+    EXPECT_TRUE(std::isfinite(x));
+    EXPECT_GT(x, 0.0f);
+  }
+}
+
+TEST(FrozenModelBonus, RefusesAModelOfAnotherViewSize) {
+  const auto frozen = constant_encoder({0.0f}, 0.0f, 2);
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::IRVIC);
+  EXPECT_THROW(bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(7)), std::invalid_argument);
+}

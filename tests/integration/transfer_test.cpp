@@ -1,0 +1,33 @@
+// Transfer end to end, CI-sized: goal-driven A2C with the count bonus learns
+// MultiRoom-N3-S4 within the paper's 5e5-step budget and reports held-out
+// success on the fixed test layouts. Deterministic: max_policy_lag 0,
+// min_actors 2, seed 1.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process.h"
+
+namespace fs = std::filesystem;
+using irvic::testing::Process;
+using irvic::testing::read_text;
+
+TEST(TransferTest, CountBonusLearnsMultiRoomN3S4OnHeldOutLayouts) {
+  const std::string bin = IRVIC_BIN_DIR, source = IRVIC_SOURCE_DIR;
+  const std::string run_dir = (fs::temp_directory_path() / ("irvic_transfer_" + std::to_string(::getpid()))).string();
+  fs::remove_all(run_dir);
+  fs::create_directories(run_dir);
+  Process learner({bin + "/irvic-learner", "--config", source + "/configs/transfer/multiroom_n3s4.pbtxt", "--run-dir",
+                   run_dir, "--embedded-actors", "2", "--set", "runtime.learner_url=inproc://transfer", "--set",
+                   "runtime.min_actors=2", "--set", "method.goal.bonus.kind=COUNT", "--set", "seed=1", "--quiet"},
+                  run_dir + "/learner.log");
+  ASSERT_EQ(learner.wait(400), 0) << read_text(run_dir + "/learner.log");
+  const auto e = nlohmann::json::parse(read_text(run_dir + "/evaluation.json"));
+  EXPECT_EQ(e["final"]["test"]["episodes"].get<int>(), 256);
+  EXPECT_GE(e["best"]["test"]["success_rate"].get<double>(), 0.8) << e.dump();
+  EXPECT_GE(e["final"]["test"]["success_rate"].get<double>(), 0.6) << e.dump();
+  const std::string csv = read_text(run_dir + "/evaluation.csv");
+  EXPECT_NE(csv.find("500160,1563,validation,current,256"), std::string::npos) << "20 validations, the last at the end";
+  fs::remove_all(run_dir);
+}

@@ -1,0 +1,279 @@
+#!/usr/bin/python3
+"""Transfer experiments of the paper (shared/design/algorithm.md section 4):
+goal-driven A2C on MultiRoom with each method's exploration bonus, then Table 1
+and learning curves from the runs' held-out evaluations.
+
+    tools/run_transfer.py [--envs n3s4,n5s4] [--methods irvic,count,...] [--seeds 5]
+                          [--scale 1.0] [--jobs 1] [--root runs/transfer] [--results results]
+    tools/run_transfer.py --report-only          # tables and plots from finished runs
+
+Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
+configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A job
+whose evaluation.json exists is finished and is not run again; an interrupted
+one resumes from its checkpoint. Missing pretraining artifacts (IR-VIC, DIAYN)
+are made first with tools/run_option_results.sh. `--scale` multiplies the step
+budgets and validation intervals (quick checks; such runs go to their own
+root). Writes <results>/table1.csv, table1.md and curves/<env>.png.
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# env -> (config, step budget, validation interval)
+ENVS = {
+    "n3s4": ("configs/transfer/multiroom_n3s4.pbtxt", 500_000, 25_000),
+    "n5s4": ("configs/transfer/multiroom_n5s4.pbtxt", 500_000, 25_000),
+    "n6s25": ("configs/transfer/multiroom_n6s25.pbtxt", 10_000_000, 500_000),
+}
+# Which pretraining run serves each env (tools/run_option_results.sh names).
+PRETRAINED = {
+    "irvic": {"n3s4": "multiroom-n2s6-irvic-b1e-2", "n5s4": "multiroom-n2s6-irvic-b1e-2",
+              "n6s25": "multiroom-n2s10-irvic-b1e-2"},
+    "diayn": {"n3s4": "multiroom-n2s6-diayn", "n5s4": "multiroom-n2s6-diayn", "n6s25": "multiroom-n2s10-diayn"},
+}
+# method -> (bonus kind, kappa per env); the paper's table (algorithm.md section 4).
+METHODS = {
+    "irvic": ("IRVIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.01}),
+    "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
+    "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
+    "random": ("RANDOM_NETWORK", {"n3s4": 0.01, "n5s4": 0.01, "n6s25": 0.001}),
+    "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
+    "none": ("NONE", {"n3s4": 0.0, "n5s4": 0.0, "n6s25": 0.0}),
+}
+LABELS = {"irvic": "IR-VIC (beta = 1e-2)", "diayn": "DIAYN", "count": "count-based", "random": "random network",
+          "heuristic": "heuristic", "none": "none", "infobot": "InfoBot"}
+# The paper's Table 1 (success %, mean over 10 seeds).
+PAPER = {
+    "infobot": {"n3s4": 99.9, "n5s4": 79.1, "n6s25": 90.9},
+    "count": {"n3s4": 99.7, "n5s4": 99.7, "n6s25": 86.8},
+    "diayn": {"n3s4": 99.7, "n5s4": 95.4, "n6s25": 0.1},
+    "random": {"n3s4": 99.9, "n5s4": 98.8, "n6s25": 79.5},
+    "heuristic": {"n6s25": 85.9},
+    "irvic": {"n3s4": 99.3, "n5s4": 99.4, "n6s25": 92.9},
+}
+
+
+def job_dir(root, env, method, seed):
+    return os.path.join(root, env, method, f"seed-{seed}")
+
+
+def ensure_pretrained(methods, envs):
+    needed = sorted({PRETRAINED[m][e] for m in methods if m in PRETRAINED for e in envs})
+    missing = [n for n in needed
+               if not os.path.exists(os.path.join(ROOT, "runs/options", n, "artifact", "artifact.json"))]
+    if missing:
+        print(f"pretraining first: {' '.join(missing)}", flush=True)
+        subprocess.run([os.path.join(ROOT, "tools/run_option_results.sh"), "runs/options", *missing], check=True,
+                       cwd=ROOT)
+
+
+def run_job(root, env, method, seed, scale):
+    d = job_dir(root, env, method, seed)
+    if os.path.exists(os.path.join(d, "evaluation.json")):
+        return d, "done before", 0.0
+    config, budget, interval = ENVS[env]
+    kind, kappas = METHODS[method]
+    sets = [f"seed={seed}", f"name=transfer-{env}-{method}-seed{seed}",
+            f"method.goal.bonus.kind={kind}", f"method.goal.bonus.kappa={kappas[env]}",
+            f"runtime.total_env_steps={max(1, int(budget * scale))}",
+            f"evaluation.interval_env_steps={max(1, int(interval * scale))}"]
+    if method in PRETRAINED:
+        sets.append(f"method.goal.bonus.pretrained_run={os.path.join(ROOT, 'runs/options', PRETRAINED[method][env])}")
+    os.makedirs(d, exist_ok=True)
+    cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, config), "--actors", "2", "--run-dir", d,
+           "--url", "tcp://127.0.0.1:*"]
+    for s in sets:
+        cmd += ["--set", s]
+    start = time.time()
+    with open(os.path.join(d, "launch.log"), "a") as log:
+        rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
+    wall = time.time() - start
+    if rc != 0 or not os.path.exists(os.path.join(d, "evaluation.json")):
+        raise RuntimeError(f"{d} failed (exit {rc}); see {d}/launch.log and {d}/learner.log")
+    with open(os.path.join(d, "wall_s"), "w") as f:
+        f.write(f"{wall:.1f}\n")
+    return d, "ran", wall
+
+
+def mean_se(xs):
+    if not xs:
+        return math.nan, math.nan
+    m = sum(xs) / len(xs)
+    if len(xs) < 2:
+        return m, math.nan
+    var = sum((x - m) ** 2 for x in xs) / (len(xs) - 1)
+    return m, math.sqrt(var / len(xs))
+
+
+def collect(root, envs, methods, seeds):
+    rows = []
+    for env in envs:
+        for method in methods:
+            for seed in seeds:
+                d = job_dir(root, env, method, seed)
+                path = os.path.join(d, "evaluation.json")
+                if not os.path.exists(path):
+                    continue
+                with open(path) as f:
+                    e = json.load(f)
+                wall = math.nan
+                if os.path.exists(os.path.join(d, "wall_s")):
+                    with open(os.path.join(d, "wall_s")) as f:
+                        wall = float(f.read())
+                best = e.get("best", e["final"])
+                rows.append({"env": env, "method": method, "seed": seed, "env_steps": e["env_steps"],
+                             "final_test_success": e["final"]["test"]["success_rate"],
+                             "final_test_return": e["final"]["test"]["average_return"],
+                             "best_validation_version": best["version"],
+                             "best_validation_test_success": best["test"]["success_rate"],
+                             "best_validation_test_return": best["test"]["average_return"],
+                             "learner_elapsed_s": e["elapsed_s"], "wall_s": wall})
+    return rows
+
+
+def cell(rows, env, method, key):
+    xs = [100.0 * r[key] for r in rows if r["env"] == env and r["method"] == method]
+    if not xs:
+        return "not run"
+    m, se = mean_se(xs)
+    se_text = f" ± {se:.1f}" if math.isfinite(se) else ""
+    return f"{m:.1f}{se_text} (n={len(xs)})"
+
+
+def write_tables(rows, envs, methods, results, command):
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, "table1.csv"), "w", newline="") as f:
+        fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
+                  "best_validation_version", "best_validation_test_success", "best_validation_test_return",
+                  "learner_elapsed_s", "wall_s"]
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+    order = [m for m in ["infobot", "count", "diayn", "random", "heuristic", "irvic", "none"] if m in methods]
+    lines = ["# Table 1: transfer success on held-out MultiRoom test layouts", "",
+             f"Regenerated by `{command}` from the runs under the run root; "
+             "success in % on 256 test episodes (sampled policy), mean ± standard error over seeds, "
+             "the paper's number in brackets.", ""]
+    for key, title in [("best_validation_test_success", "Parameters chosen on the validation layouts"),
+                       ("final_test_success", "Final parameters")]:
+        lines += [f"## {title}", "", "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |",
+                  "|---|" + "---|" * len(envs)]
+        for m in order:
+            cells = []
+            for e in envs:
+                paper = PAPER.get(m, {}).get(e)
+                cells.append(f"{cell(rows, e, m, key)} [{paper if paper is not None else 'n/a'}]")
+            lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
+        lines.append("")
+    walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
+    if walls:
+        lines.append(f"{len(rows)} jobs; wall time per job {min(walls):.0f}-{max(walls):.0f} s, "
+                     f"{sum(walls) / 60:.1f} min in all (2-core machine, learner + 2 actor processes per job).")
+        lines.append("")
+    with open(os.path.join(results, "table1.md"), "w") as f:
+        f.write("\n".join(lines))
+    print(f"wrote {results}/table1.csv and {results}/table1.md")
+
+
+def validation_curve(d):
+    steps, returns = [], []
+    with open(os.path.join(d, "evaluation.csv")) as f:
+        for r in csv.DictReader(f):
+            if r["split"] == "validation":
+                steps.append(int(r["env_steps"]))
+                returns.append(float(r["average_return"]))
+    return steps, returns
+
+
+def plot_curves(root, envs, methods, seeds, results):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (apt-get install python3-matplotlib); no curves drawn", file=sys.stderr)
+        return
+    os.makedirs(os.path.join(results, "curves"), exist_ok=True)
+    for env in envs:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        drawn = False
+        for method in methods:
+            curves = [validation_curve(job_dir(root, env, method, s)) for s in seeds
+                      if os.path.exists(os.path.join(job_dir(root, env, method, s), "evaluation.json"))]
+            if not curves:
+                continue
+            n = min(len(c[0]) for c in curves)
+            xs = curves[0][0][:n]
+            stats = [mean_se([c[1][i] for c in curves]) for i in range(n)]
+            m = [s[0] for s in stats]
+            se = [s[1] if math.isfinite(s[1]) else 0.0 for s in stats]
+            ax.plot(xs, m, label=f"{LABELS[method]} ({len(curves)} seeds)")
+            ax.fill_between(xs, [a - b for a, b in zip(m, se)], [a + b for a, b in zip(m, se)], alpha=0.2)
+            drawn = True
+        if not drawn:
+            plt.close(fig)
+            continue
+        ax.set_xlabel("env steps")
+        ax.set_ylabel("average return (validation layouts)")
+        ax.set_title(f"Transfer to MultiRoom-{env.upper()}: mean ± standard error over seeds")
+        ax.legend(fontsize=8)
+        path = os.path.join(results, "curves", f"{env}.png")
+        fig.savefig(path, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        print(f"wrote {path}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--envs", default="n3s4,n5s4")
+    p.add_argument("--methods", default="irvic,count,diayn,random,heuristic,none")
+    p.add_argument("--seeds", type=int, default=5, help="seeds 1..N")
+    p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
+    p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
+    p.add_argument("--root", default=None, help="run root (default runs/transfer, or runs/transfer-scale-S)")
+    p.add_argument("--results", default="results")
+    p.add_argument("--report-only", action="store_true")
+    a = p.parse_args()
+    envs = [e for e in a.envs.split(",") if e]
+    methods = [m for m in a.methods.split(",") if m]
+    for e in envs:
+        if e not in ENVS:
+            sys.exit(f"run_transfer.py: unknown env {e} (use {', '.join(ENVS)})")
+    for m in methods:
+        if m == "infobot":
+            sys.exit("run_transfer.py: the InfoBot method is not built yet (issue 5); leave it out of --methods")
+        if m not in METHODS:
+            sys.exit(f"run_transfer.py: unknown method {m} (use {', '.join(METHODS)})")
+    root = a.root or ("runs/transfer" if a.scale == 1.0 else f"runs/transfer-scale-{a.scale:g}")
+    root = os.path.join(ROOT, root) if not os.path.isabs(root) else root
+    results = os.path.join(ROOT, a.results) if not os.path.isabs(a.results) else a.results
+    seeds = list(range(1, a.seeds + 1))
+    command = "tools/run_transfer.py " + " ".join(sys.argv[1:])
+
+    if not a.report_only:
+        ensure_pretrained(methods, envs)
+        jobs = [(e, m, s) for e in envs for m in methods for s in seeds]
+        started = time.time()
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            futures = {pool.submit(run_job, root, e, m, s, a.scale): (e, m, s) for e, m, s in jobs}
+            for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+                d, what, wall = fut.result()
+                print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}"
+                      + (f" in {wall:.0f} s" if wall else ""), flush=True)
+        print(f"all jobs finished in {(time.time() - started) / 60:.1f} min")
+    rows = collect(root, envs, methods, seeds)
+    write_tables(rows, envs, methods, results, command)
+    plot_curves(root, envs, methods, seeds, results)
+
+
+if __name__ == "__main__":
+    main()

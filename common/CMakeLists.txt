@@ -59,10 +59,12 @@ add_library(irvic_bonus STATIC
 target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 
 add_library(irvic_nn STATIC
+  bonus/infobot_bonus.cpp
   bonus/option_bonus_models.cpp
   models/conv_trunk.cpp
   models/flat_parameters.cpp
   models/goal_policy_net.cpp
+  models/infobot_net.cpp
   models/gru.cpp
   models/init.cpp
   models/observation.cpp
@@ -70,6 +72,7 @@ add_library(irvic_nn STATIC
   models/threads.cpp
   methods/a2c.cpp
   methods/goal_a2c.cpp
+  methods/infobot.cpp
   methods/method.cpp
   methods/option_discovery.cpp
   methods/option_schedules.cpp

@@ -9,7 +9,7 @@ namespace irvic::learner {
 
 Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split) : config_(config), split_(split) {
   // The policy acts without the bonus: it needs neither the frozen model nor counts.
-  config_.mutable_method()->mutable_goal()->mutable_bonus()->set_kind(proto::BonusConfig::NONE);
+  if (config_.method().has_goal()) config_.mutable_method()->mutable_goal()->mutable_bonus()->set_kind(proto::BonusConfig::NONE);
 }
 
 EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64_t seed) const {

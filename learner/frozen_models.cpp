@@ -24,7 +24,8 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       model = bonus::make_random_option_encoder(b, view_size);
       break;
     case proto::BonusConfig::IRVIC:
-    case proto::BonusConfig::DIAYN: {
+    case proto::BonusConfig::DIAYN:
+    case proto::BonusConfig::INFOBOT: {
       const std::string run = b.pretrained_run();
       const std::string artifact_dir = run + "/artifact";
       if (!std::filesystem::exists(run + "/config.pbtxt") || !std::filesystem::is_directory(artifact_dir)) {
@@ -34,17 +35,21 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       }
       bonus::FrozenModel m;
       m.source = config::load_run_config(run + "/config.pbtxt");
-      if (!m.source.method().has_options()) {
-        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an option-discovery run");
+      const bool infobot = b.kind() == proto::BonusConfig::INFOBOT;
+      if (infobot ? !m.source.method().has_infobot() : !m.source.method().has_options()) {
+        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " +
+                                 (infobot ? "InfoBot" : "option-discovery") + " run");
       }
       std::string path;
       auto ckpt = load_latest_checkpoint(artifact_dir, &path);
       if (!ckpt) throw std::runtime_error("method.goal.bonus.pretrained_run: no readable checkpoint in " + artifact_dir);
       m.signature = ckpt->model_signature;
       m.parameters = std::move(ckpt->parameters);
-      methods::OptionCurriculum curriculum(m.source.method().options());
-      curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
-      m.state.push_back({"options", {1}, {static_cast<float>(curriculum.num_options())}});
+      if (!infobot) {
+        methods::OptionCurriculum curriculum(m.source.method().options());
+        curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+        m.state.push_back({"options", {1}, {static_cast<float>(curriculum.num_options())}});
+      }
       model = std::move(m);
       break;
     }

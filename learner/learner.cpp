@@ -690,9 +690,9 @@ std::string Learner::start() {
   if (auto frozen = load_frozen_model(s.config)) {
     s.frozen_model.emplace();
     wire::encode_frozen_model(*frozen, &*s.frozen_model);
-    spdlog::info("serving a frozen {} model ({} parameters, {} options) for the exploration bonus",
+    spdlog::info("serving a frozen {} model ({} parameters) from {} for the exploration bonus",
                  proto::BonusConfig::Kind_Name(s.config.method().goal().bonus().kind()), frozen->parameters.size(),
-                 bonus::frozen_option_count(*frozen));
+                 frozen->source.name());
   }
 
   const uint64_t limit = s.config.runtime().max_message_bytes();

@@ -42,6 +42,7 @@ target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire GTest:
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_nn_tests
+  bonus/infobot_bonus_test.cpp
   bonus/option_bonus_models_test.cpp
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the option-discovery results (results/README.md): pretraining
 # runs on FourRooms and the maze (IR-VIC beta 1e-3, beta 1, DIAYN) and on
-# MultiRoom N2S6 / N2S10 (the transfer artifacts: IR-VIC, and DIAYN on N2S6),
-# then their heatmaps.
+# MultiRoom N2S6 / N2S10 (the transfer artifacts: IR-VIC, DIAYN and InfoBot's),
+# then the heatmaps of the option runs.
 #   tools/run_option_results.sh [RUN_ROOT=runs/options] [--only NAME...]
 # Each run is `irvic-learner --embedded-actors 2` on its committed config
 # (reproducible from the seed: max_policy_lag 0, min_actors 2); a finished run
@@ -22,6 +22,9 @@ runs=(
   "multiroom-n2s6-irvic-b1e-2|configs/irvic_multiroom_n2s6.pbtxt|"
   "multiroom-n2s6-diayn|configs/irvic_multiroom_n2s6.pbtxt|--set method.options.objective=DIAYN"
   "multiroom-n2s10-irvic-b1e-2|configs/irvic_multiroom_n2s10.pbtxt|"
+  "infobot-multiroom-n2s6|configs/infobot_multiroom_n2s6.pbtxt|"
+  "infobot-multiroom-n2s10|configs/infobot_multiroom_n2s10.pbtxt|"
+  "multiroom-n2s10-diayn|configs/irvic_multiroom_n2s10.pbtxt|--set method.options.objective=DIAYN"
   "maze-irvic-b1e-3|configs/irvic_maze.pbtxt|"
   "maze-diayn|configs/irvic_maze.pbtxt|--set method.options.objective=DIAYN"
   "maze-irvic-b1|configs/irvic_maze.pbtxt|--set method.options.beta=1"
@@ -42,6 +45,7 @@ for entry in "${runs[@]}"; do
     cp "$dir.log" "$dir/learner.log"
     echo "   $(( $(date +%s) - start )) s"
   fi
+  [[ "$name" == infobot-* ]] && continue  # InfoBot has no options to map
   build/bin/irvic-heatmap --run-dir "$dir" --episodes 2048
   /usr/bin/python3 tools/plot_heatmap.py "$dir/heatmap.json" "results/heatmaps/$name.png"
 done

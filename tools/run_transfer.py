@@ -38,10 +38,12 @@ PRETRAINED = {
     "irvic": {"n3s4": "multiroom-n2s6-irvic-b1e-2", "n5s4": "multiroom-n2s6-irvic-b1e-2",
               "n6s25": "multiroom-n2s10-irvic-b1e-2"},
     "diayn": {"n3s4": "multiroom-n2s6-diayn", "n5s4": "multiroom-n2s6-diayn", "n6s25": "multiroom-n2s10-diayn"},
+    "infobot": {"n3s4": "infobot-multiroom-n2s6", "n5s4": "infobot-multiroom-n2s6", "n6s25": "infobot-multiroom-n2s10"},
 }
 # method -> (bonus kind, kappa per env); the paper's table (algorithm.md section 4).
 METHODS = {
     "irvic": ("IRVIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.01}),
+    "infobot": ("INFOBOT", {"n3s4": 0.001, "n5s4": 0.01, "n6s25": 0.1}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "random": ("RANDOM_NETWORK", {"n3s4": 0.01, "n5s4": 0.01, "n6s25": 0.001}),
@@ -235,7 +237,7 @@ def plot_curves(root, envs, methods, seeds, results):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--envs", default="n3s4,n5s4")
-    p.add_argument("--methods", default="irvic,count,diayn,random,heuristic,none")
+    p.add_argument("--methods", default="irvic,infobot,count,diayn,random,heuristic,none")
     p.add_argument("--seeds", type=int, default=5, help="seeds 1..N")
     p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
     p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
@@ -249,8 +251,6 @@ def main():
         if e not in ENVS:
             sys.exit(f"run_transfer.py: unknown env {e} (use {', '.join(ENVS)})")
     for m in methods:
-        if m == "infobot":
-            sys.exit("run_transfer.py: the InfoBot method is not built yet (issue 5); leave it out of --methods")
         if m not in METHODS:
             sys.exit(f"run_transfer.py: unknown method {m} (use {', '.join(METHODS)})")
     root = a.root or ("runs/transfer" if a.scale == 1.0 else f"runs/transfer-scale-{a.scale:g}")

@@ -26,6 +26,10 @@ void ExplorationBonus::start(const env::VectorEnv& envs) {
   }
   observations_.assign(static_cast<size_t>(n) * envs.observation_size(), 0.0f);
   values_.assign(static_cast<size_t>(n), 1.0f);
+  if (model_) {
+    const std::vector<uint8_t> all(static_cast<size_t>(n), 1);
+    model_->start_episodes(envs.observations(), all.data(), n);
+  }
 }
 
 void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
@@ -39,6 +43,7 @@ void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
     model_->compute(observations_.data(), n, values_.data());
   }
   const bool heuristic = config_.kind() == proto::BonusConfig::HEURISTIC;
+  bool any_done = false;
   for (int i = 0; i < n; ++i) {
     const int x = envs.step_end_positions()[2 * i];
     const int y = envs.step_end_positions()[2 * i + 1];
@@ -49,10 +54,12 @@ void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
     }
     out[i] = kappa * values_[i] / std::sqrt(static_cast<float>(c));
     if (envs.done()[i]) {
+      any_done = true;
       counts_->reset(i);
       if (heuristic) mark_cells(envs, i);
     }
   }
+  if (model_ && any_done) model_->start_episodes(envs.observations(), envs.done(), n);
 }
 
 }  // namespace irvic::bonus

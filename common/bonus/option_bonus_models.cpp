@@ -3,6 +3,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/bonus/infobot_bonus.h"
 #include "common/config/run_config.h"
 
 namespace irvic::bonus {
@@ -91,6 +92,9 @@ std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig
       }
       return std::make_unique<OptionInformationBonus>(*frozen, layout);
     }
+    case proto::BonusConfig::INFOBOT:
+      if (!frozen) throw std::invalid_argument("the INFOBOT bonus needs a frozen model, and the learner sent none");
+      return std::make_unique<InfoBotBonus>(*frozen, layout);
     case proto::BonusConfig::NONE:
     case proto::BonusConfig::COUNT:
     case proto::BonusConfig::HEURISTIC:

@@ -11,11 +11,18 @@ namespace irvic::bonus {
 class StateBonusModel {
  public:
   virtual ~StateBonusModel() = default;
-  // obs [n][layout size] -> out [n]
+  // obs [n][layout size]: the states the envs' steps reached -> out [n]
   virtual void compute(const float* obs, int n, float* out) = 0;
+  // Envs with starting[i] begin an episode at obs[i] (a recurrent model
+  // resets its state there).
+  virtual void start_episodes(const float* obs, const uint8_t* starting, int n) {
+    (void)obs;
+    (void)starting;
+    (void)n;
+  }
 };
 
-// The model behind config.kind() (IRVIC, DIAYN, RANDOM_NETWORK) from the frozen
+// The model behind config.kind() (IRVIC, DIAYN, RANDOM_NETWORK, INFOBOT) from the frozen
 // model the learner served; nullptr for the kinds without one.
 std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig& config, const FrozenModel* frozen,
                                                         const env::ObservationLayout& layout);

@@ -182,16 +182,25 @@ void validate(const RunConfig& c) {
         require(std::isfinite(b.kappa()) && b.kappa() >= 0, "method.goal.bonus.kappa", "must be >= 0");
         require(std::isfinite(b.heuristic_kappa()) && b.heuristic_kappa() >= 0, "method.goal.bonus.heuristic_kappa",
                 "must be >= 0");
-        const bool pretrained =
-            b.kind() == proto::BonusConfig::IRVIC || b.kind() == proto::BonusConfig::DIAYN;
+        const bool pretrained = b.kind() == proto::BonusConfig::IRVIC || b.kind() == proto::BonusConfig::DIAYN ||
+                                b.kind() == proto::BonusConfig::INFOBOT;
         require(!pretrained || !b.pretrained_run().empty(), "method.goal.bonus.pretrained_run",
-                "must name the pretraining run directory for an IRVIC or DIAYN bonus");
+                "must name the pretraining run directory for an IRVIC, DIAYN or INFOBOT bonus");
         require(b.random_options() >= 1 && b.random_options() <= 32, "method.goal.bonus.random_options",
                 "must be in [1, 32]");
         require(b.random_hidden() > 0 && b.random_z_dim() > 0, "method.goal.bonus.random_hidden",
                 "random_hidden and random_z_dim must be positive");
       }
       break;
+    case proto::MethodConfig::kInfobot: {
+      const auto& ib = c.method().infobot();
+      require(ib.hidden() > 0, "method.infobot.hidden", "must be positive");
+      require(ib.z_dim() > 0, "method.infobot.z_dim", "must be positive");
+      require(std::isfinite(ib.reward_scale()), "method.infobot.reward_scale", "must be finite");
+      require(std::isfinite(ib.beta()) && ib.beta() >= 0, "method.infobot.beta", "must be >= 0");
+      require(c.env().goal(), "env.goal", "InfoBot needs a goal (env.goal = true)");
+      break;
+    }
     case proto::MethodConfig::kOptions: {
       const auto& o = c.method().options();
       require(o.hidden() > 0, "method.options.hidden", "must be positive");
@@ -235,8 +244,8 @@ void validate(const RunConfig& c) {
   require(r.min_actors() >= 1, "runtime.min_actors", "must be at least 1");
   require(c.evaluation().episodes() >= 1 && c.evaluation().episodes() <= 4096, "evaluation.episodes",
           "must be in [1, 4096]");
-  require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal(), "evaluation.interval_env_steps",
-          "held-out evaluation needs a goal-driven method (method.goal)");
+  require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal() || c.method().has_infobot(),
+          "evaluation.interval_env_steps", "held-out evaluation needs a goal-driven method (goal or infobot)");
 }
 
 std::string to_text(const RunConfig& config) {

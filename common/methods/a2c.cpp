@@ -45,4 +45,21 @@ int sample_categorical(const float* log_probs, int n, double u) {
   return 0;
 }
 
+torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
+                           std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
+}
+
+void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* actions, float* behaviour_logp) {
+  const int64_t m = log_probs.size(0);
+  const int n = static_cast<int>(log_probs.size(1));
+  const float* lp = log_probs.data_ptr<float>();
+  for (int64_t i = 0; i < m; ++i) {
+    const float* row = lp + i * n;
+    const int a = sample_categorical(row, n, rng.uniform01());
+    actions[i] = a;
+    behaviour_logp[i] = row[a];
+  }
+}
+
 }  // namespace irvic::methods

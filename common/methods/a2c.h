@@ -3,7 +3,22 @@
 // (shared/design/algorithm.md sections 3 and 4).
 #include <torch/torch.h>
 
+#include <string>
+#include <vector>
+
+#include "common/env/random.h"
+#include "common/rollout/rollout.h"
+
 namespace irvic::methods {
+
+// A rollout field as a tensor of `shape`, without a copy (the rollout must
+// outlive it).
+torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
+                           std::vector<int64_t> shape);
+
+// One action per row of log_probs [M, A] (contiguous), sampled with `rng`;
+// writes the actions and their log-probabilities.
+void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* actions, float* behaviour_logp);
 
 // Generalized advantage estimation. rewards, dones: [T, B]; values: [T+1, B]
 // (the last row bootstraps). An episode end (done, time limits included) cuts

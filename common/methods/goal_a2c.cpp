@@ -12,11 +12,6 @@ env::ObservationLayout layout_of(const proto::RunConfig& config) {
   return env::ObservationLayout(config::env_spec(config).view_size);
 }
 
-torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
-                           std::vector<int64_t> shape) {
-  // from_blob does not copy; the batch outlives the update.
-  return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
-}
 
 }  // namespace
 
@@ -58,14 +53,8 @@ void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Ro
   const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
   state_ = net_->gru()->step(net_->features(x), state_);
   const auto log_probs = torch::log_softmax(net_->logits(state_), 1).contiguous();
-  const float* lp = log_probs.data_ptr<float>();
-  float* behaviour = rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_;
-  for (int i = 0; i < num_envs_; ++i) {
-    const float* row = lp + static_cast<size_t>(i) * env::kNumActions;
-    const int a = sample_categorical(row, env::kNumActions, rng_.uniform01());
-    actions[i] = a;
-    behaviour[i] = row[a];
-  }
+  sample_actions(log_probs, rng_, actions,
+                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
 }
 
 void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) {

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "common/methods/goal_a2c.h"
+#include "common/methods/infobot.h"
 #include "common/methods/option_discovery.h"
 
 namespace irvic::methods {
@@ -14,6 +15,8 @@ std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, i
       return std::make_unique<GoalActorPolicy>(config, num_envs, seed, frozen);
     case proto::MethodConfig::kOptions:
       return std::make_unique<OptionActorPolicy>(config, num_envs, seed);
+    case proto::MethodConfig::kInfobot:
+      return std::make_unique<InfoBotActorPolicy>(config, num_envs, seed);
     case proto::MethodConfig::METHOD_NOT_SET:
       break;
   }
@@ -26,6 +29,8 @@ std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& confi
       return std::make_unique<GoalLearner>(config);
     case proto::MethodConfig::kOptions:
       return std::make_unique<OptionLearner>(config);
+    case proto::MethodConfig::kInfobot:
+      return std::make_unique<InfoBotLearner>(config);
     case proto::MethodConfig::METHOD_NOT_SET:
       break;
   }

@@ -22,10 +22,6 @@ int seed_torch(uint64_t seed) {
   return 0;
 }
 
-torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
-                           std::vector<int64_t> shape) {
-  return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
-}
 
 }  // namespace
 
@@ -83,14 +79,8 @@ void OptionActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::
   const auto eps = torch::from_blob(noise, {num_envs_, z_dim});
   const auto z = g.mu + g.sigma * eps;
   const auto log_probs = torch::log_softmax(agent_->policy->logits(agent_->policy->features(x), z), 1).contiguous();
-  const float* lp = log_probs.data_ptr<float>();
-  float* behaviour = rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_;
-  for (int i = 0; i < num_envs_; ++i) {
-    const float* row = lp + static_cast<size_t>(i) * env::kNumActions;
-    const int a = sample_categorical(row, env::kNumActions, rng_.uniform01());
-    actions[i] = a;
-    behaviour[i] = row[a];
-  }
+  sample_actions(log_probs, rng_, actions,
+                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
 }
 
 OptionLearner::OptionLearner(const proto::RunConfig& config)

@@ -1,0 +1,182 @@
+#include "common/methods/infobot.h"
+
+#include <algorithm>
+#include <cstring>
+#include <sstream>
+
+#include "common/config/run_config.h"
+#include "common/methods/a2c.h"
+
+namespace irvic::methods {
+namespace {
+
+namespace field = infobot_field;
+
+std::vector<rollout::FieldSpec> infobot_fields(const proto::InfoBotConfig& c) {
+  return {{field::kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {c.hidden()}, rollout::ValueCheck::Finite},
+          {field::kNoise, rollout::ElementType::F32, rollout::Axis::Steps, {c.z_dim()}, rollout::ValueCheck::Finite}};
+}
+
+
+int seeded(uint64_t seed) {
+  torch::manual_seed(seed);
+  return 0;
+}
+
+}  // namespace
+
+double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps) {
+  if (env_steps < config.beta_delay_env_steps()) return 0.0;
+  if (config.beta_ramp_env_steps() == 0) return 1.0;
+  return std::min(1.0, static_cast<double>(env_steps - config.beta_delay_env_steps()) /
+                           static_cast<double>(config.beta_ramp_env_steps()));
+}
+
+InfoBotActorPolicy::InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
+    : layout_(config::env_spec(config).view_size),
+      num_envs_(num_envs),
+      net_(layout_, config.method().infobot().hidden(), config.method().infobot().z_dim()),
+      params_(*net_),
+      state_(torch::zeros({num_envs, config.method().infobot().hidden()})),
+      rng_(seed) {}
+
+std::vector<rollout::FieldSpec> InfoBotActorPolicy::extra_fields() const {
+  proto::InfoBotConfig c;
+  c.set_hidden(net_->hidden());
+  c.set_z_dim(net_->z_dim());
+  return infobot_fields(c);
+}
+
+std::string InfoBotActorPolicy::model_signature() const { return "infobot:" + params_.signature(); }
+
+void InfoBotActorPolicy::set_parameters(const ParameterView& params) { params_.load(params.flat, params.size); }
+
+void InfoBotActorPolicy::begin_rollout(const env::VectorEnv&, rollout::Rollout& rollout) {
+  std::memcpy(rollout.field(field::kInitialState).bytes.data(), state_.data_ptr<float>(),
+              sizeof(float) * static_cast<size_t>(state_.numel()));
+}
+
+void InfoBotActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
+  torch::InferenceMode inference;
+  const int z_dim = net_->z_dim();
+  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
+  state_ = net_->gru()->step(net_->features(x), state_);
+  const models::Gaussian g = net_->encode(state_, net_->goal(x));
+  float* noise = rollout.field(field::kNoise).as<float>() + static_cast<size_t>(t) * num_envs_ * z_dim;
+  for (int k = 0; k < num_envs_ * z_dim; ++k) noise[k] = static_cast<float>(rng_.normal());
+  const auto z = g.mu + g.sigma * torch::from_blob(noise, {num_envs_, z_dim});
+  const auto log_probs = torch::log_softmax(net_->logits(state_, z), 1).contiguous();
+  sample_actions(log_probs, rng_, actions,
+                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
+}
+
+void InfoBotActorPolicy::after_step(const env::VectorEnv& envs, int, rollout::Rollout&) {
+  torch::InferenceMode inference;
+  for (int i = 0; i < num_envs_; ++i) {
+    if (envs.done()[i]) state_[i].zero_();
+  }
+}
+
+InfoBotLearner::InfoBotLearner(const proto::RunConfig& config)
+    : seeded_(seeded(config.seed())),
+      a2c_(config.a2c()),
+      config_(config.method().infobot()),
+      layout_(config::env_spec(config).view_size),
+      net_(layout_, config_.hidden(), config_.z_dim()),
+      params_(*net_),
+      optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
+
+std::vector<rollout::FieldSpec> InfoBotLearner::extra_fields() const { return infobot_fields(config_); }
+
+std::string InfoBotLearner::model_signature() const { return "infobot:" + params_.signature(); }
+
+Metrics InfoBotLearner::update(const Batch& batch) {
+  const rollout::Rollout& d = batch.data;
+  const int64_t T = d.num_steps();
+  const int64_t B = d.num_envs();
+  const int64_t Z = config_.z_dim();
+  const double beta = config_.beta() * infobot_beta_weight(config_, env_steps_);
+  const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
+  const auto h0 = field_tensor(d, field::kInitialState, torch::kFloat32, {B, config_.hidden()});
+  const auto eps = field_tensor(d, field::kNoise, torch::kFloat32, {T, B, Z});
+  const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
+  const auto rewards = field_tensor(d, rollout::field::kRewards, torch::kFloat32, {T, B});
+  const auto dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
+  const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
+
+  const auto keep = torch::cat({torch::ones({1, B}), 1.0 - dones}, 0).unsqueeze(-1);
+  const auto features = net_->features(obs).view({T + 1, B, -1});
+  const auto states = net_->gru()->sequence(features, h0, keep);  // [T+1, B, H]
+  const auto goals = net_->goal(obs).view({T + 1, B, 2});
+  const models::Gaussian g = net_->encode(states, goals);  // [T+1, B, Z]
+  const auto kl = models::kl_to_standard_normal({g.mu.narrow(0, 0, T), g.sigma.narrow(0, 0, T)});  // [T, B]
+  // The sampled z of the rollout for steps 0..T-1; the bootstrap value uses z's mean.
+  const auto z = torch::cat({g.mu.narrow(0, 0, T) + g.sigma.narrow(0, 0, T) * eps, g.mu.narrow(0, T, 1)}, 0);
+  const auto log_probs = torch::log_softmax(net_->logits(states.narrow(0, 0, T), z.narrow(0, 0, T)), -1);
+  const auto values = net_->value(states, z);  // [T+1, B]
+  const auto logp = log_probs.gather(-1, actions.unsqueeze(-1)).squeeze(-1);
+  const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
+
+  const auto shaped =
+      config_.reward_scale() * rewards - beta * kl.detach() - a2c_.entropy_reward_alpha() * logp.detach();
+  const auto advantages = gae(shaped, values.detach(), dones, a2c_.gamma(), a2c_.gae_lambda());
+  const auto returns = advantages + values.narrow(0, 0, T).detach();
+  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
+
+  const auto policy_loss = -(weights * policy_advantages * logp).mean();
+  const auto value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  const auto kl_mean = kl.mean();
+  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss + beta * kl_mean;
+
+  params_.zero_grad();
+  loss.backward();
+  const float grad_norm = params_.clip_grad_norm(a2c_.max_grad_norm());
+  optimizer_.step();
+  env_steps_ += static_cast<uint64_t>(T * B);
+  ++updates_;
+  last_kl_ = kl_mean.item<double>();
+
+  return {{"policy_loss", policy_loss.item<double>()},
+          {"value_loss", value_loss.item<double>()},
+          {"entropy", entropy.item<double>()},
+          {"grad_norm", grad_norm},
+          {"importance_weight", weights.mean().item<double>()},
+          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
+          {"kl", last_kl_},
+          {"beta", beta}};
+}
+
+bool InfoBotLearner::artifact_improved(std::string* description) {
+  if (infobot_beta_weight(config_, env_steps_) < 1.0 || updates_ % 50 != 0) return false;
+  std::ostringstream o;
+  o << "{\"update\": " << updates_ << ", \"env_steps\": " << env_steps_ << ", \"beta\": " << config_.beta()
+    << ", \"kl\": " << last_kl_ << ", \"objective\": \"infobot\"}";
+  *description = o.str();
+  return true;
+}
+
+std::vector<NamedArray> InfoBotLearner::checkpoint_state() const {
+  const auto& sq = const_cast<models::FlatRmsProp&>(optimizer_).square_avg();
+  NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
+  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
+  // Counters as (high, low) 24-bit halves: floats hold them exactly.
+  NamedArray c{"infobot.counters", {4},
+               {static_cast<float>(env_steps_ >> 24), static_cast<float>(env_steps_ & 0xffffff),
+                static_cast<float>(updates_ >> 24), static_cast<float>(updates_ & 0xffffff)}};
+  return {a, c};
+}
+
+void InfoBotLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+  params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
+  const NamedArray& sq = find_array(state, "rmsprop.square_avg");
+  if (static_cast<int64_t>(sq.values.size()) != params_.size()) {
+    throw std::invalid_argument("checkpoint optimizer state does not match the model size");
+  }
+  std::memcpy(optimizer_.square_avg().data_ptr<float>(), sq.values.data(), sizeof(float) * sq.values.size());
+  const auto& c = find_array(state, "infobot.counters").values;
+  env_steps_ = (static_cast<uint64_t>(c.at(0)) << 24) + static_cast<uint64_t>(c.at(1));
+  updates_ = (static_cast<uint64_t>(c.at(2)) << 24) + static_cast<uint64_t>(c.at(3));
+}
+
+}  // namespace irvic::methods

@@ -1,0 +1,71 @@
+#pragma once
+// InfoBot trained with A2C on goal-driven episodes (the supervised baseline of
+// the paper's Table 1): recurrent, goal through the bottleneck z only,
+// r_t = reward_scale * R_e - beta * KL_t - alpha * log pi, beta * KL_t also in
+// the loss, beta on a schedule of env steps. Its artifact is the frozen
+// encoder of the INFOBOT transfer bonus.
+#include <torch/torch.h>
+
+#include "common/env/random.h"
+#include "common/methods/method.h"
+#include "common/models/flat_parameters.h"
+#include "common/models/infobot_net.h"
+
+namespace irvic::methods {
+
+namespace infobot_field {
+constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
+constexpr const char* kNoise = "eps";        // f32 [T][M][z]: reparameterization noise of z_t
+}  // namespace infobot_field
+
+// beta's weight after `env_steps` steps: 0 for the delay, then a linear ramp to 1.
+double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps);
+
+class InfoBotActorPolicy final : public ActorPolicy {
+ public:
+  InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+  std::vector<rollout::FieldSpec> extra_fields() const override;
+  std::string model_signature() const override;
+  void set_parameters(const ParameterView& params) override;
+  void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) override;
+  void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
+  void after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) override;
+
+ private:
+  env::ObservationLayout layout_;
+  int num_envs_;
+  models::InfoBotNet net_;
+  models::FlatParameters params_;
+  torch::Tensor state_;  // [M, hidden]
+  env::Rng rng_;
+};
+
+class InfoBotLearner final : public LearnerMethod {
+ public:
+  explicit InfoBotLearner(const proto::RunConfig& config);
+  std::vector<rollout::FieldSpec> extra_fields() const override;
+  std::string model_signature() const override;
+  const float* parameters() const override { return params_.data(); }
+  int64_t parameter_count() const override { return params_.size(); }
+  std::vector<NamedArray> actor_state() const override { return {}; }
+  Metrics update(const Batch& batch) override;
+  std::vector<NamedArray> checkpoint_state() const override;
+  void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) override;
+  std::string headline_metric() const override { return "success_rate"; }
+  // Once beta is at full weight: the latest parameters, every 50 updates.
+  bool artifact_improved(std::string* description) override;
+
+ private:
+  int seeded_;  // first member: seeds torch before the network is built
+  proto::A2CConfig a2c_;
+  proto::InfoBotConfig config_;
+  env::ObservationLayout layout_;
+  models::InfoBotNet net_;
+  models::FlatParameters params_;
+  models::FlatRmsProp optimizer_;
+  uint64_t env_steps_ = 0;
+  uint64_t updates_ = 0;
+  double last_kl_ = 0.0;
+};
+
+}  // namespace irvic::methods

@@ -1,10 +1,13 @@
 #include "learner/frozen_models.h"
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <stdexcept>
 
 #include "common/bonus/state_bonus.h"
 #include "common/config/run_config.h"
+#include "common/env/vector_env.h"
 #include "common/methods/option_schedules.h"
 #include "learner/checkpoints.h"
 
@@ -20,9 +23,34 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
     case proto::BonusConfig::COUNT:
     case proto::BonusConfig::HEURISTIC:
       return std::nullopt;
-    case proto::BonusConfig::RANDOM_NETWORK:
+    case proto::BonusConfig::RANDOM_NETWORK: {
       model = bonus::make_random_option_encoder(b, view_size);
+      if (b.random_rescale()) {
+        // States of the transfer env: 20 uniformly random steps in 256 training layouts.
+        env::VectorEnvOptions vo;
+        vo.spec = config::env_spec(config);
+        vo.num_envs = 256;
+        vo.layouts = config::layout_choice(config);
+        vo.seed = env::mix_seed(config.seed(), 31);
+        env::VectorEnv envs(vo);
+        envs.reset_all();
+        env::Rng rng(env::mix_seed(config.seed(), 32));
+        std::vector<int32_t> actions(256);
+        std::vector<float> observations;
+        for (int t = 0; t < 20; ++t) {
+          for (auto& a : actions) a = static_cast<int32_t>(rng.below(env::kNumActions));
+          envs.step(actions.data());
+          for (int i = 0; i < 256; ++i) {
+            const float* o = envs.step_end_observation(i);
+            observations.insert(observations.end(), o, o + envs.observation_size());
+          }
+        }
+        const float scale = bonus::rescale_to_unit_mean(*model, b, observations.data(), 256 * 20,
+                                                        env::ObservationLayout(view_size));
+        spdlog::info("random network bonus rescaled by {:.4g} to a mean of 1 over 5120 states", scale);
+      }
       break;
+    }
     case proto::BonusConfig::IRVIC:
     case proto::BonusConfig::DIAYN:
     case proto::BonusConfig::INFOBOT: {

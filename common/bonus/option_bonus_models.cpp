@@ -1,5 +1,7 @@
 #include "common/bonus/option_bonus_models.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -36,6 +38,9 @@ OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::Observa
   }
   params_->load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
   for (auto& p : agent_->parameters()) p.set_requires_grad(false);
+  for (const auto& a : frozen.state) {
+    if (a.name == "bonus_scale" && a.values.size() == 1) scale_ = a.values[0];
+  }
 }
 
 models::Gaussian OptionModelBonus::option_codes(const torch::Tensor& obs) {
@@ -55,7 +60,7 @@ models::Gaussian OptionModelBonus::option_codes(const torch::Tensor& obs) {
 void OptionInformationBonus::compute(const float* obs, int n, float* out) {
   torch::InferenceMode inference;
   const auto x = torch::from_blob(const_cast<float*>(obs), {n, layout_.size});
-  const auto kl = models::kl_to_standard_normal(option_codes(x)).mean(1).contiguous();  // [n]
+  const auto kl = (scale_ * models::kl_to_standard_normal(option_codes(x)).mean(1)).contiguous();  // [n]
   std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
 }
 
@@ -67,7 +72,7 @@ void DiaynBonus::compute(const float* obs, int n, float* out) {
   const auto f = features.unsqueeze(1).expand({n, num_options_, features.size(1)}).reshape({n * num_options_, -1});
   const auto log_pi =
       torch::log_softmax(agent_->policy->logits(f, z.reshape({n * num_options_, -1})), -1).view({n, num_options_, -1});
-  const auto kl = mean_kl_to_mixture(log_pi).contiguous();
+  const auto kl = (scale_ * mean_kl_to_mixture(log_pi)).contiguous();
   std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
 }
 
@@ -119,6 +124,23 @@ FrozenModel make_random_option_encoder(const proto::BonusConfig& config, int vie
   m.parameters.assign(params.data(), params.data() + params.size());
   m.state.push_back({"options", {1}, {static_cast<float>(config.random_options())}});
   return m;
+}
+
+float rescale_to_unit_mean(FrozenModel& model, const proto::BonusConfig& config, const float* observations, int n,
+                           const env::ObservationLayout& layout) {
+  model.state.erase(std::remove_if(model.state.begin(), model.state.end(),
+                                   [](const rollout::NamedArray& a) { return a.name == "bonus_scale"; }),
+                    model.state.end());
+  auto bonus = make_state_bonus_model(config, &model, layout);
+  std::vector<float> b(static_cast<size_t>(n));
+  bonus->compute(observations, n, b.data());
+  double mean = 0.0;
+  for (float v : b) mean += v;
+  mean /= n;
+  if (!(mean > 0.0) || !std::isfinite(mean)) throw std::runtime_error("the random network's bonus is 0 everywhere");
+  const auto scale = static_cast<float>(1.0 / mean);
+  model.state.push_back({"bonus_scale", {1}, {scale}});
+  return scale;
 }
 
 }  // namespace irvic::bonus

@@ -26,6 +26,7 @@ class OptionModelBonus : public StateBonusModel {
   env::ObservationLayout layout_;
   int max_options_;
   int num_options_;
+  float scale_ = 1.0f;  // the frozen model's "bonus_scale", 1 when it has none
   models::OptionAgent agent_{nullptr};
   std::unique_ptr<models::FlatParameters> params_;
 };

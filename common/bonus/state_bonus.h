@@ -31,4 +31,9 @@ std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig
 // the configured sizes, initialized from random_seed.
 FrozenModel make_random_option_encoder(const proto::BonusConfig& config, int view_size);
 
+// Sets the model's "bonus_scale" so that its mean b over `observations`
+// ([n][layout size]) is 1; returns that scale.
+float rescale_to_unit_mean(FrozenModel& model, const proto::BonusConfig& config, const float* observations, int n,
+                           const env::ObservationLayout& layout);
+
 }  // namespace irvic::bonus

@@ -106,3 +106,23 @@ TEST(FrozenModelBonus, RefusesAModelOfAnotherViewSize) {
   config.set_kind(proto::BonusConfig::IRVIC);
   EXPECT_THROW(bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(7)), std::invalid_argument);
 }
+
+TEST(RandomNetworkBonus, RescalingMakesItsMeanOverTheSampleOne) {
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::RANDOM_NETWORK);
+  auto model = bonus::make_random_option_encoder(config, 3);
+  const auto obs = some_observations(16);
+  const env::ObservationLayout layout(3);
+  std::vector<float> raw(16), scaled(16);
+  bonus::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, raw.data());
+  const float scale = bonus::rescale_to_unit_mean(model, config, obs.data(), 16, layout);
+  bonus::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, scaled.data());
+  double mean = 0.0;
+  for (int i = 0; i < 16; ++i) {
+    mean += scaled[i] / 16.0;
+    EXPECT_NEAR(scaled[i], scale * raw[i], 1e-5 * scale * raw[i]);
+  }
+  EXPECT_NEAR(mean, 1.0, 1e-5);
+  EXPECT_FLOAT_EQ(bonus::rescale_to_unit_mean(model, config, obs.data(), 16, layout), scale)
+      << "rescaling again starts from the raw values";
+}

@@ -71,6 +71,7 @@ class LearnerUnderAttack : public ::testing::Test {
   proto::Envelope rollout_envelope(const std::string& run_id, int actor_id, uint64_t incarnation) {
     auto specs = rollout::common_fields(3);
     specs.push_back({"h0", rollout::ElementType::F32, rollout::Axis::Envs, {128}, rollout::ValueCheck::Finite});
+    specs.push_back({"exploration_bonus", rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite});
     rollout::Rollout r(specs, 5, 4);
     proto::Envelope e = wire::make_envelope(run_id);
     wire::encode_rollout(r, e.mutable_rollout());

@@ -134,6 +134,28 @@ int main(int argc, char** argv) {
     const float scale = oc.scale_inference_positions() ? 1.0f / static_cast<float>(W) : 1.0f;
     const int steps = spec.max_steps;
 
+    // Cells the agent can reach from the layout's start (doors count as
+    // passable): MultiRoom's grid has free cells outside its rooms that no
+    // episode can visit, so spawns and the exact map keep to these.
+    std::vector<uint8_t> reachable(static_cast<size_t>(W) * H, 0);
+    {
+      std::vector<env::Vec2> frontier{base.agent_pos};
+      reachable[static_cast<size_t>(base.agent_pos.y) * W + base.agent_pos.x] = 1;
+      while (!frontier.empty()) {
+        const env::Vec2 p = frontier.back();
+        frontier.pop_back();
+        for (const env::Vec2 d : {env::Vec2{1, 0}, env::Vec2{-1, 0}, env::Vec2{0, 1}, env::Vec2{0, -1}}) {
+          const env::Vec2 q{p.x + d.x, p.y + d.y};
+          if (!base.grid.contains(q) || reachable[static_cast<size_t>(q.y) * W + q.x]) continue;
+          const env::Cell c = base.grid.at(q);
+          if (!env::can_overlap(c) && c.type != env::ObjectType::Door) continue;
+          reachable[static_cast<size_t>(q.y) * W + q.x] = 1;
+          frontier.push_back(q);
+        }
+      }
+    }
+    auto is_reachable = [&](env::Vec2 p) { return reachable[static_cast<size_t>(p.y) * W + p.x] != 0; };
+
     std::vector<Grid2> sums(K, Grid2(W, H)), visits(K, Grid2(W, H)), finals(K, Grid2(W, H));
     torch::InferenceMode inference_mode;
     std::vector<float> obs(static_cast<size_t>(layout.size));
@@ -146,7 +168,9 @@ int main(int argc, char** argv) {
       double empowerment_sum = 0.0;
       std::vector<double> diayn_step(steps, 0.0);
       for (int e = 0; e < episodes; ++e) {
-        env.reset(base);
+        do {
+          env.reset(base);
+        } while (!is_reachable(env.world().agent_pos()));
         const int omega = static_cast<int>(rng.below(static_cast<uint32_t>(K)));
         const env::Vec2 s0 = env.world().agent_pos();
         // All K options run their encoder over the same observations, so that
@@ -227,7 +251,7 @@ int main(int argc, char** argv) {
     }
     for (int y = 0; y < H; ++y) {
       for (int x = 0; x < W; ++x) {
-        if (!env::can_overlap(open.grid.at({x, y}))) continue;
+        if (!env::can_overlap(open.grid.at({x, y})) || !is_reachable({x, y})) continue;
         double total = 0.0;
         for (int dir = 0; dir < 4; ++dir) {
           env::Layout l = open;

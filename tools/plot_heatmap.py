@@ -66,7 +66,9 @@ def main():
     title = args.title or (f"{h['objective']} (beta={beta:g}) on {h['env']}: necessary option information "
                            f"{what}, e = {h['empowerment']:.2f} nats, K = {k}")
     if h.get("doorway_ratio") is not None:
-        title += f", doorway ratio {h['doorway_ratio']:.2f} (exact {h['doorway_ratio_exact']:.2f})"
+        title += f", doorway ratio {h['doorway_ratio']:.2f}"
+        if h.get("doorway_ratio_exact") is not None:
+            title += f" (exact {h['doorway_ratio_exact']:.2f})"
     fig.suptitle(title, fontsize=10)
     fig.savefig(args.out_png, dpi=110, bbox_inches="tight")
     print(f"wrote {args.out_png}")

@@ -97,6 +97,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "output JSON (default: <run-dir>/heatmap.json)");
   CLI11_PARSE(app, argc, argv);
   models::use_single_thread();
+  torch::manual_seed(seed);  // the z noise: a map is a function of --seed
   if (checkpoint_dir.empty()) checkpoint_dir = run_dir + "/artifact";
   if (out_path.empty()) out_path = run_dir + "/heatmap.json";
 

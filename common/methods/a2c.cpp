@@ -1,5 +1,8 @@
 #include "common/methods/a2c.h"
 
+#include <cstring>
+#include <stdexcept>
+
 #include <cmath>
 
 namespace irvic::methods {
@@ -60,6 +63,36 @@ void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* acti
     actions[i] = a;
     behaviour_logp[i] = row[a];
   }
+}
+
+ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
+                                  const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
+                                  const proto::A2CConfig& a2c) {
+  const int64_t T = shaped.size(0);
+  const auto advantages = gae(shaped, values.detach(), dones, a2c.gamma(), a2c.gae_lambda());
+  const auto returns = advantages + values.narrow(0, 0, T).detach();
+  const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  ActorCriticLoss l;
+  l.weights = truncated_importance_weights(logp, behaviour_logp, a2c.importance_clip());
+  l.policy_loss = -(l.weights * policy_advantages * logp).mean();
+  l.value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  return l;
+}
+
+rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer) {
+  const auto& sq = const_cast<models::FlatRmsProp&>(optimizer).square_avg();
+  rollout::NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
+  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
+  return a;
+}
+
+void restore_rmsprop(models::FlatRmsProp& optimizer, const std::vector<rollout::NamedArray>& state,
+                     int64_t parameter_count) {
+  const rollout::NamedArray& sq = rollout::find_array(state, "rmsprop.square_avg");
+  if (static_cast<int64_t>(sq.values.size()) != parameter_count) {
+    throw std::invalid_argument("checkpoint optimizer state does not match the model size");
+  }
+  std::memcpy(optimizer.square_avg().data_ptr<float>(), sq.values.data(), sizeof(float) * sq.values.size());
 }
 
 }  // namespace irvic::methods

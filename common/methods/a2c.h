@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "common/env/random.h"
+#include "common/models/flat_parameters.h"
+#include "common/rollout/named_array.h"
 #include "common/rollout/rollout.h"
+#include "irvic/config.pb.h"
 
 namespace irvic::methods {
 
@@ -35,5 +38,24 @@ torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torc
 
 // Sampling an action from logits with a uniform u in [0, 1): inverse CDF.
 int sample_categorical(const float* log_probs, int n, double u);
+
+// The actor-critic part of an A2C loss: GAE advantages of the shaped rewards
+// [T, B] against values [T+1, B] (which keep their graph), optionally
+// normalized per step, truncated importance weights of logp [T, B] against the
+// behaviour's, and the value regression to the GAE returns.
+struct ActorCriticLoss {
+  torch::Tensor policy_loss;
+  torch::Tensor value_loss;
+  torch::Tensor weights;
+};
+ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
+                                  const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
+                                  const proto::A2CConfig& a2c);
+
+// RMSprop's running average as checkpoint state, and back (checked against
+// the model's size).
+rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer);
+void restore_rmsprop(models::FlatRmsProp& optimizer, const std::vector<rollout::NamedArray>& state,
+                     int64_t parameter_count);
 
 }  // namespace irvic::methods

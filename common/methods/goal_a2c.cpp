@@ -113,13 +113,7 @@ Metrics GoalLearner::update(const Batch& batch) {
   const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
 
   const auto shaped = reward_scale_ * rewards + bonus - a2c_.entropy_reward_alpha() * logp.detach();
-  const auto advantages = gae(shaped, values.detach(), dones, a2c_.gamma(), a2c_.gae_lambda());
-  const auto returns = advantages + values.narrow(0, 0, T).detach();
-  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
-  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
-
-  const auto policy_loss = -(weights * policy_advantages * logp).mean();
-  const auto value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  const auto [policy_loss, value_loss, weights] = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
   const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss;
 
   params_.zero_grad();
@@ -138,20 +132,11 @@ Metrics GoalLearner::update(const Batch& batch) {
           {"bonus_mean", bonus.mean().item<double>()}};
 }
 
-std::vector<NamedArray> GoalLearner::checkpoint_state() const {
-  const auto& sq = const_cast<models::FlatRmsProp&>(optimizer_).square_avg();
-  NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
-  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
-  return {a};
-}
+std::vector<NamedArray> GoalLearner::checkpoint_state() const { return {rmsprop_state(optimizer_)}; }
 
 void GoalLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
-  const NamedArray& sq = find_array(state, "rmsprop.square_avg");
-  if (static_cast<int64_t>(sq.values.size()) != params_.size()) {
-    throw std::invalid_argument("checkpoint optimizer state does not match the model size");
-  }
-  std::memcpy(optimizer_.square_avg().data_ptr<float>(), sq.values.data(), sizeof(float) * sq.values.size());
+  restore_rmsprop(optimizer_, state, params_.size());
 }
 
 }  // namespace irvic::methods

@@ -119,13 +119,7 @@ Metrics InfoBotLearner::update(const Batch& batch) {
 
   const auto shaped =
       config_.reward_scale() * rewards - beta * kl.detach() - a2c_.entropy_reward_alpha() * logp.detach();
-  const auto advantages = gae(shaped, values.detach(), dones, a2c_.gamma(), a2c_.gae_lambda());
-  const auto returns = advantages + values.narrow(0, 0, T).detach();
-  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
-  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
-
-  const auto policy_loss = -(weights * policy_advantages * logp).mean();
-  const auto value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  const auto [policy_loss, value_loss, weights] = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
   const auto kl_mean = kl.mean();
   const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss + beta * kl_mean;
 
@@ -157,9 +151,7 @@ bool InfoBotLearner::artifact_improved(std::string* description) {
 }
 
 std::vector<NamedArray> InfoBotLearner::checkpoint_state() const {
-  const auto& sq = const_cast<models::FlatRmsProp&>(optimizer_).square_avg();
-  NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
-  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
+  const NamedArray a = rmsprop_state(optimizer_);
   // Counters as (high, low) 24-bit halves: floats hold them exactly.
   NamedArray c{"infobot.counters", {4},
                {static_cast<float>(env_steps_ >> 24), static_cast<float>(env_steps_ & 0xffffff),
@@ -169,11 +161,7 @@ std::vector<NamedArray> InfoBotLearner::checkpoint_state() const {
 
 void InfoBotLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
-  const NamedArray& sq = find_array(state, "rmsprop.square_avg");
-  if (static_cast<int64_t>(sq.values.size()) != params_.size()) {
-    throw std::invalid_argument("checkpoint optimizer state does not match the model size");
-  }
-  std::memcpy(optimizer_.square_avg().data_ptr<float>(), sq.values.data(), sizeof(float) * sq.values.size());
+  restore_rmsprop(optimizer_, state, params_.size());
   const auto& c = find_array(state, "infobot.counters").values;
   env_steps_ = (static_cast<uint64_t>(c.at(0)) << 24) + static_cast<uint64_t>(c.at(1));
   updates_ = (static_cast<uint64_t>(c.at(2)) << 24) + static_cast<uint64_t>(c.at(3));

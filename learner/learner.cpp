@@ -560,10 +560,9 @@ struct Learner::State {
     d.parameters.assign(method->parameters(), method->parameters() + method->parameter_count());
     d.method_state = method->checkpoint_state();
     if (best.have) {
-      // Counters as (high, low) 24-bit halves: floats hold them exactly.
-      auto split24 = [](uint64_t v) { return std::vector<float>{static_cast<float>(v >> 24), static_cast<float>(v & 0xffffff)}; };
-      std::vector<float> b = split24(best.version);
-      for (float x : split24(best.env_steps)) b.push_back(x);
+      std::vector<float> b;
+      rollout::append_count(best.version, b);
+      rollout::append_count(best.env_steps, b);
       b.push_back(static_cast<float>(best.validation.episodes));
       b.push_back(static_cast<float>(best.validation.success_rate));
       b.push_back(static_cast<float>(best.validation.average_return));
@@ -612,8 +611,8 @@ struct Learner::State {
       if (a.name == "evaluation.best" && a.values.size() == 8) {
         const auto& b = a.values;
         best.have = true;
-        best.version = (static_cast<uint64_t>(b[0]) << 24) + static_cast<uint64_t>(b[1]);
-        best.env_steps = (static_cast<uint64_t>(b[2]) << 24) + static_cast<uint64_t>(b[3]);
+        best.version = rollout::read_count(&b[0]);
+        best.env_steps = rollout::read_count(&b[2]);
         best.validation = {static_cast<int>(b[4]), b[5], b[6], b[7]};
       } else if (a.name == "evaluation.best_parameters") {
         best.parameters = a.values;

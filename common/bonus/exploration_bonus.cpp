@@ -1,5 +1,6 @@
 #include "common/bonus/exploration_bonus.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -36,14 +37,20 @@ void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
   if (!started()) start(envs);
   const int n = envs.num_envs();
   const size_t obs_size = static_cast<size_t>(envs.observation_size());
+  const bool any_reset = std::any_of(envs.done(), envs.done() + n, [](uint8_t d) { return d != 0; });
   if (model_) {
-    for (int i = 0; i < n; ++i) {
-      std::memcpy(observations_.data() + i * obs_size, envs.step_end_observation(i), sizeof(float) * obs_size);
+    // Only where an episode ended does the reached state differ from the
+    // current observation (the env was reset): copy just then.
+    const float* reached = envs.observations();
+    if (any_reset) {
+      for (int i = 0; i < n; ++i) {
+        std::memcpy(observations_.data() + i * obs_size, envs.step_end_observation(i), sizeof(float) * obs_size);
+      }
+      reached = observations_.data();
     }
-    model_->compute(observations_.data(), n, values_.data());
+    model_->compute(reached, n, values_.data());
   }
   const bool heuristic = config_.kind() == proto::BonusConfig::HEURISTIC;
-  bool any_done = false;
   for (int i = 0; i < n; ++i) {
     const int x = envs.step_end_positions()[2 * i];
     const int y = envs.step_end_positions()[2 * i + 1];
@@ -54,12 +61,11 @@ void ExplorationBonus::after_step(const env::VectorEnv& envs, float* out) {
     }
     out[i] = kappa * values_[i] / std::sqrt(static_cast<float>(c));
     if (envs.done()[i]) {
-      any_done = true;
       counts_->reset(i);
       if (heuristic) mark_cells(envs, i);
     }
   }
-  if (model_ && any_done) model_->start_episodes(envs.observations(), envs.done(), n);
+  if (model_ && any_reset) model_->start_episodes(envs.observations(), envs.done(), n);
 }
 
 }  // namespace irvic::bonus

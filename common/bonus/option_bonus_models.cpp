@@ -38,6 +38,7 @@ OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::Observa
   }
   params_->load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
   for (auto& p : agent_->parameters()) p.set_requires_grad(false);
+  option_one_hots_ = torch::eye(num_options_);
   for (const auto& a : frozen.state) {
     if (a.name == "bonus_scale" && a.values.size() == 1) scale_ = a.values[0];
   }
@@ -50,7 +51,7 @@ models::Gaussian OptionModelBonus::option_codes(const torch::Tensor& obs) {
   const auto base = agent_->encoder->inputs(obs, torch::zeros({n, max_options_}));
   const int64_t width = base.size(1);
   auto inputs = base.unsqueeze(1).expand({n, num_options_, width}).clone();
-  inputs.narrow(2, width - max_options_, num_options_).add_(torch::eye(num_options_));
+  inputs.narrow(2, width - max_options_, num_options_).add_(option_one_hots_);
   const auto flat = inputs.view({n * num_options_, width});
   const auto state = agent_->encoder->gru()->step(flat, torch::zeros({n * num_options_, agent_->encoder->hidden()}));
   const models::Gaussian g = agent_->encoder->head(state);

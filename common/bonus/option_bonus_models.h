@@ -27,6 +27,7 @@ class OptionModelBonus : public StateBonusModel {
   int max_options_;
   int num_options_;
   float scale_ = 1.0f;  // the frozen model's "bonus_scale", 1 when it has none
+  torch::Tensor option_one_hots_;  // [K, K]: added to the option slots of the GRU input
   models::OptionAgent agent_{nullptr};
   std::unique_ptr<models::FlatParameters> params_;
 };

@@ -79,6 +79,26 @@ ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tens
   return l;
 }
 
+float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
+                 float max_norm) {
+  params.zero_grad();
+  loss.backward();
+  const float grad_norm = params.clip_grad_norm(max_norm);
+  optimizer.step();
+  return grad_norm;
+}
+
+Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& entropy, float grad_norm,
+                             const torch::Tensor& logp, const torch::Tensor& behaviour_logp) {
+  return {{"policy_loss", loss.policy_loss.item<double>()},
+          {"value_loss", loss.value_loss.item<double>()},
+          {"entropy", entropy.item<double>()},
+          {"grad_norm", grad_norm},
+          {"importance_weight", loss.weights.mean().item<double>()},
+          // |log pi - log mu|: 0 up to rounding when the rollout is on-policy.
+          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()}};
+}
+
 rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer) {
   const auto& sq = const_cast<models::FlatRmsProp&>(optimizer).square_avg();
   rollout::NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};

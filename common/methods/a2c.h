@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/env/random.h"
+#include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
 #include "common/rollout/named_array.h"
 #include "common/rollout/rollout.h"
@@ -51,6 +52,15 @@ struct ActorCriticLoss {
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
                                   const proto::A2CConfig& a2c);
+
+// One optimizer step on `loss`: gradients, their norm clipped to max_norm,
+// RMSprop. Returns the norm before clipping.
+float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
+                 float max_norm);
+
+// The metrics every actor-critic method reports first, in this order.
+Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& entropy, float grad_norm,
+                             const torch::Tensor& logp, const torch::Tensor& behaviour_logp);
 
 // RMSprop's running average as checkpoint state, and back (checked against
 // the model's size).

@@ -7,15 +7,6 @@
 
 namespace irvic::methods {
 namespace {
-
-env::ObservationLayout layout_of(const proto::RunConfig& config) {
-  return env::ObservationLayout(config::env_spec(config).view_size);
-}
-
-
-}  // namespace
-
-namespace {
 std::vector<rollout::FieldSpec> goal_fields(int hidden) {
   return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {hidden}, rollout::ValueCheck::Finite},
           {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite}};
@@ -24,7 +15,7 @@ std::vector<rollout::FieldSpec> goal_fields(int hidden) {
 
 GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                  const bonus::FrozenModel* frozen)
-    : layout_(layout_of(config)),
+    : layout_(observation_layout(config)),
       num_envs_(num_envs),
       net_(layout_, config.method().goal().hidden()),
       params_(*net_),
@@ -70,19 +61,11 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
   }
 }
 
-namespace {
-// The learner's initial weights follow the run seed.
-int seeded(uint64_t seed) {
-  torch::manual_seed(seed);
-  return 0;
-}
-}  // namespace
-
 GoalLearner::GoalLearner(const proto::RunConfig& config)
-    : seeded_((seeded(config.seed()))),
+    : seeded_(seed_torch(config.seed())),
       a2c_(config.a2c()),
       reward_scale_(config.method().goal().reward_scale()),
-      layout_(layout_of(config)),
+      layout_(observation_layout(config)),
       net_(layout_, config.method().goal().hidden()),
       params_(*net_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
@@ -113,23 +96,14 @@ Metrics GoalLearner::update(const Batch& batch) {
   const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
 
   const auto shaped = reward_scale_ * rewards + bonus - a2c_.entropy_reward_alpha() * logp.detach();
-  const auto [policy_loss, value_loss, weights] = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
-  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss;
+  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
+  const auto loss = ac.policy_loss + a2c_.value_loss_coef() * ac.value_loss;
+  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
 
-  params_.zero_grad();
-  loss.backward();
-  const float grad_norm = params_.clip_grad_norm(a2c_.max_grad_norm());
-  optimizer_.step();
-
-  return {{"policy_loss", policy_loss.item<double>()},
-          {"value_loss", value_loss.item<double>()},
-          {"entropy", entropy.item<double>()},
-          {"grad_norm", grad_norm},
-          {"importance_weight", weights.mean().item<double>()},
-          // |log pi - log mu|: 0 up to rounding when the rollout is on-policy.
-          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
-          {"value_mean", values.mean().item<double>()},
-          {"bonus_mean", bonus.mean().item<double>()}};
+  Metrics m = actor_critic_metrics(ac, entropy, grad_norm, logp, behaviour_logp);
+  m.emplace_back("value_mean", values.mean().item<double>());
+  m.emplace_back("bonus_mean", bonus.mean().item<double>());
+  return m;
 }
 
 std::vector<NamedArray> GoalLearner::checkpoint_state() const { return {rmsprop_state(optimizer_)}; }

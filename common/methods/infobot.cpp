@@ -18,11 +18,6 @@ std::vector<rollout::FieldSpec> infobot_fields(const proto::InfoBotConfig& c) {
 }
 
 
-int seeded(uint64_t seed) {
-  torch::manual_seed(seed);
-  return 0;
-}
-
 }  // namespace
 
 double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps) {
@@ -33,7 +28,7 @@ double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_step
 }
 
 InfoBotActorPolicy::InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
-    : layout_(config::env_spec(config).view_size),
+    : layout_(observation_layout(config)),
       num_envs_(num_envs),
       net_(layout_, config.method().infobot().hidden(), config.method().infobot().z_dim()),
       params_(*net_),
@@ -78,10 +73,10 @@ void InfoBotActorPolicy::after_step(const env::VectorEnv& envs, int, rollout::Ro
 }
 
 InfoBotLearner::InfoBotLearner(const proto::RunConfig& config)
-    : seeded_(seeded(config.seed())),
+    : seeded_(seed_torch(config.seed())),
       a2c_(config.a2c()),
       config_(config.method().infobot()),
-      layout_(config::env_spec(config).view_size),
+      layout_(observation_layout(config)),
       net_(layout_, config_.hidden(), config_.z_dim()),
       params_(*net_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
@@ -119,26 +114,18 @@ Metrics InfoBotLearner::update(const Batch& batch) {
 
   const auto shaped =
       config_.reward_scale() * rewards - beta * kl.detach() - a2c_.entropy_reward_alpha() * logp.detach();
-  const auto [policy_loss, value_loss, weights] = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
+  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
   const auto kl_mean = kl.mean();
-  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss + beta * kl_mean;
-
-  params_.zero_grad();
-  loss.backward();
-  const float grad_norm = params_.clip_grad_norm(a2c_.max_grad_norm());
-  optimizer_.step();
+  const auto loss = ac.policy_loss + a2c_.value_loss_coef() * ac.value_loss + beta * kl_mean;
+  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
   env_steps_ += static_cast<uint64_t>(T * B);
   ++updates_;
   last_kl_ = kl_mean.item<double>();
 
-  return {{"policy_loss", policy_loss.item<double>()},
-          {"value_loss", value_loss.item<double>()},
-          {"entropy", entropy.item<double>()},
-          {"grad_norm", grad_norm},
-          {"importance_weight", weights.mean().item<double>()},
-          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
-          {"kl", last_kl_},
-          {"beta", beta}};
+  Metrics m = actor_critic_metrics(ac, entropy, grad_norm, logp, behaviour_logp);
+  m.emplace_back("kl", last_kl_);
+  m.emplace_back("beta", beta);
+  return m;
 }
 
 bool InfoBotLearner::artifact_improved(std::string* description) {
@@ -152,10 +139,9 @@ bool InfoBotLearner::artifact_improved(std::string* description) {
 
 std::vector<NamedArray> InfoBotLearner::checkpoint_state() const {
   const NamedArray a = rmsprop_state(optimizer_);
-  // Counters as (high, low) 24-bit halves: floats hold them exactly.
-  NamedArray c{"infobot.counters", {4},
-               {static_cast<float>(env_steps_ >> 24), static_cast<float>(env_steps_ & 0xffffff),
-                static_cast<float>(updates_ >> 24), static_cast<float>(updates_ & 0xffffff)}};
+  NamedArray c{"infobot.counters", {4}, {}};
+  rollout::append_count(env_steps_, c.values);
+  rollout::append_count(updates_, c.values);
   return {a, c};
 }
 
@@ -163,8 +149,9 @@ void InfoBotLearner::restore(const std::vector<float>& parameters, const std::ve
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
   restore_rmsprop(optimizer_, state, params_.size());
   const auto& c = find_array(state, "infobot.counters").values;
-  env_steps_ = (static_cast<uint64_t>(c.at(0)) << 24) + static_cast<uint64_t>(c.at(1));
-  updates_ = (static_cast<uint64_t>(c.at(2)) << 24) + static_cast<uint64_t>(c.at(3));
+  if (c.size() != 4) throw std::invalid_argument("checkpoint: bad InfoBot counters");
+  env_steps_ = rollout::read_count(&c[0]);
+  updates_ = rollout::read_count(&c[2]);
 }
 
 }  // namespace irvic::methods

@@ -1,12 +1,25 @@
 #include "common/methods/method.h"
 
+#include <torch/torch.h>
+
 #include <stdexcept>
+
+#include "common/config/run_config.h"
 
 #include "common/methods/goal_a2c.h"
 #include "common/methods/infobot.h"
 #include "common/methods/option_discovery.h"
 
 namespace irvic::methods {
+
+env::ObservationLayout observation_layout(const proto::RunConfig& config) {
+  return env::ObservationLayout(config::env_spec(config).view_size);
+}
+
+int seed_torch(uint64_t seed) {
+  torch::manual_seed(seed);
+  return 0;
+}
 
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                const bonus::FrozenModel* frozen) {

@@ -83,6 +83,12 @@ class LearnerMethod {
   }
 };
 
+// For method implementations: the observation layout of a run's env, and
+// torch's seed (returns 0, so that a first member can seed before the
+// networks are built).
+env::ObservationLayout observation_layout(const proto::RunConfig& config);
+int seed_torch(uint64_t seed);
+
 // `frozen`: the model behind a transfer run's exploration bonus, as the
 // learner served it (nullptr when there is none).
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,

@@ -13,15 +13,6 @@ namespace {
 
 namespace of = option_field;
 
-env::ObservationLayout layout_of(const proto::RunConfig& config) {
-  return env::ObservationLayout(config::env_spec(config).view_size);
-}
-
-int seed_torch(uint64_t seed) {
-  torch::manual_seed(seed);
-  return 0;
-}
-
 
 }  // namespace
 
@@ -36,7 +27,7 @@ std::vector<rollout::FieldSpec> option_fields(const proto::OptionConfig& c) {
 
 OptionActorPolicy::OptionActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
     : config_(config.method().options()),
-      layout_(layout_of(config)),
+      layout_(observation_layout(config)),
       num_envs_(num_envs),
       agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
       params_(*agent_),
@@ -86,7 +77,7 @@ void OptionActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::
 OptionLearner::OptionLearner(const proto::RunConfig& config)
     : config_(config.method().options()),
       a2c_(config.a2c()),
-      layout_(layout_of(config)),
+      layout_(observation_layout(config)),
       diayn_(config_.objective() == proto::OptionConfig::DIAYN),
       position_scale_(config_.scale_inference_positions()
                           ? 1.0f / static_cast<float>(env::make_generator(config::env_spec(config))->width())

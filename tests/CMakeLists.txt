@@ -50,6 +50,7 @@ add_executable(irvic_nn_tests
   models/option_nets_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
+  learner/entropy_loss_test.cpp
   learner/bad_input_test.cpp
 )
 target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)

@@ -3,7 +3,8 @@
 # runs on FourRooms and the maze (IR-VIC beta 1e-3, beta 1, DIAYN) and on
 # MultiRoom N2S6 / N2S10 (the transfer artifacts: IR-VIC, DIAYN and InfoBot's),
 # then the heatmaps of the option runs.
-#   tools/run_option_results.sh [RUN_ROOT=runs/options] [--only NAME...]
+#   tools/run_option_results.sh [RUN_ROOT=runs/options] [NAME...]
+# NAME may also be multiroom-n2s10-irvic-b<BETA> for any beta (the sweep).
 # Each run is `irvic-learner --embedded-actors 2` on its committed config
 # (reproducible from the seed: max_policy_lag 0, min_actors 2); a finished run
 # (its final checkpoint at the step budget exists) is not run again.
@@ -29,6 +30,15 @@ runs=(
   "maze-diayn|configs/irvic_maze.pbtxt|--set method.options.objective=DIAYN"
   "maze-irvic-b1|configs/irvic_maze.pbtxt|--set method.options.beta=1"
 )
+# The N6S25 beta sweep's encoders: any requested multiroom-n2s10-irvic-b<BETA>
+# not listed above is the N2S10 config at that beta (b0 is VIC).
+for name in "${only[@]}"; do
+  [[ "$name" =~ ^multiroom-n2s10-irvic-b(.+)$ ]] || continue
+  beta="${BASH_REMATCH[1]}"
+  if [[ ! " ${runs[*]} " =~ " $name|" ]]; then
+    runs+=("$name|configs/irvic_multiroom_n2s10.pbtxt|--set method.options.beta=$beta")
+  fi
+done
 for entry in "${runs[@]}"; do
   IFS='|' read -r name config extra <<< "$entry"
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $name " ]]; then continue; fi

@@ -6,6 +6,7 @@ and learning curves from the runs' held-out evaluations.
     tools/run_transfer.py [--envs n3s4,n5s4] [--methods irvic,count,...] [--seeds 5]
                           [--scale 1.0] [--jobs 1] [--root runs/transfer] [--results results]
     tools/run_transfer.py --report-only          # tables and plots from finished runs
+    tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-2 --seeds 3   # N6S25 validation return vs beta
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
 configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A job
@@ -13,7 +14,10 @@ whose evaluation.json exists is finished and is not run again; an interrupted
 one resumes from its checkpoint. Missing pretraining artifacts (IR-VIC, DIAYN)
 are made first with tools/run_option_results.sh. `--scale` multiplies the step
 budgets and validation intervals (quick checks; such runs go to their own
-root). Writes <results>/table1.csv, table1.md and curves/<env>.png.
+root). `--set FIELD=VALUE` overrides a config field in every job. Writes
+<results>/table1.csv, table1.md and curves/<env>.png; the beta sweep pretrains
+an N2S10 encoder per beta (tools/run_option_results.sh
+multiroom-n2s10-irvic-b<BETA>) and writes beta_sweep.csv and beta_sweep.png.
 """
 import argparse
 import concurrent.futures
@@ -40,13 +44,20 @@ PRETRAINED = {
     "diayn": {"n3s4": "multiroom-n2s6-diayn", "n5s4": "multiroom-n2s6-diayn", "n6s25": "multiroom-n2s10-diayn"},
     "infobot": {"n3s4": "infobot-multiroom-n2s6", "n5s4": "infobot-multiroom-n2s6", "n6s25": "infobot-multiroom-n2s10"},
 }
-# method -> (bonus kind, kappa per env); the paper's table (algorithm.md section 4).
+# method -> (bonus kind, kappa per env): the paper's table (algorithm.md section
+# 4), except where our frozen model's bonus has another scale than the
+# authors'. There kappa was picked as the paper did (best sample complexity on
+# the transfer task), on the N5S4 validation layouts, seeds 1-3, best
+# validation success, and kept for N3S4:
+#   IR-VIC   0.1: 0.14 / 0.45 / 0.40   0.03: 1.00 / 1.00 / 1.00   0.01: 0.17 / 0.45 / -
+#   random   0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
+#   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
 METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.01}),
-    "infobot": ("INFOBOT", {"n3s4": 0.001, "n5s4": 0.01, "n6s25": 0.1}),
+    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.01}),
+    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
-    "random": ("RANDOM_NETWORK", {"n3s4": 0.01, "n5s4": 0.01, "n6s25": 0.001}),
+    "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.001}),
     "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "none": ("NONE", {"n3s4": 0.0, "n5s4": 0.0, "n6s25": 0.0}),
 }
@@ -69,16 +80,32 @@ def job_dir(root, env, method, seed):
 
 def ensure_pretrained(methods, envs):
     needed = sorted({PRETRAINED[m][e] for m in methods if m in PRETRAINED for e in envs})
-    missing = [n for n in needed
-               if not os.path.exists(os.path.join(ROOT, "runs/options", n, "artifact", "artifact.json"))]
+    pretrain(needed)
+
+
+def pretrain(names):
+    missing = pretraining_missing(names)
     if missing:
         print(f"pretraining first: {' '.join(missing)}", flush=True)
         subprocess.run([os.path.join(ROOT, "tools/run_option_results.sh"), "runs/options", *missing], check=True,
                        cwd=ROOT)
 
 
-def run_job(root, env, method, seed, scale):
-    d = job_dir(root, env, method, seed)
+def sweep_encoder(beta):
+    """The N2S10 pretraining run behind one point of the beta sweep (b0 is VIC)."""
+    return f"multiroom-n2s10-irvic-b{beta}"
+
+
+def sweep_dir(root, beta, seed):
+    return os.path.join(root, "n6s25-beta-sweep", f"b{beta}", f"seed-{seed}")
+
+
+def pretraining_missing(names):
+    return [n for n in names if not os.path.exists(os.path.join(ROOT, "runs/options", n, "artifact", "artifact.json"))]
+
+
+def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
+    d = d or job_dir(root, env, method, seed)
     if os.path.exists(os.path.join(d, "evaluation.json")):
         return d, "done before", 0.0
     config, budget, interval = ENVS[env]
@@ -87,8 +114,10 @@ def run_job(root, env, method, seed, scale):
             f"method.goal.bonus.kind={kind}", f"method.goal.bonus.kappa={kappas[env]}",
             f"runtime.total_env_steps={max(1, int(budget * scale))}",
             f"evaluation.interval_env_steps={max(1, int(interval * scale))}"]
-    if method in PRETRAINED:
-        sets.append(f"method.goal.bonus.pretrained_run={os.path.join(ROOT, 'runs/options', PRETRAINED[method][env])}")
+    sets += overrides
+    encoder = encoder or PRETRAINED.get(method, {}).get(env)
+    if encoder:
+        sets.append(f"method.goal.bonus.pretrained_run={os.path.join(ROOT, 'runs/options', encoder)}")
     os.makedirs(d, exist_ok=True)
     cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, config), "--actors", "2", "--run-dir", d,
            "--url", "tcp://127.0.0.1:*"]
@@ -234,6 +263,67 @@ def plot_curves(root, envs, methods, seeds, results):
         print(f"wrote {path}")
 
 
+def final_validation(d):
+    """(success, average return) of the last validation evaluation of a finished job."""
+    last = None
+    with open(os.path.join(d, "evaluation.csv")) as f:
+        for r in csv.DictReader(f):
+            if r["split"] == "validation":
+                last = r
+    return float(last["success_rate"]), float(last["average_return"])
+
+
+def write_beta_sweep(root, betas, seeds, results, command):
+    points = []
+    for beta in betas:
+        done = [sweep_dir(root, beta, s) for s in seeds
+                if os.path.exists(os.path.join(sweep_dir(root, beta, s), "evaluation.json"))]
+        vals = [final_validation(d) for d in done]
+        points.append((beta, [v[0] for v in vals], [v[1] for v in vals]))
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, "beta_sweep.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["beta", "seeds", "validation_success_mean", "validation_success_se", "validation_return_mean",
+                    "validation_return_se"])
+        for beta, succ, ret in points:
+            w.writerow([beta, len(succ), *mean_se(succ), *mean_se(ret)])
+    print(f"wrote {results}/beta_sweep.csv")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (apt-get install python3-matplotlib); no sweep plot", file=sys.stderr)
+        return
+    drawn = [(b, r) for b, _, r in points if r]
+    if not drawn:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    stats = [mean_se(r) for _, r in drawn]
+    ax.errorbar(range(len(drawn)), [m for m, _ in stats], yerr=[se if math.isfinite(se) else 0.0 for _, se in stats],
+                marker="o", capsize=4)
+    ax.set_xticks(range(len(drawn)))
+    ax.set_xticklabels([f"{b}\n(n={len(r)})" for b, r in drawn])
+    ax.set_xlabel("beta of the N2-S10 IR-VIC encoder (0: VIC)")
+    ax.set_ylabel("final average return, validation layouts")
+    ax.set_title("IR-VIC bonus on MultiRoom-N6-S25: beta sweep")
+    path = os.path.join(results, "beta_sweep.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {path} ({command})")
+
+
+def run_all(jobs, a):
+    started = time.time()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+        futures = {pool.submit(run_job, *job): job for job in jobs}
+        for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            d, what, wall = fut.result()
+            print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else ""),
+                  flush=True)
+    print(f"all jobs finished in {(time.time() - started) / 60:.1f} min")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--envs", default="n3s4,n5s4")
@@ -244,6 +334,11 @@ def main():
     p.add_argument("--root", default=None, help="run root (default runs/transfer, or runs/transfer-scale-S)")
     p.add_argument("--results", default="results")
     p.add_argument("--report-only", action="store_true")
+    p.add_argument("--beta-sweep", default=None, metavar="BETAS",
+                   help="instead of the table: IR-VIC on N6S25 with an N2S10 encoder per beta, e.g. 0,1e-6,1e-4,1e-2; "
+                        "writes <results>/beta_sweep.csv and .png")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="config override for every job (repeatable; use a separate --root for such runs)")
     a = p.parse_args()
     envs = [e for e in a.envs.split(",") if e]
     methods = [m for m in a.methods.split(",") if m]
@@ -259,17 +354,22 @@ def main():
     seeds = list(range(1, a.seeds + 1))
     command = "tools/run_transfer.py " + " ".join(sys.argv[1:])
 
+    if a.beta_sweep is not None:
+        betas = [b for b in a.beta_sweep.split(",") if b]
+        for b in betas:
+            try:
+                float(b)
+            except ValueError:
+                sys.exit(f"run_transfer.py: --beta-sweep takes numbers, got {b!r}")
+        if not a.report_only:
+            pretrain([sweep_encoder(b) for b in betas])
+            run_all([(root, "n6s25", "irvic", s, a.scale, a.set, sweep_encoder(b), sweep_dir(root, b, s))
+                     for b in betas for s in seeds], a)
+        write_beta_sweep(root, betas, seeds, results, command)
+        return
     if not a.report_only:
         ensure_pretrained(methods, envs)
-        jobs = [(e, m, s) for e in envs for m in methods for s in seeds]
-        started = time.time()
-        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-            futures = {pool.submit(run_job, root, e, m, s, a.scale): (e, m, s) for e, m, s in jobs}
-            for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-                d, what, wall = fut.result()
-                print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}"
-                      + (f" in {wall:.0f} s" if wall else ""), flush=True)
-        print(f"all jobs finished in {(time.time() - started) / 60:.1f} min")
+        run_all([(root, e, m, s, a.scale, a.set) for e in envs for m in methods for s in seeds], a)
     rows = collect(root, envs, methods, seeds)
     write_tables(rows, envs, methods, results, command)
     plot_curves(root, envs, methods, seeds, results)

@@ -170,6 +170,8 @@ void validate(const RunConfig& c) {
   require_finite_positive(a.max_grad_norm(), "a2c.max_grad_norm");
   require(std::isfinite(a.entropy_reward_alpha()) && a.entropy_reward_alpha() >= 0, "a2c.entropy_reward_alpha",
           "must be >= 0");
+  require(std::isfinite(a.entropy_loss_coef()) && a.entropy_loss_coef() >= 0, "a2c.entropy_loss_coef",
+          "must be >= 0");
   require(std::isfinite(a.importance_clip()) && a.importance_clip() >= 0, "a2c.importance_clip", "must be >= 0");
 
   switch (c.method().method_case()) {

@@ -29,6 +29,7 @@ TEST(RunConfigTest, DefaultsFillEveryFieldAndTheGoalMethod) {
   EXPECT_FLOAT_EQ(c.a2c().gae_lambda(), 0.95f);
   EXPECT_FLOAT_EQ(c.a2c().max_grad_norm(), 0.5f);
   EXPECT_FLOAT_EQ(c.a2c().entropy_reward_alpha(), 1e-3f);
+  EXPECT_FLOAT_EQ(c.a2c().entropy_loss_coef(), 0.0f);
   EXPECT_EQ(c.runtime().max_policy_lag(), 0);
   EXPECT_EQ(c.runtime().learner_url(), "tcp://127.0.0.1:5555");
   EXPECT_NO_THROW(config::validate(c));
@@ -70,6 +71,7 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
   check("a2c.lr=-1", "a2c.lr");
   check("a2c.gamma=1.5", "a2c.gamma");
   check("a2c.batch_envs=0", "a2c.batch_envs");
+  check("a2c.entropy_loss_coef=-0.01", "a2c.entropy_loss_coef");
   check("runtime.max_policy_lag=-1", "runtime.max_policy_lag");
   check("runtime.actor_timeout_s=0.5", "runtime.actor_timeout_s");
   check("env.name=MultiRoom-N2", "env");

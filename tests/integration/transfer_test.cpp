@@ -2,10 +2,12 @@
 // MultiRoom-N3-S4 within the paper's 5e5-step budget and reports held-out
 // success on the fixed test layouts. A run is a function of its seed on one
 // machine (max_policy_lag 0, min_actors 2), but floating-point results differ
-// between machines, so the margins cover other trajectories: over seeds 1-5
-// here the best-by-validation test success was 0.98-1.00 and the final
-// 0.75-1.00; seed 1 in a fresh Debian 12 container gave 0.69 and 0.54; with
-// no bonus the success stays near 0.09 (results/table1.md).
+// between machines, so the margins cover other trajectories. The test pins
+// 64 envs per update and no entropy loss (the config's 16 envs with the
+// entropy loss learn N5S4, but on N3S4 seeds 1-5 gave best-by-validation
+// 1.00 in four seeds and 0.00 in one): with 64, seeds 1-5 gave best 0.98-1.00
+// and final 0.75-1.00 here, 0.69 and 0.54 for seed 1 in a fresh Debian 12
+// container; with no bonus the success stays near 0.09.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,7 +26,9 @@ TEST(TransferTest, CountBonusLearnsMultiRoomN3S4OnHeldOutLayouts) {
   fs::create_directories(run_dir);
   Process learner({bin + "/irvic-learner", "--config", source + "/configs/transfer/multiroom_n3s4.pbtxt", "--run-dir",
                    run_dir, "--embedded-actors", "2", "--set", "runtime.learner_url=inproc://transfer", "--set",
-                   "runtime.min_actors=2", "--set", "method.goal.bonus.kind=COUNT", "--set", "seed=1", "--quiet"},
+                   "runtime.min_actors=2", "--set", "method.goal.bonus.kind=COUNT", "--set", "seed=1", "--set",
+                   "a2c.batch_envs=64", "--set", "runtime.envs_per_actor=32", "--set", "a2c.entropy_loss_coef=0",
+                   "--quiet"},
                   run_dir + "/learner.log");
   ASSERT_EQ(learner.wait(400), 0) << read_text(run_dir + "/learner.log");
   const auto e = nlohmann::json::parse(read_text(run_dir + "/evaluation.json"));

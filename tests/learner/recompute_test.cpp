@@ -4,10 +4,7 @@
 // carried between rollouts and episodes ending inside them.
 #include <gtest/gtest.h>
 
-#include "actor/rollout_recorder.h"
-#include "common/config/run_config.h"
-#include "common/methods/goal_a2c.h"
-#include "learner/batcher.h"
+#include "tests/learner/goal_rollouts.h"
 
 using namespace irvic;
 
@@ -18,34 +15,12 @@ TEST(RecomputeTest, LearnerLogProbsMatchTheActorsBehaviourLogProbs) {
   methods::GoalLearner learner(cfg);
   methods::GoalActorPolicy policy(cfg, 8, 5);
 
-  env::VectorEnvOptions vo;
-  vo.spec = config::env_spec(cfg);
-  vo.num_envs = 8;
-  vo.layouts = config::layout_choice(cfg);
-  vo.seed = 3;
-  env::VectorEnv envs(vo);
-  envs.reset_all();
-  auto specs = rollout::common_fields(3);
-  for (auto& f : policy.extra_fields()) specs.push_back(f);
-  rollout::Rollout r(specs, 5, 8);
-  actor::RolloutRecorder recorder(envs, r);
-  learner::Batcher batcher(specs, 5, 3);
-
+  irvic::testing::GoalRollouts rollouts(cfg, policy);
   int episodes = 0;
   for (uint64_t version = 0; version < 6; ++version) {
     policy.set_parameters({version, learner.parameters(), learner.parameter_count(), {}});
-    actor::collect_rollout(envs, policy, recorder, r, version);
-    episodes += static_cast<int>(r.episodes.size());
-    learner::QueuedRollout q;
-    q.message = std::make_unique<proto::Envelope>();
-    wire::encode_rollout(r, q.message->mutable_rollout());
-    q.view = wire::validate_rollout(q.message->rollout(), specs, 5, 8);
-    q.num_envs = 8;
-    const methods::Metrics m = learner.update(batcher.assemble({&q}));
-    double gap = -1;
-    for (const auto& [k, v] : m) {
-      if (k == "logp_gap") gap = v;
-    }
+    const double gap = irvic::testing::metric(learner.update(rollouts.next(version)), "logp_gap");
+    episodes += rollouts.episodes_in_last();
     EXPECT_GE(gap, 0.0);
     EXPECT_LT(gap, 1e-5) << "version " << version;
   }

@@ -79,6 +79,11 @@ ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tens
   return l;
 }
 
+torch::Tensor actor_critic_objective(const torch::Tensor& policy_loss, const torch::Tensor& value_loss,
+                                     const torch::Tensor& entropy, const proto::A2CConfig& a2c) {
+  return policy_loss + a2c.value_loss_coef() * value_loss - a2c.entropy_loss_coef() * entropy;
+}
+
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
                  float max_norm) {
   params.zero_grad();

@@ -53,6 +53,11 @@ ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tens
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
                                   const proto::A2CConfig& a2c);
 
+// The actor-critic part of every method's loss: policy + value_loss_coef *
+// value - entropy_loss_coef * entropy.
+torch::Tensor actor_critic_objective(const torch::Tensor& policy_loss, const torch::Tensor& value_loss,
+                                     const torch::Tensor& entropy, const proto::A2CConfig& a2c);
+
 // One optimizer step on `loss`: gradients, their norm clipped to max_norm,
 // RMSprop. Returns the norm before clipping.
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,

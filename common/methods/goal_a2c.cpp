@@ -97,7 +97,7 @@ Metrics GoalLearner::update(const Batch& batch) {
 
   const auto shaped = reward_scale_ * rewards + bonus - a2c_.entropy_reward_alpha() * logp.detach();
   const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
-  const auto loss = ac.policy_loss + a2c_.value_loss_coef() * ac.value_loss - a2c_.entropy_loss_coef() * entropy;
+  const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_);
   const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
 
   Metrics m = actor_critic_metrics(ac, entropy, grad_norm, logp, behaviour_logp);

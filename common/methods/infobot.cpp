@@ -116,8 +116,7 @@ Metrics InfoBotLearner::update(const Batch& batch) {
       config_.reward_scale() * rewards - beta * kl.detach() - a2c_.entropy_reward_alpha() * logp.detach();
   const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
   const auto kl_mean = kl.mean();
-  const auto loss = ac.policy_loss + a2c_.value_loss_coef() * ac.value_loss + beta * kl_mean -
-                    a2c_.entropy_loss_coef() * entropy;
+  const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_) + beta * kl_mean;
   const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
   env_steps_ += static_cast<uint64_t>(T * B);
   ++updates_;

@@ -202,7 +202,7 @@ Metrics OptionLearner::update(const Batch& batch) {
   const auto policy_loss = -(weights * policy_advantages * logp).mean();
   const auto value_loss = (returns - values).pow(2).mean();
   const auto kl_loss = beta * kl.mean();
-  const auto loss = policy_loss + a2c_.value_loss_coef() * value_loss + kl_loss - a2c_.entropy_loss_coef() * entropy;
+  const auto loss = actor_critic_objective(policy_loss, value_loss, entropy, a2c_) + kl_loss;
   const auto inference_loss = -log_q_taken.mean();
 
   params_.zero_grad();

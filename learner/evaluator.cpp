@@ -1,11 +1,14 @@
 #include "learner/evaluator.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "common/config/run_config.h"
 #include "common/env/vector_env.h"
 
 namespace irvic::learner {
+
+uint64_t final_test_seed(const proto::RunConfig& config) { return env::mix_seed(config.seed(), 1u << 30); }
 
 Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split) : config_(config), split_(split) {
   // The policy acts without the bonus: it needs neither the frozen model nor counts.
@@ -30,6 +33,13 @@ EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64
 
   std::vector<uint8_t> finished(static_cast<size_t>(n), 0);
   std::vector<int32_t> actions(static_cast<size_t>(n), 0);
+  // Rooms are copied at the start: a finished env is reset onto another layout.
+  std::vector<std::vector<env::Room>> rooms(static_cast<size_t>(n));
+  std::vector<int> furthest_room(static_cast<size_t>(n), -1);
+  for (int i = 0; i < n; ++i) {
+    rooms[i] = envs.env(i).layout().rooms;
+    furthest_room[i] = env::room_index(rooms[i], {envs.positions()[2 * i], envs.positions()[2 * i + 1]});
+  }
   EvaluationResult r;
   r.episodes = n;
   int remaining = n;
@@ -38,8 +48,12 @@ EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64
     envs.step(actions.data());
     policy->after_step(envs, 0, scratch);
     for (int i = 0; i < n; ++i) {
-      if (!envs.done()[i] || finished[i]) continue;
+      if (finished[i]) continue;
+      const env::Vec2 end{envs.step_end_positions()[2 * i], envs.step_end_positions()[2 * i + 1]};
+      furthest_room[i] = std::max(furthest_room[i], env::room_index(rooms[i], end));
+      if (!envs.done()[i]) continue;
       finished[i] = 1;
+      r.rooms_reached += furthest_room[i] + 1;
       --remaining;
       r.success_rate += envs.terminated()[i] && envs.rewards()[i] > 0.0f ? 1.0 : 0.0;
       r.average_return += envs.episode_returns()[i];
@@ -49,6 +63,7 @@ EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64
   r.success_rate /= n;
   r.average_return /= n;
   r.episode_length /= n;
+  r.rooms_reached /= n;
   return r;
 }
 

@@ -495,9 +495,9 @@ struct Learner::State {
     const std::string path = opt.run_dir + "/evaluation.csv";
     const bool fresh = !fs::exists(path);
     std::ofstream f(path, std::ios::app);
-    if (fresh) f << "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s\n";
+    if (fresh) f << "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s,rooms_reached\n";
     f << steps << ',' << v << ',' << split << ',' << parameters << ',' << r.episodes << ',' << r.success_rate << ','
-      << r.average_return << ',' << r.episode_length << ',' << elapsed() << '\n';
+      << r.average_return << ',' << r.episode_length << ',' << elapsed() << ',' << r.rooms_reached << '\n';
   }
 
   void maybe_validate() {
@@ -506,8 +506,8 @@ struct Learner::State {
     next_validation_steps = (env_steps / interval + 1) * interval;
     const EvaluationResult r = validator->run(view_of(method->parameters(), version), env::mix_seed(config.seed(), env_steps));
     append_evaluation("validation", "current", version, env_steps, r);
-    spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f} over {} episodes", env_steps, version,
-                 r.success_rate, r.average_return, r.episodes);
+    spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
+                 env_steps, version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
     if (!best.have || r.average_return > best.validation.average_return) {
       best.have = true;
       best.version = version;
@@ -521,13 +521,14 @@ struct Learner::State {
   // on the test layouts, into evaluation.csv and evaluation.json.
   void final_test() {
     if (!tester) return;
-    const uint64_t seed = env::mix_seed(config.seed(), 1u << 30);
+    const uint64_t seed = final_test_seed(config);
     const EvaluationResult final_r = tester->run(view_of(method->parameters(), version), seed);
     append_evaluation("test", "final", version, env_steps, final_r);
     auto result_json = [](const EvaluationResult& r) {
       std::ostringstream o;
       o << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << r.success_rate
-        << ", \"average_return\": " << r.average_return << ", \"episode_length\": " << r.episode_length << "}";
+        << ", \"average_return\": " << r.average_return << ", \"episode_length\": " << r.episode_length
+        << ", \"rooms_reached\": " << r.rooms_reached << "}";
       return o.str();
     };
     std::ostringstream json;
@@ -567,6 +568,7 @@ struct Learner::State {
       b.push_back(static_cast<float>(best.validation.success_rate));
       b.push_back(static_cast<float>(best.validation.average_return));
       b.push_back(static_cast<float>(best.validation.episode_length));
+      b.push_back(static_cast<float>(best.validation.rooms_reached));
       d.method_state.push_back({"evaluation.best", {static_cast<int64_t>(b.size())}, b});
       d.method_state.push_back({"evaluation.best_parameters", {static_cast<int64_t>(best.parameters.size())}, best.parameters});
     }
@@ -608,12 +610,13 @@ struct Learner::State {
     }
     method->restore(d->parameters, d->method_state);
     for (const auto& a : d->method_state) {
-      if (a.name == "evaluation.best" && a.values.size() == 8) {
+      // 8 values before rooms_reached was recorded, 9 since.
+      if (a.name == "evaluation.best" && (a.values.size() == 8 || a.values.size() == 9)) {
         const auto& b = a.values;
         best.have = true;
         best.version = rollout::read_count(&b[0]);
         best.env_steps = rollout::read_count(&b[2]);
-        best.validation = {static_cast<int>(b[4]), b[5], b[6], b[7]};
+        best.validation = {static_cast<int>(b[4]), b[5], b[6], b[7], b.size() == 9 ? b[8] : 0.0};
       } else if (a.name == "evaluation.best_parameters") {
         best.parameters = a.values;
       }

@@ -51,6 +51,7 @@ add_executable(irvic_nn_tests
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/entropy_loss_test.cpp
+  learner/evaluator_test.cpp
   learner/bad_input_test.cpp
 )
 target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
@@ -64,5 +65,5 @@ target_link_libraries(irvic_integration_tests PRIVATE nlohmann_json::nlohmann_js
 target_include_directories(irvic_integration_tests PRIVATE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(irvic_integration_tests PRIVATE
   IRVIC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap)
+add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap irvic-evaluate)
 gtest_discover_tests(irvic_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)

@@ -19,3 +19,6 @@ target_link_libraries(irvic-bench-runtime PRIVATE irvic_learner irvic_actor CLI1
 add_executable(irvic-heatmap heatmap/main.cpp)
 target_link_libraries(irvic-heatmap PRIVATE irvic_learner nlohmann_json::nlohmann_json CLI11::CLI11)
 target_precompile_headers(irvic-heatmap PRIVATE <torch/torch.h>)
+
+add_executable(irvic-evaluate evaluate/main.cpp)
+target_link_libraries(irvic-evaluate PRIVATE irvic_learner irvic_actor CLI11::CLI11)

@@ -4,7 +4,7 @@ goal-driven A2C on MultiRoom with each method's exploration bonus, then Table 1
 and learning curves from the runs' held-out evaluations.
 
     tools/run_transfer.py [--envs n3s4,n5s4] [--methods irvic,count,...] [--seeds 5]
-                          [--scale 1.0] [--jobs 1] [--root runs/transfer] [--results results]
+                          [--scale 1.0] [--jobs 1] [--root runs/transfer] [--results DIR]
     tools/run_transfer.py --report-only          # tables and plots from finished runs
     tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-2 --seeds 3   # N6S25 validation return vs beta
 
@@ -144,6 +144,23 @@ def mean_se(xs):
     return m, math.sqrt(var / len(xs))
 
 
+def final_test_rooms_reached(d, e):
+    """Rooms reached by the final parameters on the test layouts: from
+    evaluation.json, or for runs that predate the measure from irvic-evaluate
+    on the run's last checkpoint (the same evaluation, same seed), cached in
+    the run dir."""
+    if "rooms_reached" in e["final"]["test"]:
+        return e["final"]["test"]["rooms_reached"]
+    cache = os.path.join(d, "final_test_rooms_reached")
+    if not os.path.exists(cache):
+        out = subprocess.run([os.path.join(ROOT, "build/bin/irvic-evaluate"), "--run-dir", d], check=True,
+                             capture_output=True, text=True).stdout
+        with open(cache, "w") as f:
+            f.write(f"{json.loads(out)['rooms_reached']}\n")
+    with open(cache) as f:
+        return float(f.read())
+
+
 def collect(root, envs, methods, seeds):
     rows = []
     for env in envs:
@@ -166,17 +183,18 @@ def collect(root, envs, methods, seeds):
                              "best_validation_version": best["version"],
                              "best_validation_test_success": best["test"]["success_rate"],
                              "best_validation_test_return": best["test"]["average_return"],
+                             "final_test_rooms_reached": final_test_rooms_reached(d, e),
                              "learner_elapsed_s": e["elapsed_s"], "wall_s": wall})
     return rows
 
 
-def cell(rows, env, method, key):
-    xs = [100.0 * r[key] for r in rows if r["env"] == env and r["method"] == method]
+def cell(rows, env, method, key, scale=100.0, digits=1):
+    xs = [scale * r[key] for r in rows if r["env"] == env and r["method"] == method]
     if not xs:
         return "not run"
     m, se = mean_se(xs)
-    se_text = f" ± {se:.1f}" if math.isfinite(se) else ""
-    return f"{m:.1f}{se_text} (n={len(xs)})"
+    se_text = f" ± {se:.{digits}f}" if math.isfinite(se) else ""
+    return f"{m:.{digits}f}{se_text} (n={len(xs)})"
 
 
 def write_tables(rows, envs, methods, results, command):
@@ -184,7 +202,7 @@ def write_tables(rows, envs, methods, results, command):
     with open(os.path.join(results, "table1.csv"), "w", newline="") as f:
         fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
                   "best_validation_version", "best_validation_test_success", "best_validation_test_return",
-                  "learner_elapsed_s", "wall_s"]
+                  "final_test_rooms_reached", "learner_elapsed_s", "wall_s"]
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
@@ -205,6 +223,15 @@ def write_tables(rows, envs, methods, results, command):
                 cells.append(f"{cell(rows, e, m, key)} [{paper if paper is not None else 'n/a'}]")
             lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
         lines.append("")
+    lines += ["## Rooms reached, final parameters",
+              "",
+              "Mean number of rooms the agent entered per test episode (the start room counts; N of N is the "
+              "goal room): progress where success is 0.", "",
+              "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
+    for m in order:
+        lines.append(f"| {LABELS[m]} | " + " | ".join(
+            cell(rows, e, m, "final_test_rooms_reached", scale=1.0, digits=2) for e in envs) + " |")
+    lines.append("")
     walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
     if walls:
         lines.append(f"{len(rows)} jobs; wall time per job {min(walls):.0f}-{max(walls):.0f} s, "
@@ -332,7 +359,9 @@ def main():
     p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
     p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
     p.add_argument("--root", default=None, help="run root (default runs/transfer, or runs/transfer-scale-S)")
-    p.add_argument("--results", default="results")
+    p.add_argument("--results", default=None,
+                   help="where tables and plots go (default: results/ for runs/transfer, else <root>/results, "
+                        "so a probe never overwrites the committed table)")
     p.add_argument("--report-only", action="store_true")
     p.add_argument("--beta-sweep", default=None, metavar="BETAS",
                    help="instead of the table: IR-VIC on N6S25 with an N2S10 encoder per beta, e.g. 0,1e-6,1e-4,1e-2; "
@@ -350,7 +379,9 @@ def main():
             sys.exit(f"run_transfer.py: unknown method {m} (use {', '.join(METHODS)})")
     root = a.root or ("runs/transfer" if a.scale == 1.0 else f"runs/transfer-scale-{a.scale:g}")
     root = os.path.join(ROOT, root) if not os.path.isabs(root) else root
-    results = os.path.join(ROOT, a.results) if not os.path.isabs(a.results) else a.results
+    canonical_root = os.path.join(ROOT, "runs/transfer")
+    results = a.results or ("results" if os.path.normpath(root) == canonical_root else os.path.join(root, "results"))
+    results = os.path.join(ROOT, results) if not os.path.isabs(results) else results
     seeds = list(range(1, a.seeds + 1))
     command = "tools/run_transfer.py " + " ".join(sys.argv[1:])
 

@@ -25,4 +25,15 @@ struct Layout {
   bool has_goal() const { return goal_pos != kNoPosition; }
 };
 
+// Index in `rooms` of the room whose interior (inside its walls) holds `p`;
+// -1 for a doorway, a wall or a world without rooms.
+inline int room_index(const std::vector<Room>& rooms, Vec2 p) {
+  for (size_t r = 0; r < rooms.size(); ++r) {
+    const Room& room = rooms[r];
+    if (p.x > room.top.x && p.y > room.top.y && p.x < room.top.x + room.size.x - 1 && p.y < room.top.y + room.size.y - 1)
+      return static_cast<int>(r);
+  }
+  return -1;
+}
+
 }  // namespace irvic::env

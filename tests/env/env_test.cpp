@@ -135,3 +135,22 @@ TEST(EnvTest, NoGoalVariantRunsFixedLengthEpisodesOfH) {
     }
   }
 }
+
+TEST(EnvTest, RoomIndexMapsInteriorsToTheirRoomAndDoorwaysToNone) {
+  Env env(env_spec_from_name("MultiRoom-N6-S25-V3"), 0);
+  env.reset(3);
+  const Layout& layout = env.layout();
+  ASSERT_EQ(layout.rooms.size(), 6u);
+  EXPECT_EQ(room_index(layout.rooms, layout.agent_pos), 0);
+  EXPECT_EQ(room_index(layout.rooms, layout.goal_pos), 5);
+  for (size_t r = 0; r < layout.rooms.size(); ++r) {
+    const Room& room = layout.rooms[r];
+    EXPECT_EQ(room_index(layout.rooms, room.top + Vec2{1, 1}), static_cast<int>(r));
+    EXPECT_EQ(room_index(layout.rooms, room.top + room.size - Vec2{2, 2}), static_cast<int>(r));
+    EXPECT_EQ(room_index(layout.rooms, room.top), -1);  // a corner wall
+    if (r > 0) {
+      EXPECT_EQ(room_index(layout.rooms, room.entry_door), -1);
+    }
+  }
+  EXPECT_EQ(room_index({}, layout.agent_pos), -1);
+}

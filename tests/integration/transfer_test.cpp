@@ -7,7 +7,8 @@
 // entropy loss learn N5S4, but on N3S4 seeds 1-5 gave best-by-validation
 // 1.00 in four seeds and 0.00 in one): with 64, seeds 1-5 gave best 0.98-1.00
 // and final 0.75-1.00 here, 0.69 and 0.54 for seed 1 in a fresh Debian 12
-// container; with no bonus the success stays near 0.09.
+// container; with no bonus the success stays near 0.09. irvic-evaluate then
+// reproduces the logged test evaluations from the last checkpoint.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,5 +38,21 @@ TEST(TransferTest, CountBonusLearnsMultiRoomN3S4OnHeldOutLayouts) {
   EXPECT_GE(e["final"]["test"]["success_rate"].get<double>(), 0.3) << e.dump();
   const std::string csv = read_text(run_dir + "/evaluation.csv");
   EXPECT_NE(csv.find("500160,1563,validation,current,256"), std::string::npos) << "20 validations, the last at the end";
+  const auto& final_test = e["final"]["test"];
+  const double rooms = final_test["rooms_reached"].get<double>();
+  EXPECT_GE(rooms, 1.0 + 2.0 * final_test["success_rate"].get<double>()) << "every success ends in room 3 of 3";
+  EXPECT_LE(rooms, 3.0);
+
+  // irvic-evaluate on the finished run reproduces the final and best tests.
+  for (const std::string which : {"final", "best"}) {
+    const std::string out = run_dir + "/evaluate-" + which + ".json";
+    Process evaluate({bin + "/irvic-evaluate", "--run-dir", run_dir, "--parameters", which}, out);
+    ASSERT_EQ(evaluate.wait(60), 0) << read_text(out);
+    const auto again = nlohmann::json::parse(read_text(out));
+    const auto& logged = e[which]["test"];
+    EXPECT_NEAR(again["success_rate"].get<double>(), logged["success_rate"].get<double>(), 1e-5) << which;
+    EXPECT_NEAR(again["average_return"].get<double>(), logged["average_return"].get<double>(), 1e-3) << which;
+    EXPECT_NEAR(again["rooms_reached"].get<double>(), logged["rooms_reached"].get<double>(), 1e-4) << which;
+  }
   fs::remove_all(run_dir);
 }

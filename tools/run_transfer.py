@@ -52,8 +52,10 @@ PRETRAINED = {
 #   IR-VIC   0.1: 0.14 / 0.45 / 0.40   0.03: 1.00 / 1.00 / 1.00   0.01: 0.17 / 0.45 / -
 #   random   0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
 #   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
+# IR-VIC on N6S25, seed 1, 3e7 steps (no method learns N6S25 in the paper's
+# 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
 METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.01}),
+    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.03}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

@@ -83,7 +83,7 @@ struct Actor::State {
 
   void connect() {
     client.close();
-    client.connect(opt.learner_url);
+    client.connect(opt.learner_url, opt.curve ? &*opt.curve : nullptr);
     welcomed = false;
     credits = 0;
   }
@@ -241,6 +241,10 @@ int Actor::run() {
     const double timeout_s = s.welcomed ? s.config.runtime().actor_timeout_s() : 5.0;
 
     if (!s.welcomed) {
+      if (const std::string failure = s.client.handshake_failure(); !failure.empty()) {
+        spdlog::error("{}: cannot join {}: {}", s.tag(), s.opt.learner_url, failure);
+        return 1;
+      }
       if (now - s.last_hello_s > 1.0) {
         s.send_hello();
         s.last_hello_s = now;

@@ -5,7 +5,10 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+
+#include "common/net/curve_keys.h"
 
 namespace irvic::actor {
 
@@ -17,6 +20,8 @@ struct ActorOptions {
   const std::atomic<bool>* stop = nullptr;  // set to leave at once (signals, embedded mode)
   // Give up when no learner answers for this long (0 = keep trying).
   double give_up_after_s = 0.0;
+  // For a CURVE learner (tcp://, ipc://): this actor's key pair and the learner's public key.
+  std::optional<net::ClientCurve> curve;
 };
 
 class Actor {

@@ -1,5 +1,6 @@
-// irvic-actor --learner URL [--envs M] [--actor-id K]: runs M envs with
-// batched inference and streams rollouts to the learner until it ends the run.
+// irvic-actor --learner URL [--envs M] [--actor-id K]
+//   [--curve-key FILE --learner-key FILE]: runs M envs with batched inference
+// and streams rollouts to the learner until it ends the run.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include "common/models/threads.h"
@@ -24,6 +25,9 @@ int main(int argc, char** argv) {
   app.add_option("--actor-id", opt.actor_id, "stable id, so a restarted actor replaces its previous self");
   app.add_option("--run-id", opt.run_id, "join only this run");
   app.add_option("--give-up-after", opt.give_up_after_s, "exit with an error when no learner answers for this long (s)");
+  std::string curve_key, learner_key;
+  app.add_option("--curve-key", curve_key, "this actor's CURVE key pair (a .key file from irvic-keygen)");
+  app.add_option("--learner-key", learner_key, "the learner's CURVE public key (its .pub file)");
   CLI11_PARSE(app, argc, argv);
 
   irvic::system::keep_freed_memory_mapped();
@@ -32,6 +36,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   opt.stop = &g_stop;
   try {
+    opt.curve = irvic::net::client_curve_from_files(curve_key, learner_key);
     return irvic::actor::Actor(opt).run();
   } catch (const std::exception& e) {
     spdlog::error("irvic-actor: {}", e.what());

@@ -1,22 +1,26 @@
 #!/usr/bin/env bash
 # Starts a learner and N actor processes on this machine, all in one run dir:
-#   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--set field=value]...
+#   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--curve KEYDIR] [--set field=value]...
 # The run dir holds the config, the learner's log and metrics, checkpoints and
 # actors/actor-K.log. An actor that dies is restarted; Ctrl-C stops everything
 # (the learner checkpoints first). Exits with the learner's status; a failing
 # learner's last log lines are printed. Starting on an existing run dir resumes it.
+# --curve KEYDIR: CURVE authentication (for a --url other hosts can reach); keys
+# are made on first use: KEYDIR/learner.{key,pub}, KEYDIR/local.{key,pub} for
+# these actors, and KEYDIR/allowed/*.pub, the actor keys the learner lets in.
 set -uo pipefail
 
-usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="$root/build/bin"
 
-config="" actors=1 run_dir="" url="" sets=()
+config="" actors=1 run_dir="" url="" curve_dir="" sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --actors) actors="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
     --url) url="$2"; shift 2 ;;
+    --curve) curve_dir="$2"; shift 2 ;;
     --set) sets+=(--set "$2"); shift 2 ;;
     -h|--help) usage ;;
     -*) echo "launch.sh: unknown option $1" >&2; usage ;;
@@ -26,7 +30,7 @@ done
 [ -n "$config" ] || usage
 [ -f "$config" ] || { echo "launch.sh: no such config: $config" >&2; exit 2; }
 [[ "$actors" =~ ^[0-9]+$ ]] || { echo "launch.sh: --actors needs a number, got '$actors'" >&2; exit 2; }
-if [ ! -x "$bin/irvic-learner" ] || [ ! -x "$bin/irvic-actor" ]; then
+if [ ! -x "$bin/irvic-learner" ] || [ ! -x "$bin/irvic-actor" ] || [ ! -x "$bin/irvic-keygen" ]; then
   echo "launch.sh: building irvic first" >&2
   bash "$root/deploy/build.sh" >&2 || exit 1
 fi
@@ -40,8 +44,20 @@ sets=(--set "runtime.min_actors=$actors" "${sets[@]}")
 [ -n "$url" ] && sets+=(--set "runtime.learner_url=$url")
 rm -f "$run_dir/endpoint"
 
+learner_auth=() actor_auth=()
+if [ -n "$curve_dir" ]; then
+  mkdir -p "$curve_dir/allowed"
+  [ -f "$curve_dir/learner.key" ] || "$bin/irvic-keygen" "$curve_dir/learner" >&2 || exit 1
+  if [ ! -f "$curve_dir/local.key" ]; then
+    "$bin/irvic-keygen" "$curve_dir/local" >&2 || exit 1
+    cp "$curve_dir/local.pub" "$curve_dir/allowed/local.pub"
+  fi
+  learner_auth=(--curve-key "$curve_dir/learner.key" --curve-allow "$curve_dir/allowed")
+  actor_auth=(--curve-key "$curve_dir/local.key" --learner-key "$curve_dir/learner.pub")
+fi
+
 echo "launch: run dir $run_dir"
-"$bin/irvic-learner" --config "$config" --run-dir "$run_dir" "${sets[@]}" \
+"$bin/irvic-learner" --config "$config" --run-dir "$run_dir" "${sets[@]}" "${learner_auth[@]}" \
   > >(tee -a "$run_dir/learner.log") 2> >(tee -a "$run_dir/learner.log" >&2) &
 learner=$!
 
@@ -72,11 +88,11 @@ if [ ! -s "$run_dir/endpoint" ]; then
   exit $(( rc == 0 ? 1 : rc ))
 fi
 endpoint="$(head -n 1 "$run_dir/endpoint")"
-echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint"
+echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${actor_auth[*]}"
 
 actor_pids=()
 start_actor() {
-  "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" >> "$run_dir/actors/actor-$1.log" 2>&1 &
+  "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" >> "$run_dir/actors/actor-$1.log" 2>&1 &
   actor_pids[$1]=$!
 }
 for ((k = 0; k < actors; k++)); do start_actor "$k"; done

@@ -81,6 +81,13 @@ std::string duration(double s) {
   return buf;
 }
 
+bool is_loopback(const std::string& url) {
+  for (const char* prefix : {"tcp://127.", "tcp://localhost:", "tcp://[::1]:"}) {
+    if (url.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 struct Learner::State {
@@ -291,7 +298,11 @@ struct Learner::State {
       c->set_name(k);
       c->set_value(v);
     }
-    for (const auto& [k, v] : rejected) {
+    auto rejected_now = rejected;
+    const net::RefusedConnections refused = server->refused();
+    if (refused.unauthorized_key) rejected_now["unauthorized_key"] = refused.unauthorized_key;
+    if (refused.failed_handshake) rejected_now["failed_handshake"] = refused.failed_handshake;
+    for (const auto& [k, v] : rejected_now) {
       auto* c = s->add_rejected();
       c->set_name(k);
       c->set_value(v);
@@ -699,7 +710,14 @@ std::string Learner::start() {
 
   const uint64_t limit = s.config.runtime().max_message_bytes();
   s.server = std::make_unique<net::ControlServer>(limit * 4);
-  s.control_endpoint = s.server->bind(s.config.runtime().learner_url());
+  const std::string& url = s.config.runtime().learner_url();
+  if (s.opt.curve) {
+    s.server->require_curve(*s.opt.curve);
+  } else if (!is_loopback(url) && net::parse_scheme(url) == net::Scheme::Tcp) {
+    spdlog::warn("{} is reachable from other hosts and not authenticated: anyone who can reach it may join; "
+                 "use --curve-key and --curve-allow (see irvic-keygen)", url);
+  }
+  s.control_endpoint = s.server->bind(url);
   std::ofstream(s.opt.run_dir + "/endpoint") << s.control_endpoint << "\n";
   spdlog::info("learner of run {} ({}) listening on {}", s.config.name(), s.run_id, s.control_endpoint);
   return s.control_endpoint;

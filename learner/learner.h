@@ -5,8 +5,10 @@
 // and resumes from the latest checkpoint of its run dir.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "common/net/curve_keys.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::learner {
@@ -16,6 +18,8 @@ struct LearnerOptions {
   std::string run_dir;
   const std::atomic<bool>* stop = nullptr;  // set by signal handlers
   bool progress = true;                      // print the live progress line
+  // Only CURVE clients with a key on the allow list may connect (tcp://, ipc://).
+  std::optional<net::ServerCurve> curve;
 };
 
 class Learner {

@@ -34,6 +34,10 @@ else()
   message(WARNING "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR}: the fixture checks are not registered")
 endif()
 
+add_executable(irvic_net_tests net/curve_test.cpp)
+target_link_libraries(irvic_net_tests PRIVATE irvic_net GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(irvic_runtime_tests
   config/run_config_test.cpp
   wire/codec_test.cpp
@@ -65,5 +69,6 @@ target_link_libraries(irvic_integration_tests PRIVATE nlohmann_json::nlohmann_js
 target_include_directories(irvic_integration_tests PRIVATE "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(irvic_integration_tests PRIVATE
   IRVIC_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap irvic-evaluate)
+add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap irvic-evaluate
+  irvic-keygen)
 gtest_discover_tests(irvic_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)

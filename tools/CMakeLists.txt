@@ -22,3 +22,6 @@ target_precompile_headers(irvic-heatmap PRIVATE <torch/torch.h>)
 
 add_executable(irvic-evaluate evaluate/main.cpp)
 target_link_libraries(irvic-evaluate PRIVATE irvic_learner irvic_actor CLI11::CLI11)
+
+add_executable(irvic-keygen keygen/main.cpp)
+target_link_libraries(irvic-keygen PRIVATE irvic_net CLI11::CLI11)

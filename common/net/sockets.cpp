@@ -5,14 +5,14 @@
 #include <stdexcept>
 #include <zmq.hpp>
 
+#include "common/net/context.h"
+#include "common/net/handshake_monitor.h"
+#include "common/net/zap_authenticator.h"
+
 namespace irvic::net {
 namespace {
 
-// One context per process: inproc endpoints only meet within a context.
-zmq::context_t& context() {
-  static zmq::context_t ctx(1);
-  return ctx;
-}
+zmq::context_t& context() { return process_context(); }
 
 const std::regex kTcp(R"(tcp://([^:/]+|\[[0-9a-fA-F:]+\]):(\d+|\*))");
 
@@ -46,6 +46,10 @@ Scheme parse_scheme(const std::string& url) {
 struct ControlServer::Impl {
   zmq::socket_t socket{context(), zmq::socket_type::router};
   zmq::message_t identity, body;
+  // Declared after the socket: they let go of it first.
+  std::unique_ptr<ZapAuthenticator> authenticator;
+  std::unique_ptr<HandshakeMonitor> monitor;
+  bool bound = false;
 };
 
 ControlServer::ControlServer(uint64_t hard_limit_bytes) : impl_(std::make_unique<Impl>()) {
@@ -58,10 +62,31 @@ ControlServer::ControlServer(uint64_t hard_limit_bytes) : impl_(std::make_unique
 }
 ControlServer::~ControlServer() = default;
 
+void ControlServer::require_curve(const ServerCurve& curve) {
+  if (impl_->bound) throw std::logic_error("require_curve must come before bind");
+  impl_->authenticator = std::make_unique<ZapAuthenticator>(curve.allow_path, curve.key.public_key);
+  impl_->socket.set(zmq::sockopt::curve_server, 1);
+  impl_->socket.set(zmq::sockopt::curve_secretkey, curve.key.secret_key);
+  impl_->socket.set(zmq::sockopt::zap_domain, "irvic");
+  impl_->monitor = std::make_unique<HandshakeMonitor>(impl_->socket, true);
+}
+
 std::string ControlServer::bind(const std::string& url) {
-  parse_scheme(url);
+  if (parse_scheme(url) == Scheme::Inproc && impl_->authenticator) {
+    throw std::invalid_argument("CURVE secures tcp:// and ipc://; " + url + " is inproc (no handshake to secure)");
+  }
   impl_->socket.bind(url);
+  impl_->bound = true;
   return impl_->socket.get(zmq::sockopt::last_endpoint);
+}
+
+RefusedConnections ControlServer::refused() const {
+  RefusedConnections r;
+  if (!impl_->authenticator) return r;
+  impl_->monitor->poll();
+  r.unauthorized_key = impl_->authenticator->rejected();
+  r.failed_handshake = impl_->monitor->failures() - impl_->monitor->auth_failures();
+  return r;
 }
 
 bool ControlServer::receive(int timeout_ms, Received& out) {
@@ -101,22 +126,40 @@ bool ControlServer::send(const std::string& peer, const std::string& body) {
 
 struct ControlClient::Impl {
   std::unique_ptr<zmq::socket_t> socket;
+  std::unique_ptr<HandshakeMonitor> monitor;  // reset before the socket
   zmq::message_t body;
 };
 
 ControlClient::ControlClient() : impl_(std::make_unique<Impl>()) {}
 ControlClient::~ControlClient() = default;
 
-void ControlClient::connect(const std::string& url) {
-  parse_scheme(url);
+void ControlClient::connect(const std::string& url, const ClientCurve* curve) {
+  const Scheme scheme = parse_scheme(url);
+  close();
   impl_->socket = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::dealer);
   set_common(*impl_->socket);
   impl_->socket->set(zmq::sockopt::sndhwm, 16);
   impl_->socket->set(zmq::sockopt::immediate, 1);
+  const bool uses_curve = curve && scheme != Scheme::Inproc;
+  if (uses_curve) {
+    impl_->socket->set(zmq::sockopt::curve_serverkey, curve->server_public_key);
+    impl_->socket->set(zmq::sockopt::curve_publickey, curve->key.public_key);
+    impl_->socket->set(zmq::sockopt::curve_secretkey, curve->key.secret_key);
+  }
+  if (scheme != Scheme::Inproc) impl_->monitor = std::make_unique<HandshakeMonitor>(*impl_->socket, uses_curve);
   impl_->socket->connect(url);
 }
 
-void ControlClient::close() { impl_->socket.reset(); }
+void ControlClient::close() {
+  impl_->monitor.reset();
+  impl_->socket.reset();
+}
+
+std::string ControlClient::handshake_failure() {
+  if (!impl_->monitor) return "";
+  impl_->monitor->poll();
+  return impl_->monitor->last_failure();
+}
 
 bool ControlClient::send(const std::string& body) {
   if (!impl_->socket) return false;

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 
+#include "common/net/curve_keys.h"
+
 namespace irvic::net {
 
 enum class Scheme { Tcp, Ipc, Inproc };
@@ -26,6 +28,12 @@ struct Traffic {
   uint64_t send_failures = 0;  // peer gone or its queue full: dropped
 };
 
+// Connections refused before any message (CURVE servers only).
+struct RefusedConnections {
+  uint64_t unauthorized_key = 0;  // a CURVE key not on the allow list
+  uint64_t failed_handshake = 0;  // no CURVE, or encrypted for another server key
+};
+
 class ControlServer {
  public:
   // Messages above `hard_limit_bytes` make ZeroMQ drop the connection.
@@ -34,12 +42,16 @@ class ControlServer {
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
 
+  // Before bind: only CURVE clients whose public key is on the allow list may
+  // connect over tcp:// or ipc:// (inproc:// has no handshake to secure).
+  void require_curve(const ServerCurve& curve);
   // Returns the endpoint actually bound (the port resolved when it was *).
   std::string bind(const std::string& url);
   bool receive(int timeout_ms, Received& out);
   // Never blocks; a message to a vanished or saturated peer is dropped and counted.
   bool send(const std::string& peer, const std::string& body);
   const Traffic& traffic() const { return traffic_; }
+  RefusedConnections refused() const;
 
  private:
   struct Impl;
@@ -54,7 +66,8 @@ class ControlClient {
   ControlClient(const ControlClient&) = delete;
   ControlClient& operator=(const ControlClient&) = delete;
 
-  void connect(const std::string& url);
+  // With `curve`, the connection is encrypted and authenticated (tcp://, ipc://).
+  void connect(const std::string& url, const ClientCurve* curve = nullptr);
   // Drops the connection and any queued messages (before reconnecting).
   void close();
   bool send(const std::string& body);
@@ -62,6 +75,9 @@ class ControlClient {
   // Waits until a message is there to receive; false on timeout.
   bool wait(int timeout_ms);
   const Traffic& traffic() const { return traffic_; }
+  // Why the newest security handshake failed ("" when none failed since the
+  // last success): a refused key or a CURVE/plain mismatch never delivers a message.
+  std::string handshake_failure();
 
  private:
   struct Impl;

@@ -1,6 +1,7 @@
 // The runtime end to end with real processes: learning over TCP with two
 // actor processes and in embedded inproc mode, an actor killed mid-run, the
-// learner killed and restarted, and deploy/launch.sh with irvic-stats.
+// learner killed and restarted, deploy/launch.sh with irvic-stats, and CURVE
+// authentication.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -219,4 +220,47 @@ TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsADeadOne) {
   ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
   EXPECT_NE(read_text(run_dir_ + "/launch.log").find("restarting it"), std::string::npos);
   EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+}
+
+// Multi-host runs authenticate with CURVE: launch.sh --curve makes the keys,
+// its actors get in; an actor or irvic-stats with a key the learner does not
+// list, or with no key at all, is refused with a message saying why, and the
+// learner counts the refusals.
+TEST_F(RuntimeTest, LaunchScriptWithCurveAdmitsItsActorsAndRefusesOthersWithAReason) {
+  const std::string keys = run_dir_ + "/keys";
+  Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_, "--url",
+                  url_, "--curve", keys, "--set", "runtime.total_env_steps=300000"},
+                 run_dir_ + "/launch.log");
+  ASSERT_TRUE(wait_for([&] { return fs::exists(run_dir_ + "/metrics.csv") && last_version(run_dir_) >= 20; }, 120))
+      << read_text(run_dir_ + "/launch.log");
+
+  Process keygen({kBin + "/irvic-keygen", run_dir_ + "/stranger"}, run_dir_ + "/keygen.log");
+  ASSERT_EQ(keygen.wait(10), 0) << read_text(run_dir_ + "/keygen.log");
+  Process stranger({kBin + "/irvic-actor", "--learner", url_, "--curve-key", run_dir_ + "/stranger.key",
+                    "--learner-key", keys + "/learner.pub"},
+                   run_dir_ + "/stranger.log");
+  Process plain({kBin + "/irvic-actor", "--learner", url_}, run_dir_ + "/plain.log");
+  EXPECT_EQ(stranger.wait(20), 1);
+  EXPECT_NE(read_text(run_dir_ + "/stranger.log").find("CURVE key was refused"), std::string::npos)
+      << read_text(run_dir_ + "/stranger.log");
+  EXPECT_EQ(plain.wait(20), 1);
+  EXPECT_NE(read_text(run_dir_ + "/plain.log").find("CURVE"), std::string::npos)
+      << read_text(run_dir_ + "/plain.log");
+
+  Process refused_stats({kBin + "/irvic-stats", url_, "--once", "--json", "--curve-key", run_dir_ + "/stranger.key",
+                         "--learner-key", keys + "/learner.pub"},
+                        run_dir_ + "/refused_stats.log");
+  EXPECT_EQ(refused_stats.wait(20), 1);
+  const std::string out = run_dir_ + "/stats.json";
+  Process stats({kBin + "/irvic-stats", url_, "--once", "--json", "--curve-key", keys + "/local.key", "--learner-key",
+                 keys + "/learner.pub"},
+                out);
+  ASSERT_EQ(stats.wait(20), 0) << read_text(out);
+  const auto s = nlohmann::json::parse(read_text(out));
+  EXPECT_EQ(s["actors"].size(), 2u) << s.dump();
+  EXPECT_GE(s["rejected"].value("unauthorized_key", 0), 2) << s.dump();
+  EXPECT_GE(s["rejected"].value("failed_handshake", 0), 1) << s.dump();
+
+  ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
+  EXPECT_GE(last_version(run_dir_), 900u) << "the run reached its budget";
 }

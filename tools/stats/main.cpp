@@ -1,4 +1,4 @@
-// irvic-stats URL [--json] [--once]: a live table of a learner's throughput:
+// irvic-stats URL [--json] [--once] [--curve-key FILE --learner-key FILE]: a live table of a learner's throughput:
 // total and per-actor env steps/s (10 s and 60 s windows), updates/s, policy
 // lag, queue depth, dropped and rejected messages by reason, bytes/s, and the
 // heartbeat age of every actor.
@@ -106,11 +106,15 @@ int main(int argc, char** argv) {
   app.add_option("--interval", interval_s, "seconds between refreshes")->check(CLI::PositiveNumber);
   app.add_option("--timeout", timeout_s, "give up when the learner does not answer for this long")
       ->check(CLI::PositiveNumber);
+  std::string curve_key, learner_key;
+  app.add_option("--curve-key", curve_key, "a CURVE key pair on the learner's allow list (a .key file)");
+  app.add_option("--learner-key", learner_key, "the learner's CURVE public key (its .pub file)");
   CLI11_PARSE(app, argc, argv);
 
   try {
+    const auto curve = net::client_curve_from_files(curve_key, learner_key);
     net::ControlClient client;
-    client.connect(url);
+    client.connect(url, curve ? &*curve : nullptr);
     proto::Envelope request = wire::make_envelope("");
     request.mutable_stats_request();
     const std::string bytes = wire::encode_envelope(request);
@@ -121,13 +125,21 @@ int main(int argc, char** argv) {
       while (!answered && std::chrono::steady_clock::now() < deadline) {
         client.send(bytes);
         net::Received msg;
-        if (!client.receive(500, msg)) continue;
+        if (!client.receive(500, msg)) {
+          if (!client.handshake_failure().empty()) break;  // refused: retrying cannot help
+          continue;
+        }
         if (wire::decode_envelope(msg.data, msg.size, "", &reply) == wire::DecodeStatus::Ok && reply.has_stats_reply()) {
           answered = true;
         }
       }
       if (!answered) {
-        std::fprintf(stderr, "irvic-stats: no answer from %s within %.0f s\n", url.c_str(), timeout_s);
+        const std::string why = client.handshake_failure();
+        if (!why.empty()) {
+          std::fprintf(stderr, "irvic-stats: cannot reach %s: %s\n", url.c_str(), why.c_str());
+        } else {
+          std::fprintf(stderr, "irvic-stats: no answer from %s within %.0f s\n", url.c_str(), timeout_s);
+        }
         return 1;
       }
       if (json) {

@@ -42,12 +42,15 @@ KeyFile read_key_file(const std::string& path) {
     line = trim(line);
     // Only whole-line comments: '#' is a Z85 digit.
     if (line.empty() || line[0] == '#' || line == "curve") continue;
+    // A bare key first: '=' is a Z85 digit too.
+    if (is_curve_key(line)) {
+      out.bare_keys.push_back(line);
+      continue;
+    }
     const auto eq = line.find('=');
     const std::string where = path + ":" + std::to_string(n);
     if (eq == std::string::npos) {
-      if (!is_curve_key(line)) throw std::runtime_error(where + ": not a CURVE key (40 Z85 characters): '" + line + "'");
-      out.bare_keys.push_back(line);
-      continue;
+      throw std::runtime_error(where + ": not a CURVE key (40 Z85 characters): '" + line + "'");
     }
     const std::string name = trim(line.substr(0, eq));
     const std::string value = unquote(trim(line.substr(eq + 1)));

@@ -42,6 +42,12 @@ ZapAuthenticator::ZapAuthenticator(std::string allow_path, std::string always_al
 ZapAuthenticator::~ZapAuthenticator() {
   stop_ = true;
   thread_.join();
+  // Closing a socket frees its inproc name later, on ZeroMQ's reaper thread;
+  // unbinding frees it now, so a next authenticator in this process can bind.
+  try {
+    impl_->socket.unbind(kZapEndpoint);
+  } catch (const zmq::error_t&) {
+  }
 }
 
 bool ZapAuthenticator::allowed(const std::string& key_bytes) {

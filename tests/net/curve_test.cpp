@@ -124,6 +124,15 @@ TEST_F(CurveTest, AllowListReadsEveryPubFileOfAFolderOrTheKeysOfOneFile) {
   write(path("list.txt"), "# two actor hosts\n" + a.public_key + "\npublic-key = \"" + c.public_key + "\"\n");
   EXPECT_EQ(load_curve_allow_list(path("list.txt")), (std::vector<std::string>{c.public_key, a.public_key}));
   EXPECT_NE(expect_error([&] { load_curve_allow_list(path("nowhere")); }).find("does not exist"), std::string::npos);
+
+  // '=' is a Z85 digit: a bare key holding one is a key, not a field.
+  CurveKeyPair with_equals = generate_curve_key_pair();
+  for (int i = 0; i < 1000 && with_equals.public_key.find('=') == std::string::npos; ++i) {
+    with_equals = generate_curve_key_pair();
+  }
+  ASSERT_NE(with_equals.public_key.find('='), std::string::npos);
+  write(path("equals.txt"), with_equals.public_key + "\n");
+  EXPECT_EQ(load_curve_allow_list(path("equals.txt")), std::vector<std::string>{with_equals.public_key});
 }
 
 TEST_F(CurveTest, ServerLetsInOnlyAllowedKeysAndCountsWhatItRefuses) {

@@ -81,13 +81,6 @@ std::string duration(double s) {
   return buf;
 }
 
-bool is_loopback(const std::string& url) {
-  for (const char* prefix : {"tcp://127.", "tcp://localhost:", "tcp://[::1]:"}) {
-    if (url.rfind(prefix, 0) == 0) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 struct Learner::State {
@@ -713,7 +706,7 @@ std::string Learner::start() {
   const std::string& url = s.config.runtime().learner_url();
   if (s.opt.curve) {
     s.server->require_curve(*s.opt.curve);
-  } else if (!is_loopback(url) && net::parse_scheme(url) == net::Scheme::Tcp) {
+  } else if (net::parse_scheme(url) == net::Scheme::Tcp && !net::is_loopback(url)) {
     spdlog::warn("{} is reachable from other hosts and not authenticated: anyone who can reach it may join; "
                  "use --curve-key and --curve-allow (see irvic-keygen)", url);
   }

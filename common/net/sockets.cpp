@@ -12,8 +12,6 @@
 namespace irvic::net {
 namespace {
 
-zmq::context_t& context() { return process_context(); }
-
 const std::regex kTcp(R"(tcp://([^:/]+|\[[0-9a-fA-F:]+\]):(\d+|\*))");
 
 void set_common(zmq::socket_t& s) {
@@ -43,8 +41,15 @@ Scheme parse_scheme(const std::string& url) {
                               "inproc://name)");
 }
 
+bool is_loopback(const std::string& url) {
+  for (const char* prefix : {"tcp://127.", "tcp://localhost:", "tcp://[::1]:"}) {
+    if (url.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
 struct ControlServer::Impl {
-  zmq::socket_t socket{context(), zmq::socket_type::router};
+  zmq::socket_t socket{process_context(), zmq::socket_type::router};
   zmq::message_t identity, body;
   // Declared after the socket: they let go of it first.
   std::unique_ptr<ZapAuthenticator> authenticator;
@@ -136,7 +141,7 @@ ControlClient::~ControlClient() = default;
 void ControlClient::connect(const std::string& url, const ClientCurve* curve) {
   const Scheme scheme = parse_scheme(url);
   close();
-  impl_->socket = std::make_unique<zmq::socket_t>(context(), zmq::socket_type::dealer);
+  impl_->socket = std::make_unique<zmq::socket_t>(process_context(), zmq::socket_type::dealer);
   set_common(*impl_->socket);
   impl_->socket->set(zmq::sockopt::sndhwm, 16);
   impl_->socket->set(zmq::sockopt::immediate, 1);

@@ -15,6 +15,9 @@ enum class Scheme { Tcp, Ipc, Inproc };
 // * when binding), ipc://path and inproc://name.
 Scheme parse_scheme(const std::string& url);
 
+// True for tcp:// on 127.x, localhost or [::1]: a URL other hosts cannot reach.
+bool is_loopback(const std::string& url);
+
 // A received message: its bytes stay valid until the next receive.
 struct Received {
   std::string peer;  // routing id (ControlServer only)

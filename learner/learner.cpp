@@ -234,6 +234,9 @@ struct Learner::State {
     q.sequence = r.sequence();
     q.num_envs = r.num_envs();
     ++a->rollouts;
+    // Counted from what arrives, not from heartbeats: a rate from the first second on.
+    a->env_steps += static_cast<uint64_t>(r.num_envs()) * config.a2c().rollout_steps();
+    a->rate.sample(a->last_heard_s, a->env_steps);
     for (const auto& ep : r.episodes()) {
       episode_window.push_back({ep.episode_return(), ep.length(), ep.success()});
       ++episodes;
@@ -250,8 +253,6 @@ struct Learner::State {
       return;
     }
     a->last_heard_s = now_s();
-    a->env_steps = h.env_steps();
-    a->rate.sample(a->last_heard_s, a->env_steps);
     proto::Envelope e;
     *e.mutable_heartbeat() = h;
     send(msg.peer, e);

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on this machine: installs dependencies if missing, builds, then
 # trains IR-VIC (beta 1e-3) on FourRooms with a learner and 2 actors embedded
-# in one process (configs/irvic_fourrooms.pbtxt: 16M env steps, about 6 min on
-# 2 cores) and draws the heatmap of necessary option information as a PNG.
+# in one process (the first 16M env steps of configs/irvic_fourrooms.pbtxt,
+# about 6 min on 2 cores; the results run trains 32M) and draws the heatmap of
+# necessary option information as a PNG.
 # Extra arguments go to irvic-learner; for a 20 s version in a 7x7 room:
 #   deploy/quickstart.sh --config configs/irvic_room_quickstart.pbtxt
 set -euo pipefail
@@ -10,11 +11,12 @@ cd "$(dirname "$0")/.."
 bash deploy/setup.sh
 bash deploy/build.sh
 config=configs/irvic_fourrooms.pbtxt
-if [ "${1:-}" = "--config" ]; then config="$2"; shift 2; fi
+budget=(--set runtime.total_env_steps=16000000)
+if [ "${1:-}" = "--config" ]; then config="$2"; budget=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
 build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \
   --set runtime.learner_url=inproc://quickstart --set runtime.min_actors=2 --set runtime.progress_interval_s=5 \
-  --embedded-actors 2 "$@"
-build/bin/irvic-heatmap --run-dir "$run_dir" --episodes 2048
+  --embedded-actors 2 "${budget[@]}" "$@"
+build/bin/irvic-heatmap --run-dir "$run_dir" --episodes 65536
 /usr/bin/python3 tools/plot_heatmap.py "$run_dir/heatmap.json" "$run_dir/heatmap.png"
 echo "quickstart: heatmap in $run_dir/heatmap.png; metrics in $run_dir/metrics.csv; transfer artifact in $run_dir/artifact"

@@ -43,12 +43,13 @@ def main():
     option_rows = int(math.ceil(k / cols))
     fig = plt.figure(figsize=(max(10, 1.4 * cols), 4.6 + 1.5 * option_rows))
     gs = fig.add_gridspec(1 + option_rows, max(cols, 2), height_ratios=[3] + [1] * option_rows)
-    half = max(cols, 2) // 2
+    # The two maps split the top row in halves, with room for each colorbar.
+    top = gs[0, :].subgridspec(1, 2, wspace=0.25)
 
     what = "KL(p(z|omega,x) || N(0,I))" if h["objective"] != "DIAYN" else "KL(pi(.|x,omega) || mean pi)"
     for i, (key, name) in enumerate([("value", "on-policy, random spawns and options"),
                                      ("exact", "every free cell, direction and option")]):
-        ax = fig.add_subplot(gs[0, i * half:(i + 1) * half])
+        ax = fig.add_subplot(top[0, i])
         im = ax.imshow(grid(h[key]), cmap="Reds", vmin=0, vmax=1)
         draw_layout(ax, h["layout"])
         ax.set_title(name, fontsize=9)
@@ -62,8 +63,9 @@ def main():
         draw_layout(ax, h["layout"])
         ax.set_title(f"option {o} ends", fontsize=7)
 
-    beta = h["beta"]
-    title = args.title or (f"{h['objective']} (beta={beta:g}) on {h['env']}: necessary option information "
+    # DIAYN has no bottleneck: its runs carry the config's beta unused.
+    method = h["objective"] if h["objective"] == "DIAYN" else f"{h['objective']} (beta={h['beta']:g})"
+    title = args.title or (f"{method} on {h['env']}: necessary option information "
                            f"{what}, e = {h['empowerment']:.2f} nats, K = {k}")
     if h.get("doorway_ratio") is not None:
         title += f", doorway ratio {h['doorway_ratio']:.2f}"

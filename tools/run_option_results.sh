@@ -56,6 +56,10 @@ for entry in "${runs[@]}"; do
     echo "   $(( $(date +%s) - start )) s"
   fi
   [[ "$name" == infobot-* ]] && continue  # InfoBot has no options to map
-  build/bin/irvic-heatmap --run-dir "$dir" --episodes 2048
+  # DIAYN's map steps all K options per episode (its information is a mixture
+  # over them): a quarter of the default episodes keeps it to minutes.
+  episodes=()
+  [[ "$name" == *-diayn ]] && episodes=(--episodes 65536)
+  build/bin/irvic-heatmap --run-dir "$dir" "${episodes[@]}"
   /usr/bin/python3 tools/plot_heatmap.py "$dir/heatmap.json" "results/heatmaps/$name.png"
 done

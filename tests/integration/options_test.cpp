@@ -36,7 +36,7 @@ TEST(OptionsTest, VicReachesAtLeastFourOptionsReliablyInASmallRoom) {
   EXPECT_GT(artifact["method"]["empowerment"].get<double>(), std::log(4.0) * 0.7) << artifact.dump();
 
   fs::current_path(kSource);
-  Process heatmap({kBin + "/irvic-heatmap", "--run-dir", run_dir, "--episodes", "256"}, run_dir + "/heatmap.log");
+  Process heatmap({kBin + "/irvic-heatmap", "--run-dir", run_dir, "--episodes", "256", "--empowerment-episodes", "256"}, run_dir + "/heatmap.log");
   const int heatmap_rc = heatmap.wait(120);
   fs::current_path(cwd);
   ASSERT_EQ(heatmap_rc, 0) << read_text(run_dir + "/heatmap.log");

@@ -1,4 +1,4 @@
-// irvic-heatmap --run-dir DIR [--episodes N] [--out FILE.json]: necessary
+// irvic-heatmap --run-dir DIR [--episodes N] [--seed S] [--out FILE.json]: necessary
 // option information per cell of an option-discovery run
 // (shared/design/algorithm.md section 3), written as JSON for
 // tools/plot_heatmap.py:
@@ -70,6 +70,12 @@ Grid2 per_option_mean(const std::vector<Grid2>& sums, const std::vector<Grid2>& 
   return out;
 }
 
+std::string fmt_g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", x);
+  return buf;
+}
+
 void normalize(Grid2& g) {
   double lo = INFINITY, hi = -INFINITY;
   for (double x : g.v) {
@@ -88,11 +94,17 @@ void normalize(Grid2& g) {
 int main(int argc, char** argv) {
   CLI::App app{"Heatmaps of necessary option information of an irvic option-discovery run"};
   std::string run_dir, out_path, checkpoint_dir;
-  int episodes = 4096;
+  // The doorway ratio divides by (mean - min) of the normalized map, so a noisy
+  // minimum cell pulls it down: 2048 episodes gave 1.41-2.25 for one artifact,
+  // 262144 gave 1.94-2.03 (results/README.md).
+  int episodes = 262144;
+  int empowerment_episodes = 16384;
   uint64_t seed = 12345;
   app.add_option("--run-dir", run_dir, "the pretraining run")->required();
   app.add_option("--checkpoint-dir", checkpoint_dir, "where to load parameters (default: <run-dir>/artifact)");
-  app.add_option("--episodes", episodes, "on-policy option episodes")->check(CLI::PositiveNumber);
+  app.add_option("--episodes", episodes, "on-policy option episodes for the map")->check(CLI::PositiveNumber);
+  app.add_option("--empowerment-episodes", empowerment_episodes, "on-policy option episodes for the empowerment")
+      ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "spawns, options and actions");
   app.add_option("--out", out_path, "output JSON (default: <run-dir>/heatmap.json)");
   CLI11_PARSE(app, argc, argv);
@@ -159,83 +171,122 @@ int main(int argc, char** argv) {
 
     std::vector<Grid2> sums(K, Grid2(W, H)), visits(K, Grid2(W, H)), finals(K, Grid2(W, H));
     torch::InferenceMode inference_mode;
-    std::vector<float> obs(static_cast<size_t>(layout.size));
-    auto options_hot = torch::zeros({K, oc.max_options()});
-    options_hot.narrow(1, 0, K).copy_(torch::eye(K));
+    std::vector<float> obs;
+    // DIAYN's information is a mixture over options, so each of its episodes
+    // runs all K options' encoders over the same observations; IR-VIC's KL
+    // needs only the sampled option's row.
+    const int rows_per_episode = diayn ? K : 1;
+    const int kBatchEpisodes = 256;  // episodes stepped together: one forward per step for all
 
-    // One pass of on-policy option episodes; returns the empowerment (nats).
-    // With `record`, the information per cell and the final states are summed.
-    auto run_episodes = [&](env::Env& env, bool record) {
+    // One pass of on-policy option episodes, kBatchEpisodes at a time, each
+    // episode with its own env; returns the empowerment (nats). With `record`,
+    // the information per cell and the final states are summed.
+    auto run_episodes = [&](const env::EnvSpec& episode_spec, uint64_t env_seed, int count, bool record) {
+      std::vector<env::Env> envs;
+      for (int b = 0; b < kBatchEpisodes; ++b) envs.emplace_back(episode_spec, env::mix_seed(env_seed, b));
       double empowerment_sum = 0.0;
       std::vector<double> diayn_step(steps, 0.0);
-      for (int e = 0; e < episodes; ++e) {
-        do {
-          env.reset(base);
-        } while (!is_reachable(env.world().agent_pos()));
-        const int omega = static_cast<int>(rng.below(static_cast<uint32_t>(K)));
-        const env::Vec2 s0 = env.world().agent_pos();
-        // All K options run their encoder over the same observations, so that
-        // DIAYN's mixture over options is exact.
-        auto state = torch::zeros({K, oc.hidden()});
+      for (int first = 0; first < count; first += kBatchEpisodes) {
+        const int B = std::min(kBatchEpisodes, count - first);
+        const int rows = B * rows_per_episode;
+        std::vector<int> omega(B);
+        std::vector<env::Vec2> s0(B);
+        auto options_hot = torch::zeros({rows, oc.max_options()});
+        for (int b = 0; b < B; ++b) {
+          do {
+            envs[b].reset(base);
+          } while (!is_reachable(envs[b].world().agent_pos()));
+          omega[b] = static_cast<int>(rng.below(static_cast<uint32_t>(K)));
+          s0[b] = envs[b].world().agent_pos();
+          if (diayn) {
+            options_hot.narrow(0, b * K, K).narrow(1, 0, K).copy_(torch::eye(K));
+          } else {
+            options_hot[b][omega[b]] = 1.0f;
+          }
+        }
+        obs.assign(static_cast<size_t>(B) * layout.size, 0.0f);
+        auto state = torch::zeros({rows, oc.hidden()});
         for (int t = 0; t < steps; ++t) {
-          encoder.encode(env.world(), obs.data());
-          const auto x = torch::from_blob(obs.data(), {1, layout.size}).expand({K, layout.size});
+          for (int b = 0; b < B; ++b) encoder.encode(envs[b].world(), obs.data() + static_cast<size_t>(b) * layout.size);
+          auto x = torch::from_blob(obs.data(), {B, layout.size});
+          if (diayn) x = x.repeat_interleave(K, 0);
           state = agent->encoder->gru()->step(agent->encoder->inputs(x, options_hot), state);
           const models::Gaussian g = agent->encoder->head(state);
           const auto eps = noise ? torch::randn_like(g.mu) : torch::zeros_like(g.mu);
           const auto z = g.mu + g.sigma * eps;
-          const auto log_pi = torch::log_softmax(agent->policy->logits(agent->policy->features(x), z), -1);  // [K, A]
-          if (record) {
-            double info;
-            if (diayn) {
-              const auto mixture = log_pi.exp().mean(0, true).log();
-              info = (log_pi[omega].exp() * (log_pi[omega] - mixture[0])).sum().item<double>();
-            } else {
-              info = models::kl_to_standard_normal({g.mu[omega], g.sigma[omega]}).item<double>();
-            }
-            const env::Vec2 cell = env.world().agent_pos();
-            sums[omega].at(cell) += info;
-            visits[omega].at(cell) += 1.0;
-          }
-          const float* lp = log_pi[omega].contiguous().data_ptr<float>();
-          const double u = rng.uniform01();
-          double cum = 0.0;
-          int a = env::kNumActions - 1;
-          for (int i = 0; i < env::kNumActions; ++i) {
-            cum += std::exp(lp[i]);
-            if (u < cum) {
-              a = i;
-              break;
-            }
-          }
-          env.step(static_cast<env::Action>(a));
+          const auto log_pi = torch::log_softmax(agent->policy->logits(agent->policy->features(x), z), -1);  // [rows, A]
+          // Per episode: the sampled option's row and its information.
+          torch::Tensor own_log_pi, info;
           if (diayn) {
-            const env::Vec2 p = env.world().agent_pos();
-            const auto pos = torch::tensor({{static_cast<float>(p.x), static_cast<float>(p.y)}}) * scale;
-            const auto lq = models::masked_log_softmax(inference->logits({pos}), K);
-            diayn_step[t] += lq[0][omega].item<double>() + std::log(K);
+            const auto per_option = log_pi.view({B, K, env::kNumActions});
+            const auto mixture = per_option.exp().mean(1).log();  // [B, A]
+            const auto index = torch::tensor(std::vector<int64_t>(omega.begin(), omega.end()));
+            own_log_pi = per_option.index({torch::arange(B), index});
+            info = (own_log_pi.exp() * (own_log_pi - mixture)).sum(-1);
+          } else {
+            own_log_pi = log_pi;
+            info = models::kl_to_standard_normal(g);
+          }
+          own_log_pi = own_log_pi.contiguous();
+          info = info.to(torch::kFloat64).contiguous();
+          const float* lp = own_log_pi.data_ptr<float>();
+          const double* inf = info.data_ptr<double>();
+          for (int b = 0; b < B; ++b) {
+            if (record) {
+              const env::Vec2 cell = envs[b].world().agent_pos();
+              sums[omega[b]].at(cell) += inf[b];
+              visits[omega[b]].at(cell) += 1.0;
+            }
+            const double u = rng.uniform01();
+            double cum = 0.0;
+            int a = env::kNumActions - 1;
+            for (int i = 0; i < env::kNumActions; ++i) {
+              cum += std::exp(lp[b * env::kNumActions + i]);
+              if (u < cum) {
+                a = i;
+                break;
+              }
+            }
+            envs[b].step(static_cast<env::Action>(a));
+          }
+          if (diayn) {
+            auto pos = torch::empty({B, 2});
+            for (int b = 0; b < B; ++b) {
+              const env::Vec2 p = envs[b].world().agent_pos();
+              pos[b][0] = static_cast<float>(p.x) * scale;
+              pos[b][1] = static_cast<float>(p.y) * scale;
+            }
+            const auto lq = models::masked_log_softmax(inference->logits({pos}), K).contiguous();
+            const float* q = lq.data_ptr<float>();
+            for (int b = 0; b < B; ++b) diayn_step[t] += q[b * lq.size(1) + omega[b]] + std::log(K);
           }
         }
-        const env::Vec2 sf = env.world().agent_pos();
-        if (record) finals[omega].at(sf) += 1.0;
+        if (record) {
+          for (int b = 0; b < B; ++b) finals[omega[b]].at(envs[b].world().agent_pos()) += 1.0;
+        }
         if (!diayn) {
-          const auto a0 = torch::tensor({{static_cast<float>(s0.x), static_cast<float>(s0.y)}}) * scale;
-          const auto af = torch::tensor({{static_cast<float>(sf.x), static_cast<float>(sf.y)}}) * scale;
-          const auto lq = models::masked_log_softmax(inference->logits({a0, af}), K);
-          empowerment_sum += lq[0][omega].item<double>() + std::log(K);
+          auto a0 = torch::empty({B, 2}), af = torch::empty({B, 2});
+          for (int b = 0; b < B; ++b) {
+            const env::Vec2 sf = envs[b].world().agent_pos();
+            a0[b][0] = static_cast<float>(s0[b].x) * scale;
+            a0[b][1] = static_cast<float>(s0[b].y) * scale;
+            af[b][0] = static_cast<float>(sf.x) * scale;
+            af[b][1] = static_cast<float>(sf.y) * scale;
+          }
+          const auto lq = models::masked_log_softmax(inference->logits({a0, af}), K).contiguous();
+          const float* q = lq.data_ptr<float>();
+          for (int b = 0; b < B; ++b) empowerment_sum += q[b * lq.size(1) + omega[b]] + std::log(K);
         }
       }
-      if (!diayn) return empowerment_sum / episodes;
+      if (!diayn) return empowerment_sum / count;
       double best = -INFINITY;
-      for (double v : diayn_step) best = std::max(best, v / episodes);
+      for (double v : diayn_step) best = std::max(best, v / count);
       return best;
     };
 
-    env::Env random_spawns(spec, seed + 1);
-    run_episodes(random_spawns, true);
+    run_episodes(spec, seed + 1, episodes, true);
     // The empowerment is measured where the options were trained to start.
-    env::Env training_spawns(config::env_spec(cfg), seed + 2);
-    const double empowerment = run_episodes(training_spawns, false);
+    const double empowerment = run_episodes(config::env_spec(cfg), seed + 2, empowerment_episodes, false);
 
     Grid2 value = per_option_mean(sums, visits);
     normalize(value);
@@ -310,6 +361,7 @@ int main(int argc, char** argv) {
     out["checkpoint"] = loaded;
     out["K"] = K;
     out["episodes"] = episodes;
+    out["empowerment_episodes"] = empowerment_episodes;
     out["empowerment"] = empowerment;
     out["doorway_ratio"] = std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json();
     out["doorway_ratio_exact"] = std::isfinite(ratio_exact) ? nlohmann::json(ratio_exact) : nlohmann::json();
@@ -329,8 +381,9 @@ int main(int argc, char** argv) {
     for (int k = 0; k < K; ++k) fin.push_back(finals[k].rows());
     out["final_states"] = fin;
     std::ofstream(out_path) << out.dump() << "\n";
-    std::printf("%s: %s (beta %g), K %d, empowerment %.3f nats over %d episodes", cfg.name().c_str(),
-                out["objective"].get<std::string>().c_str(), oc.beta(), K, empowerment, episodes);
+    const std::string method = diayn ? "DIAYN" : out["objective"].get<std::string>() + " (beta " + fmt_g(oc.beta()) + ")";
+    std::printf("%s: %s, K %d, empowerment %.3f nats over %d episodes, map over %d episodes", cfg.name().c_str(),
+                method.c_str(), K, empowerment, empowerment_episodes, episodes);
     if (std::isfinite(ratio)) std::printf(", doorway ratio %.2f (exact map %.2f)", ratio, ratio_exact);
     std::printf("\nwrote %s\n", out_path.c_str());
   } catch (const std::exception& e) {

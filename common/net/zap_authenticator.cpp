@@ -25,9 +25,10 @@ struct ZapAuthenticator::Impl {
 };
 
 ZapAuthenticator::ZapAuthenticator(std::string allow_path, std::string always_allowed_z85)
-    : impl_(std::make_unique<Impl>()), allow_path_(std::move(allow_path)) {
-  for (const auto& k : load_curve_allow_list(allow_path_)) allowed_.insert(curve_key_bytes(k));
-  allowed_.insert(curve_key_bytes(always_allowed_z85));
+    : impl_(std::make_unique<Impl>()),
+      allow_path_(std::move(allow_path)),
+      always_allowed_(curve_key_bytes(always_allowed_z85)) {
+  allowed_ = read_allow_list();
   impl_->socket.set(zmq::sockopt::linger, 0);
   try {
     impl_->socket.bind(kZapEndpoint);
@@ -50,15 +51,23 @@ ZapAuthenticator::~ZapAuthenticator() {
   }
 }
 
+std::set<std::string> ZapAuthenticator::read_allow_list() const {
+  std::set<std::string> keys{always_allowed_};
+  for (const auto& k : load_curve_allow_list(allow_path_)) keys.insert(curve_key_bytes(k));
+  return keys;
+}
+
 bool ZapAuthenticator::allowed(const std::string& key_bytes) {
-  if (allowed_.count(key_bytes)) return true;
-  if (now_s() - last_reload_s_ < 1.0) return false;
-  last_reload_s_ = now_s();
-  try {
-    for (const auto& k : load_curve_allow_list(allow_path_)) allowed_.insert(curve_key_bytes(k));
-  } catch (const std::exception& e) {
-    // A half-written list must not stop the learner; keep the keys we had.
-    std::fprintf(stderr, "irvic: CURVE allow list not re-read: %s\n", e.what());
+  // The list on disk decides, read again at most once a second: a key added
+  // gets in and a key removed is refused from its next handshake on.
+  if (now_s() - last_reload_s_ >= 1.0) {
+    last_reload_s_ = now_s();
+    try {
+      allowed_ = read_allow_list();
+    } catch (const std::exception& e) {
+      // A half-written list must not stop the learner; keep the keys we had.
+      std::fprintf(stderr, "irvic: CURVE allow list not re-read: %s\n", e.what());
+    }
   }
   return allowed_.count(key_bytes) > 0;
 }

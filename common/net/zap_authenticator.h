@@ -1,8 +1,9 @@
 #pragma once
 // ZeroMQ's authentication protocol (ZAP, RFC 27) for CURVE: a thread that
 // answers the process's handshakes, letting in only client public keys on an
-// allow list. The list is re-read (at most once a second) when an unknown key
-// knocks, so adding an actor's .pub needs no learner restart.
+// allow list. The list is re-read (at most once a second, at a handshake), so
+// adding or removing an actor's .pub needs no learner restart; a removed key's
+// open connections stay until they close.
 #include <atomic>
 #include <memory>
 #include <set>
@@ -27,9 +28,11 @@ class ZapAuthenticator {
   struct Impl;
   void serve();
   bool allowed(const std::string& key_bytes);
+  std::set<std::string> read_allow_list() const;  // throws when the list cannot be read
 
   std::unique_ptr<Impl> impl_;
   std::string allow_path_;
+  std::string always_allowed_;     // raw 32-byte key
   std::set<std::string> allowed_;  // raw 32-byte keys; only the serving thread touches it after start
   double last_reload_s_ = 0.0;
   std::atomic<bool> stop_{false};

@@ -195,6 +195,27 @@ TEST_F(CurveTest, AKeyAddedToTheAllowListGetsInWithoutRestartingTheServer) {
       10));
 }
 
+TEST_F(CurveTest, AKeyRemovedFromTheAllowListIsRefusedAtItsNextConnection) {
+  const CurveKeyPair revoked = generate_curve_key_pair();
+  write_curve_key_files(revoked, path("allowed/revoked"));
+  const std::string endpoint = start_server();
+  ControlServer& server = server_;
+  ClientCurve curve{revoked, server_key_.public_key};
+  ControlClient client;
+  client.connect(endpoint, &curve);
+  ASSERT_TRUE(delivered(client, server, "before", 10));
+  fs::remove(path("allowed/revoked.pub"));
+  // The list is read again at most once a second: early reconnects may still get in.
+  bool refused = false;
+  for (int i = 0; i < 20 && !refused; ++i) {
+    client.connect(endpoint, &curve);
+    if (delivered(client, server, "after", 0.5)) continue;
+    refused = eventually([&] { return client.handshake_failure().find("refused") != std::string::npos; }, 2);
+  }
+  EXPECT_TRUE(refused) << client.handshake_failure();
+  EXPECT_GE(server.refused().unauthorized_key, 1u);
+}
+
 TEST_F(CurveTest, CurveOnInprocIsAnErrorNotASilentNoOp) {
   server_.require_curve({server_key_, path("allowed")});
   EXPECT_NE(expect_error([&] { server_.bind("inproc://curve-test"); }).find("inproc"), std::string::npos);

@@ -177,6 +177,21 @@ int main(int argc, char** argv) {
     // needs only the sampled option's row.
     const int rows_per_episode = diayn ? K : 1;
     const int kBatchEpisodes = 256;  // episodes stepped together: one forward per step for all
+    // q's input: the cells as [N, 2] (x, y), scaled as the run trained it.
+    auto positions = [&](const std::vector<env::Vec2>& cells) {
+      std::vector<float> xy;
+      xy.reserve(2 * cells.size());
+      for (const env::Vec2 c : cells) {
+        xy.push_back(static_cast<float>(c.x) * scale);
+        xy.push_back(static_cast<float>(c.y) * scale);
+      }
+      return torch::from_blob(xy.data(), {static_cast<int64_t>(cells.size()), 2}).clone();
+    };
+    auto agent_cells = [](const std::vector<env::Env>& envs, int n) {
+      std::vector<env::Vec2> cells;
+      for (int b = 0; b < n; ++b) cells.push_back(envs[b].world().agent_pos());
+      return cells;
+    };
 
     // One pass of on-policy option episodes, kBatchEpisodes at a time, each
     // episode with its own env; returns the empowerment (nats). With `record`,
@@ -250,13 +265,7 @@ int main(int argc, char** argv) {
             envs[b].step(static_cast<env::Action>(a));
           }
           if (diayn) {
-            auto pos = torch::empty({B, 2});
-            for (int b = 0; b < B; ++b) {
-              const env::Vec2 p = envs[b].world().agent_pos();
-              pos[b][0] = static_cast<float>(p.x) * scale;
-              pos[b][1] = static_cast<float>(p.y) * scale;
-            }
-            const auto lq = models::masked_log_softmax(inference->logits({pos}), K).contiguous();
+            const auto lq = models::masked_log_softmax(inference->logits({positions(agent_cells(envs, B))}), K).contiguous();
             const float* q = lq.data_ptr<float>();
             for (int b = 0; b < B; ++b) diayn_step[t] += q[b * lq.size(1) + omega[b]] + std::log(K);
           }
@@ -265,15 +274,9 @@ int main(int argc, char** argv) {
           for (int b = 0; b < B; ++b) finals[omega[b]].at(envs[b].world().agent_pos()) += 1.0;
         }
         if (!diayn) {
-          auto a0 = torch::empty({B, 2}), af = torch::empty({B, 2});
-          for (int b = 0; b < B; ++b) {
-            const env::Vec2 sf = envs[b].world().agent_pos();
-            a0[b][0] = static_cast<float>(s0[b].x) * scale;
-            a0[b][1] = static_cast<float>(s0[b].y) * scale;
-            af[b][0] = static_cast<float>(sf.x) * scale;
-            af[b][1] = static_cast<float>(sf.y) * scale;
-          }
-          const auto lq = models::masked_log_softmax(inference->logits({a0, af}), K).contiguous();
+          const auto lq =
+              models::masked_log_softmax(inference->logits({positions(s0), positions(agent_cells(envs, B))}), K)
+                  .contiguous();
           const float* q = lq.data_ptr<float>();
           for (int b = 0; b < B; ++b) empowerment_sum += q[b * lq.size(1) + omega[b]] + std::log(K);
         }
@@ -301,6 +304,9 @@ int main(int argc, char** argv) {
       open.grid.set(open.goal_pos, env::kEmptyCell);
       open.goal_pos = env::kNoPosition;
     }
+    std::vector<float> cell_obs(static_cast<size_t>(layout.size));
+    auto every_option = torch::zeros({K, oc.max_options()});
+    every_option.narrow(1, 0, K).copy_(torch::eye(K));
     for (int y = 0; y < H; ++y) {
       for (int x = 0; x < W; ++x) {
         if (!env::can_overlap(open.grid.at({x, y})) || !is_reachable({x, y})) continue;
@@ -310,11 +316,10 @@ int main(int argc, char** argv) {
           l.agent_pos = {x, y};
           l.agent_dir = dir;
           world.load(l, steps);
-          encoder.encode(world, obs.data());
-          const auto xo = torch::from_blob(obs.data(), {1, layout.size}).expand({K, layout.size});
-          auto options_hot = torch::zeros({K, oc.max_options()});
-          options_hot.narrow(1, 0, K).copy_(torch::eye(K));
-          const auto h = agent->encoder->gru()->step(agent->encoder->inputs(xo, options_hot), torch::zeros({K, oc.hidden()}));
+          encoder.encode(world, cell_obs.data());
+          const auto xo = torch::from_blob(cell_obs.data(), {1, layout.size}).expand({K, layout.size});
+          const auto h =
+              agent->encoder->gru()->step(agent->encoder->inputs(xo, every_option), torch::zeros({K, oc.hidden()}));
           const models::Gaussian g = agent->encoder->head(h);
           if (diayn) {
             const auto log_pi = torch::log_softmax(agent->policy->logits(agent->policy->features(xo), g.mu), -1);

@@ -1,8 +1,63 @@
 #include "common/models/conv_trunk.h"
 
+#include <cstring>
+
 #include "common/models/init.h"
 
 namespace irvic::models {
+
+DenseConv::DenseConv(const torch::nn::Conv2d& conv, int64_t in_side, int64_t padding) : conv_(conv) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor& w = conv->weight;
+  const int64_t in_features = w.size(1) * in_side * in_side;
+  // Each (output, input) pair is joined by at most one kernel tap: convolving
+  // the input basis with weights that hold their own index + 1 writes out
+  // which weight sits where in the dense matrix (exact in float: < 2^24).
+  const auto tap_ids = torch::arange(1, w.numel() + 1, torch::kFloat32).view(w.sizes());
+  const auto basis = torch::eye(in_features).view({in_features, w.size(1), in_side, in_side});
+  const auto taps = torch::nn::functional::conv2d(basis, tap_ids,
+                                                  torch::nn::functional::Conv2dFuncOptions().padding(padding));
+  const int64_t out_area = taps.size(2) * taps.size(3);
+  const auto where = taps.flatten(1).t().contiguous().view(-1);  // [out * in], row-major dense layout
+  matrix_positions_ = where.nonzero().squeeze(1);
+  weight_indices_ = where.index_select(0, matrix_positions_).to(torch::kLong) - 1;
+  bias_indices_ = torch::arange(w.size(0), torch::kLong).repeat_interleave(out_area);
+  matrix_sizes_ = {w.size(0) * out_area, in_features};
+}
+
+namespace {
+
+// True when `t` holds exactly the bytes in `copy` (a plain memcmp: a few
+// microseconds, against ~20 for torch::equal's dispatch on three convs).
+bool same_bytes(const torch::Tensor& t, const std::vector<float>& copy) {
+  const torch::Tensor c = t.contiguous();
+  return static_cast<size_t>(c.numel()) == copy.size() &&
+         std::memcmp(c.data_ptr<float>(), copy.data(), copy.size() * sizeof(float)) == 0;
+}
+
+std::vector<float> bytes_of(const torch::Tensor& t) {
+  const torch::Tensor c = t.contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+}  // namespace
+
+torch::Tensor DenseConv::forward(const torch::Tensor& x) {
+  const torch::Tensor& w = conv_->weight;
+  const torch::Tensor& b = conv_->bias;
+  if (!matrix_.defined() || !same_bytes(w, built_weight_) || !same_bytes(b, built_bias_)) {
+    // A fresh matrix, not an update in place: it must be usable whatever the
+    // grad/inference mode it was last built in.
+    matrix_ = torch::zeros(matrix_sizes_)
+                  .view(-1)
+                  .index_put_({matrix_positions_}, w.reshape(-1).index_select(0, weight_indices_))
+                  .view(matrix_sizes_);
+    bias_ = b.index_select(0, bias_indices_);
+    built_weight_ = bytes_of(w);
+    built_bias_ = bytes_of(b);
+  }
+  return torch::nn::functional::linear(x, matrix_, bias_);
+}
 
 ConvTrunkImpl::ConvTrunkImpl(int in_channels, int view_size, int out_features) : out_features_(out_features) {
   namespace nn = torch::nn;
@@ -15,9 +70,19 @@ ConvTrunkImpl::ConvTrunkImpl(int in_channels, int view_size, int out_features) :
   init_conv_orthogonal(conv2_);
   init_conv_orthogonal(conv3_);
   init_linear_normalized_rows(fc_);
+  dense_inference_ = view_size == 3;
+  if (dense_inference_) {
+    dense_ = {DenseConv(conv1_, view_size, 1), DenseConv(conv2_, view_size, 0), DenseConv(conv3_, view_size - 1, 0)};
+  }
 }
 
 torch::Tensor ConvTrunkImpl::forward(const torch::Tensor& image) {
+  if (dense_inference_ && !torch::GradMode::is_enabled()) {
+    auto x = dense_[0].forward(image.flatten(1)).relu_();
+    x = dense_[1].forward(x).relu_();
+    x = dense_[2].forward(x).relu_();
+    return fc_(x);
+  }
   auto x = torch::relu(conv1_(image));
   x = torch::relu(conv2_(x));
   x = torch::relu(conv3_(x));

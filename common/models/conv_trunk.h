@@ -4,7 +4,29 @@
 // flatten -> Linear(out). On a 3x3 view the convs end at 1x1x64.
 #include <torch/torch.h>
 
+#include <array>
+#include <vector>
+
 namespace irvic::models {
+
+// A convolution over one fixed input size written out as the dense matrix of
+// the linear map it is, [out C*H*W, in C*H*W]. Rebuilt from the conv's weights
+// whenever they differ from the ones it was built from (compared by value:
+// parameters loaded into a flat buffer do not bump their version counters).
+class DenseConv {
+ public:
+  DenseConv() = default;
+  DenseConv(const torch::nn::Conv2d& conv, int64_t in_side, int64_t padding);
+  // x: [N, in C*H*W] (channel-major, as flatten(1) orders it) -> [N, out C*H*W]
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Conv2d conv_{nullptr};
+  std::vector<int64_t> matrix_sizes_;
+  torch::Tensor matrix_, bias_;
+  torch::Tensor matrix_positions_, weight_indices_, bias_indices_;
+  std::vector<float> built_weight_, built_bias_;
+};
 
 class ConvTrunkImpl : public torch::nn::Module {
  public:
@@ -17,6 +39,12 @@ class ConvTrunkImpl : public torch::nn::Module {
   torch::nn::Conv2d conv1_{nullptr}, conv2_{nullptr}, conv3_{nullptr};
   torch::nn::Linear fc_{nullptr};
   int out_features_;
+  // Without autograd on a 3x3 view (every actor step of the paper's runs),
+  // the convs run as three small GEMMs: 125 -> 49 us per 32-env batch, where
+  // oneDNN's setup per call dominates. Larger views keep the convs (the dense
+  // matrices grow with the square of the view's area).
+  bool dense_inference_ = false;
+  std::array<DenseConv, 3> dense_;
 };
 TORCH_MODULE(ConvTrunk);
 

@@ -46,6 +46,9 @@ TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
   EXPECT_TRUE(c.after_update(++u, good));
   EXPECT_EQ(u, 40u);
   EXPECT_EQ(c.num_options(), 7);
+  // Update 60 holds a full window again, but its mean is below log 0.8.
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(c.after_update(++u, bad)) << "update " << u;
+  EXPECT_EQ(c.num_options(), 7);
 }
 
 TEST(OptionCurriculumTest, FollowsTheVALORSequenceAndStopsAtTheMaximum) {

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include "common/env/encoding.h"
+#include "common/models/conv_trunk.h"
 #include "common/models/flat_parameters.h"
 #include "common/models/goal_policy_net.h"
 #include "common/models/gru.h"
@@ -128,5 +130,23 @@ TEST(GoalPolicyNetTest, ShapesFor3And7Views) {
     const auto h = net->gru()->step(f, torch::zeros({4, 32}));
     EXPECT_EQ(net->logits(h).sizes(), (std::vector<int64_t>{4, 7}));
     EXPECT_EQ(net->value(h).sizes(), (std::vector<int64_t>{4}));
+  }
+}
+
+TEST(ConvTrunkTest, InferenceOnA3x3ViewMatchesTheConvolutionsAndFollowsNewWeights) {
+  torch::manual_seed(3);
+  ConvTrunk trunk(irvic::env::kCellChannels, 3, 64);
+  const auto image = torch::rand({5, irvic::env::kCellChannels, 3, 3});
+  for (int round = 0; round < 2; ++round) {
+    const auto with_convs = trunk->forward(image).detach();
+    torch::Tensor dense;
+    {
+      torch::InferenceMode inference;
+      dense = trunk->forward(image);
+    }
+    EXPECT_TRUE(torch::allclose(dense, with_convs, 1e-5, 1e-6)) << "round " << round;
+    // New weights, written in place as a flat parameter load does.
+    torch::NoGradGuard no_grad;
+    for (auto& p : trunk->parameters()) p.add_(torch::randn_like(p) * 0.1);
   }
 }

@@ -40,8 +40,8 @@ class ConvTrunkImpl : public torch::nn::Module {
   torch::nn::Linear fc_{nullptr};
   int out_features_;
   // Without autograd on a 3x3 view (every actor step of the paper's runs),
-  // the convs run as three small GEMMs: 125 -> 49 us per 32-env batch, where
-  // oneDNN's setup per call dominates. Larger views keep the convs (the dense
+  // the convs run as three small GEMMs: the trunk took 127-131 -> 74-77 us
+  // per 32-env batch, where oneDNN's setup per call dominated. Larger views keep the convs (the dense
   // matrices grow with the square of the view's area).
   bool dense_inference_ = false;
   std::array<DenseConv, 3> dense_;

@@ -35,9 +35,11 @@ bool same_bytes(const torch::Tensor& t, const std::vector<float>& copy) {
          std::memcmp(c.data_ptr<float>(), copy.data(), copy.size() * sizeof(float)) == 0;
 }
 
-std::vector<float> bytes_of(const torch::Tensor& t) {
+// Copies `t` into `copy`, reusing its buffer (once per parameter version, on
+// the actor's inference path).
+void store_bytes(const torch::Tensor& t, std::vector<float>& copy) {
   const torch::Tensor c = t.contiguous();
-  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+  copy.assign(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
 }
 
 }  // namespace
@@ -53,8 +55,8 @@ torch::Tensor DenseConv::forward(const torch::Tensor& x) {
                   .index_put_({matrix_positions_}, w.reshape(-1).index_select(0, weight_indices_))
                   .view(matrix_sizes_);
     bias_ = b.index_select(0, bias_indices_);
-    built_weight_ = bytes_of(w);
-    built_bias_ = bytes_of(b);
+    store_bytes(w, built_weight_);
+    store_bytes(b, built_bias_);
   }
   return torch::nn::functional::linear(x, matrix_, bias_);
 }

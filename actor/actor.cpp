@@ -11,6 +11,7 @@
 #include "common/config/run_config.h"
 #include "common/env/vector_env.h"
 #include "common/methods/method.h"
+#include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"
@@ -60,6 +61,10 @@ struct Actor::State {
   uint64_t learner_incarnation = 0;
   proto::Envelope inbox;
   proto::Envelope outbox;
+  // The learner's segment, when it is on this host; closed for good after a
+  // failed read.
+  std::unique_ptr<net::SharedParameterReader> shared;
+  bool shared_failed = false;
 
   bool stopping() const { return opt.stop && opt.stop->load(); }
   std::string tag() const { return "actor " + std::to_string(actor_id); }
@@ -88,7 +93,8 @@ struct Actor::State {
     credits = 0;
   }
 
-  void load_parameters(const proto::Parameters& p) {
+  // Returns false when a shared-memory version could not be read.
+  bool load_parameters(const proto::Parameters& p) {
     const wire::DecodedParameters d = wire::decode_parameters(p);
     if (d.signature != policy->model_signature()) {
       throw std::runtime_error("the learner's model (" + d.signature.substr(0, 60) +
@@ -96,11 +102,51 @@ struct Actor::State {
     }
     methods::ParameterView view;
     view.version = d.version;
-    view.flat = d.flat.data;
-    view.size = d.flat.numel();
     for (const auto& s : d.state) view.state.push_back({s.name, s.shape, std::vector<float>(s.data, s.data + s.size)});
+    if (!d.in_shared_memory) {
+      view.flat = d.flat.data;
+      view.size = d.flat.numel();
+      policy->set_parameters(view);
+      param_version = d.version;
+      return true;
+    }
+    if (!shared) return false;
+    // Loaded straight from the segment; the sequence lock then says whether
+    // the learner rewrote the slot meanwhile (then the welcome reloads).
+    const auto read = shared->begin_read(d.version);
+    if (!read) return false;
+    view.flat = read->values;
+    view.size = static_cast<int64_t>(shared->floats());
+    wire::require_finite({view.flat, {view.size}}, "parameters");
     policy->set_parameters(view);
+    if (!shared->end_read(*read)) return false;
     param_version = d.version;
+    return true;
+  }
+
+  void open_shared_parameters(const proto::Welcome& w) {
+    shared.reset();
+    if (!opt.shared_memory || shared_failed || !w.has_shared_parameters()) return;
+    const auto& sp = w.shared_parameters();
+    std::string why;
+    shared = net::SharedParameterReader::open(sp.name(), sp.token(), sp.floats(), &why);
+    if (shared) {
+      spdlog::info("{}: parameters from the learner's shared memory {}", tag(), sp.name());
+    } else {
+      spdlog::info("{}: parameters over the socket: {}", tag(), why);
+    }
+  }
+
+  // A notice this actor cannot follow: take parameters over the socket from
+  // now on, and get the current ones with a fresh welcome.
+  void fall_back_to_socket(uint64_t version) {
+    spdlog::warn("{}: could not read parameters v{} from shared memory; taking them over the socket", tag(), version);
+    shared.reset();
+    shared_failed = true;
+    welcomed = false;
+    credits = 0;
+    send_hello();
+    last_hello_s = now_s();
   }
 
   void on_welcome(const proto::Welcome& w) {
@@ -133,11 +179,14 @@ struct Actor::State {
     // older version than the credits we last saw.
     learner_incarnation = w.learner_incarnation();
     min_version = 0;
-    load_parameters(w.parameters());
+    if (!load_parameters(w.parameters())) throw wire::WireError("bad_parameters", "a welcome must carry its parameters");
     welcomed = true;
     credits = 0;
     spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, envs->num_envs(),
                  envs->spec().name(), param_version);
+    open_shared_parameters(w);
+    // Tells the learner at once whether this actor reads the segment.
+    heartbeat();
   }
 
   // Returns false when the actor must stop (shutdown or fatal reject).
@@ -154,8 +203,8 @@ struct Actor::State {
         break;
       case proto::Envelope::kParameters:
         if (welcomed && inbox.parameters().learner_incarnation() == learner_incarnation &&
-            inbox.parameters().version() > param_version) {
-          load_parameters(inbox.parameters());
+            inbox.parameters().version() > param_version && !load_parameters(inbox.parameters())) {
+          fall_back_to_socket(inbox.parameters().version());
         }
         break;
       case proto::Envelope::kCredit:
@@ -211,6 +260,7 @@ struct Actor::State {
     h->set_actor_incarnation(incarnation);
     h->set_env_steps(env_steps);
     h->set_param_version(param_version);
+    if (shared) h->set_shared_parameters_token(shared->token());
     send(e);
     last_heartbeat_s = now_s();
   }

@@ -22,6 +22,8 @@ struct ActorOptions {
   double give_up_after_s = 0.0;
   // For a CURVE learner (tcp://, ipc://): this actor's key pair and the learner's public key.
   std::optional<net::ClientCurve> curve;
+  // Read parameters from the learner's shared memory when it is on this host.
+  bool shared_memory = true;
 };
 
 class Actor {

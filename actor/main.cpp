@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   app.add_option("--actor-id", opt.actor_id, "stable id, so a restarted actor replaces its previous self");
   app.add_option("--run-id", opt.run_id, "join only this run");
   app.add_option("--give-up-after", opt.give_up_after_s, "exit with an error when no learner answers for this long (s)");
+  app.add_flag("--no-shared-memory", [&opt](int64_t) { opt.shared_memory = false; },
+               "take parameters over the socket even from a learner on this host");
   std::string curve_key, learner_key;
   app.add_option("--curve-key", curve_key, "this actor's CURVE key pair (a .key file from irvic-keygen)");
   app.add_option("--learner-key", learner_key, "the learner's CURVE public key (its .pub file)");

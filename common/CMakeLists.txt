@@ -32,7 +32,8 @@ target_include_directories(irvic_rollout PUBLIC "${PROJECT_SOURCE_DIR}")
 add_library(irvic_system STATIC system/allocator.cpp)
 target_include_directories(irvic_system PUBLIC "${PROJECT_SOURCE_DIR}")
 
-add_library(irvic_net STATIC net/context.cpp net/curve_keys.cpp net/handshake_monitor.cpp net/sockets.cpp
+add_library(irvic_net STATIC net/context.cpp net/curve_keys.cpp net/handshake_monitor.cpp net/shared_parameters.cpp
+  net/sockets.cpp
   net/zap_authenticator.cpp)
 target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(irvic_net PRIVATE cppzmq)

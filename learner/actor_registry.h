@@ -20,6 +20,7 @@ struct ActorRecord {
   double last_heard_s = 0.0;
   uint32_t credits = 0;  // granted, rollout not yet received
   uint64_t sent_version = 0;  // newest parameter version sent to it
+  bool reads_shared_parameters = false;  // it opened this learner's shared-memory segment
   uint64_t env_steps = 0;  // in the rollouts the learner accepted from it
   uint64_t rollouts = 0;
   RateWindow rate;

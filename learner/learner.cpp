@@ -19,6 +19,7 @@
 #include "common/config/run_config.h"
 #include "common/env/random.h"
 #include "common/methods/method.h"
+#include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"
@@ -112,6 +113,10 @@ struct Learner::State {
   std::optional<proto::FrozenModel> frozen_model;  // served with every welcome
   std::string params_message;
   uint64_t params_message_version = 0;
+  // Same-host actors' parameters (runtime.shared_memory_parameters).
+  std::unique_ptr<net::SharedParameterWriter> shared;
+  std::string notice_message;
+  uint64_t notice_message_version = 0;
   int next_credit_actor = 0;
 
   std::map<std::string, uint64_t> dropped;   // used-to-be-valid input discarded (stale, queue_full)
@@ -151,12 +156,16 @@ struct Learner::State {
     server->send(peer, wire::encode_envelope(e));
   }
 
-  void fill_parameters(proto::Parameters* p) {
+  void fill_parameters(proto::Parameters* p, bool values_in_shared_memory = false) {
     std::vector<wire::NamedFloats> state;
     const auto arrays = method->actor_state();
     for (const auto& a : arrays) state.push_back({a.name, a.shape, a.values.data(), a.values.size()});
-    wire::encode_parameters(p, version, method->model_signature(), method->parameters(), method->parameter_count(),
-                            state);
+    if (values_in_shared_memory) {
+      wire::encode_parameter_notice(p, version, method->model_signature(), state);
+    } else {
+      wire::encode_parameters(p, version, method->model_signature(), method->parameters(), method->parameter_count(),
+                              state);
+    }
     p->set_learner_incarnation(incarnation);
   }
 
@@ -169,6 +178,35 @@ struct Learner::State {
       params_message_version = version;
     }
     return params_message;
+  }
+
+  // The current version for an actor that reads the shared segment: written
+  // there once, and a notice without the values, serialized once per version.
+  const std::string& parameter_notice() {
+    if (notice_message_version != version || notice_message.empty()) {
+      shared->publish(version, method->parameters());
+      proto::Envelope e = wire::make_envelope(run_id);
+      fill_parameters(e.mutable_parameters(), true);
+      notice_message = wire::encode_envelope(e);
+      notice_message_version = version;
+    }
+    return notice_message;
+  }
+
+  void start_shared_parameters() {
+    if (!config.runtime().shared_memory_parameters()) return;
+    if (const int stale = net::remove_stale_shared_parameters(run_id); stale > 0) {
+      spdlog::info("removed {} shared-memory segment(s) left by earlier learners of this run", stale);
+    }
+    std::random_device rd;
+    const uint64_t token = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+    try {
+      shared = std::make_unique<net::SharedParameterWriter>(
+          net::shared_parameters_name(run_id, incarnation), token, static_cast<uint64_t>(method->parameter_count()),
+          config.runtime().max_policy_lag() + 2);
+    } catch (const std::exception& e) {
+      spdlog::warn("{}; actors on this host get parameters over the socket", e.what());
+    }
   }
 
   void on_hello(const net::Received& msg, const proto::Hello& h) {
@@ -192,8 +230,15 @@ struct Learner::State {
     fill_parameters(w->mutable_parameters());
     w->set_learner_incarnation(incarnation);
     if (frozen_model) *w->mutable_frozen_model() = *frozen_model;
+    if (shared) {
+      auto* sp = w->mutable_shared_parameters();
+      sp->set_name(shared->name());
+      sp->set_token(shared->token());
+      sp->set_floats(shared->floats());
+    }
     send(msg.peer, e);
     a.sent_version = version;
+    a.reads_shared_parameters = false;  // until its heartbeat says it opened the segment
     spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,
                  replaced ? ", replacing its previous incarnation" : "");
   }
@@ -253,6 +298,7 @@ struct Learner::State {
       return;
     }
     a->last_heard_s = now_s();
+    a->reads_shared_parameters = shared && h.shared_parameters_token() == shared->token();
     proto::Envelope e;
     *e.mutable_heartbeat() = h;
     send(msg.peer, e);
@@ -316,6 +362,7 @@ struct Learner::State {
       as->set_heartbeat_age_s(now - a.last_heard_s);
       as->set_rollouts(a.rollouts);
       as->set_credits_outstanding(a.credits);
+      as->set_shared_memory_parameters(a.reads_shared_parameters);
     }
     s->set_method_metric_name(method->headline_metric());
     s->set_method_metric(headline_value());
@@ -406,7 +453,7 @@ struct Learner::State {
       pipeline += pick->num_envs;
       // Each version reaches each actor once, just before the credit that uses it.
       if (pick->sent_version < version) {
-        server->send(pick->peer, parameters_message());
+        server->send(pick->peer, pick->reads_shared_parameters ? parameter_notice() : parameters_message());
         pick->sent_version = version;
       }
       proto::Envelope e;
@@ -456,6 +503,8 @@ struct Learner::State {
     ++version;
     ++updates;
     env_steps += static_cast<uint64_t>(envs) * config.a2c().rollout_steps();
+    // The next rollouts first: the actors sample while this update is logged.
+    grant_credits();
     last_method_metrics = m;
     const double now = now_s();
     // Where the time between updates goes: waiting for rollouts vs updating.
@@ -688,6 +737,7 @@ std::string Learner::start() {
   for (auto& f : s.method->extra_fields()) specs.push_back(f);
   s.batcher = std::make_unique<Batcher>(specs, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
   s.resume();
+  s.start_shared_parameters();
   s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir);
   if (const uint64_t interval = s.config.evaluation().interval_env_steps(); interval > 0) {
     s.validator = std::make_unique<Evaluator>(s.config, env::LayoutSplit::Validation);

@@ -34,7 +34,7 @@ else()
   message(WARNING "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR}: the fixture checks are not registered")
 endif()
 
-add_executable(irvic_net_tests net/curve_test.cpp)
+add_executable(irvic_net_tests net/curve_test.cpp net/shared_parameters_test.cpp)
 target_link_libraries(irvic_net_tests PRIVATE irvic_net GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
 
@@ -57,6 +57,7 @@ add_executable(irvic_nn_tests
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
   learner/bad_input_test.cpp
+  actor/shared_memory_fallback_test.cpp
 )
 target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
 target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)

@@ -14,6 +14,7 @@ void encode_frozen_model(const bonus::FrozenModel& model, proto::FrozenModel* ou
 
 bonus::FrozenModel decode_frozen_model(const proto::FrozenModel& message) {
   const DecodedParameters d = decode_parameters(message.parameters());
+  if (d.in_shared_memory) throw WireError("bad_parameters", "a frozen model must carry its parameters");
   bonus::FrozenModel m;
   m.source = message.source();
   m.signature = d.signature;

@@ -2,11 +2,12 @@
 
 namespace irvic::wire {
 
-void encode_parameters(proto::Parameters* out, uint64_t version, const std::string& signature, const float* flat,
-                       int64_t size, const std::vector<NamedFloats>& state) {
+void encode_parameter_notice(proto::Parameters* out, uint64_t version, const std::string& signature,
+                             const std::vector<NamedFloats>& state) {
   out->set_version(version);
   out->set_model_signature(signature);
-  encode_tensor(out->mutable_flat(), {size}, flat);
+  out->clear_flat();
+  out->set_flat_in_shared_memory(true);
   out->clear_state();
   for (const auto& s : state) {
     auto* nt = out->add_state();
@@ -15,12 +16,25 @@ void encode_parameters(proto::Parameters* out, uint64_t version, const std::stri
   }
 }
 
+void encode_parameters(proto::Parameters* out, uint64_t version, const std::string& signature, const float* flat,
+                       int64_t size, const std::vector<NamedFloats>& state) {
+  encode_parameter_notice(out, version, signature, state);
+  out->clear_flat_in_shared_memory();
+  encode_tensor(out->mutable_flat(), {size}, flat);
+}
+
 DecodedParameters decode_parameters(const proto::Parameters& p) {
   DecodedParameters d;
   d.version = p.version();
   d.signature = p.model_signature();
-  d.flat = decode_tensor<float>(p.flat(), "parameters", {-1});
-  require_finite(d.flat, "parameters");
+  d.in_shared_memory = p.flat_in_shared_memory();
+  if (d.in_shared_memory && p.has_flat()) {
+    throw WireError("bad_parameters", "parameters both in shared memory and in the message");
+  }
+  if (!d.in_shared_memory) {
+    d.flat = decode_tensor<float>(p.flat(), "parameters", {-1});
+    require_finite(d.flat, "parameters");
+  }
   for (const auto& nt : p.state()) {
     const auto v = decode_tensor<float>(nt.tensor(), nt.name());
     require_finite(v, nt.name());

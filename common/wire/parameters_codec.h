@@ -18,11 +18,15 @@ struct NamedFloats {
 
 void encode_parameters(proto::Parameters* out, uint64_t version, const std::string& signature, const float* flat,
                        int64_t size, const std::vector<NamedFloats>& state);
+// The same without the flat values: they are in the learner's shared memory.
+void encode_parameter_notice(proto::Parameters* out, uint64_t version, const std::string& signature,
+                             const std::vector<NamedFloats>& state);
 
 struct DecodedParameters {
   uint64_t version = 0;
   std::string signature;
-  TensorView<float> flat;
+  TensorView<float> flat;  // empty when in_shared_memory
+  bool in_shared_memory = false;
   std::vector<NamedFloats> state;
 };
 

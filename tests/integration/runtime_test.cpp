@@ -77,6 +77,21 @@ bool wait_for(const std::function<bool()>& ready, double timeout_s) {
   return false;
 }
 
+size_t occurrences(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The learner's shared-memory segments still in /dev/shm for this run dir's run.
+int segments_left(const std::string& run_dir) {
+  std::string run_id = read_text(run_dir + "/run_id");
+  run_id.erase(run_id.find_last_not_of("\n") + 1);
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/dev/shm")) n += e.path().filename().string().rfind("irvic-" + run_id, 0) == 0;
+  return n;
+}
+
 nlohmann::json stats_json(const std::string& url, const std::string& run_dir) {
   const std::string out = run_dir + "/stats.json";
   Process stats({kBin + "/irvic-stats", url, "--once", "--json"}, out);
@@ -106,10 +121,10 @@ class RuntimeTest : public ::testing::Test {
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<Process>(argv, run_dir_ + "/" + log);
   }
-  std::unique_ptr<Process> actor(int id) {
-    return std::make_unique<Process>(
-        std::vector<std::string>{kBin + "/irvic-actor", "--learner", url_, "--actor-id", std::to_string(id)},
-        run_dir_ + "/actor-" + std::to_string(id) + ".log");
+  std::unique_ptr<Process> actor(int id, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv = {kBin + "/irvic-actor", "--learner", url_, "--actor-id", std::to_string(id)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return std::make_unique<Process>(argv, run_dir_ + "/actor-" + std::to_string(id) + ".log");
   }
 
   std::string run_dir_, url_;
@@ -120,21 +135,27 @@ class RuntimeTest : public ::testing::Test {
 
 // With max_policy_lag 0, fixed actor ids and min_actors = 2, a run is a
 // function of its seed: two actor processes over TCP and two actor threads
-// over inproc train the very same network, update for update.
+// over inproc train the very same network, update for update, whether an
+// actor takes its parameters from the learner's shared memory (actor 1 and
+// both threads) or over the socket (actor 0).
 TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTaskAndEmbeddedModeLearnsTheSame) {
   const std::vector<std::string> run = {"--set", "runtime.total_env_steps=500000", "--set", "runtime.min_actors=2",
                                         "--set", "seed=1"};
   auto l = learner(run);
   auto a1 = actor(1);  // joins first: the order must not matter
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  auto a0 = actor(0);
+  auto a0 = actor(0, {"--no-shared-memory"});
   ASSERT_TRUE(wait_for([&] { return last_version(run_dir_) >= 50; }, 120)) << read_text(run_dir_ + "/learner.log");
   const auto s = stats_json(url_, run_dir_);
   ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
   for (const auto& a : s["actors"]) EXPECT_GT(a["steps_per_s_10s"].get<double>(), 0.0) << s.dump();
+  EXPECT_EQ(s["actors"][0]["parameters_via"], "socket") << s.dump();
+  EXPECT_EQ(s["actors"][1]["parameters_via"], "shared_memory") << s.dump();
+  EXPECT_EQ(segments_left(run_dir_), 1);
   ASSERT_EQ(l->wait(300), 0) << read_text(run_dir_ + "/learner.log");
   EXPECT_EQ(a0->wait(20), 0) << "actors exit when the learner ends the run";
   EXPECT_EQ(a1->wait(20), 0);
+  EXPECT_EQ(segments_left(run_dir_), 0) << "the learner removes its segment when it ends";
   EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
 
   const std::string embedded_dir = run_dir_ + "/embedded";
@@ -197,8 +218,13 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   const std::string log = read_text(run_dir_ + "/learner-restarted.log");
   EXPECT_NE(log.find("version " + std::to_string(saved) + ","), std::string::npos) << log;
   EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
+  EXPECT_NE(log.find("removed 1 shared-memory segment(s) left by earlier learners"), std::string::npos)
+      << "the killed learner's segment is cleaned up: " << log;
   EXPECT_EQ(a0->wait(20), 0) << "the actors survived the learner restart and were told to exit";
   EXPECT_EQ(a1->wait(20), 0);
+  const std::string actor_log = read_text(run_dir_ + "/actor-0.log");
+  EXPECT_EQ(occurrences(actor_log, "parameters from the learner's shared memory"), 2u)
+      << "the actor opened the new learner's segment: " << actor_log;
   // The metrics continue from the saved version.
   const MetricRows m = read_metrics(run_dir_);
   bool resumed_row = false;

@@ -176,6 +176,26 @@ TEST(ParametersCodecTest, RoundTripAndNonFiniteRejection) {
   EXPECT_THROW(wire::decode_parameters(p), wire::WireError);
 }
 
+TEST(ParametersCodecTest, SharedMemoryNoticeCarriesStateButNoValuesAndMustNotCarryBoth) {
+  const std::vector<float> k = {4.0f};
+  proto::Parameters p;
+  wire::encode_parameter_notice(&p, 12, "sig", {{"K", {1}, k.data(), 1}});
+  auto d = wire::decode_parameters(p);
+  EXPECT_TRUE(d.in_shared_memory);
+  EXPECT_EQ(d.version, 12u);
+  EXPECT_EQ(d.flat.data, nullptr);
+  ASSERT_EQ(d.state.size(), 1u);
+  EXPECT_EQ(d.state[0].data[0], 4.0f);
+  const std::vector<float> flat = {1.0f, 2.0f};
+  wire::encode_tensor(p.mutable_flat(), {2}, flat.data());
+  EXPECT_THROW(wire::decode_parameters(p), wire::WireError);
+  // Re-encoding with values clears the notice flag.
+  wire::encode_parameters(&p, 13, "sig", flat.data(), 2, {});
+  d = wire::decode_parameters(p);
+  EXPECT_FALSE(d.in_shared_memory);
+  EXPECT_EQ(d.flat.numel(), 2);
+}
+
 TEST(CheckpointCodecTest, RoundTripKeepsEverything) {
   wire::CheckpointData d;
   d.run_id = "abc";

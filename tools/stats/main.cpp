@@ -67,7 +67,8 @@ nlohmann::json to_json(const proto::StatsReply& s) {
                            {"steps_per_s_60s", a.steps_per_s_60s()},
                            {"heartbeat_age_s", a.heartbeat_age_s()},
                            {"rollouts", a.rollouts()},
-                           {"credits", a.credits_outstanding()}});
+                           {"credits", a.credits_outstanding()},
+                           {"parameters_via", a.shared_memory_parameters() ? "shared_memory" : "socket"}});
   }
   return j;
 }
@@ -82,13 +83,14 @@ void print_table(const proto::StatsReply& s) {
   std::printf("bytes/s in %s, out %s | %s %.3f\n", human(s.bytes_in_per_s()).c_str(),
               human(s.bytes_out_per_s()).c_str(), s.method_metric_name().c_str(), s.method_metric());
   std::printf("dropped: %s | rejected: %s\n", counters(s.dropped()).c_str(), counters(s.rejected()).c_str());
-  std::printf("%5s %-16s %8s %5s %10s %12s %12s %10s %9s %7s\n", "actor", "host", "pid", "envs", "env steps",
-              "steps/s 10s", "steps/s 60s", "heartbeat", "rollouts", "credits");
+  std::printf("%5s %-16s %8s %5s %10s %12s %12s %10s %9s %7s %7s\n", "actor", "host", "pid", "envs", "env steps",
+              "steps/s 10s", "steps/s 60s", "heartbeat", "rollouts", "credits", "params");
   for (const auto& a : s.actors()) {
-    std::printf("%5d %-16s %8lld %5d %10s %12s %12s %9.1fs %9llu %7u\n", a.actor_id(), a.hostname().c_str(),
+    std::printf("%5d %-16s %8lld %5d %10s %12s %12s %9.1fs %9llu %7u %7s\n", a.actor_id(), a.hostname().c_str(),
                 static_cast<long long>(a.pid()), a.num_envs(), human(a.env_steps()).c_str(),
                 human(a.steps_per_s_10s()).c_str(), human(a.steps_per_s_60s()).c_str(), a.heartbeat_age_s(),
-                static_cast<unsigned long long>(a.rollouts()), a.credits_outstanding());
+                static_cast<unsigned long long>(a.rollouts()), a.credits_outstanding(),
+                a.shared_memory_parameters() ? "shm" : "socket");
   }
   std::fflush(stdout);
 }

@@ -223,8 +223,11 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   EXPECT_EQ(a0->wait(20), 0) << "the actors survived the learner restart and were told to exit";
   EXPECT_EQ(a1->wait(20), 0);
   const std::string actor_log = read_text(run_dir_ + "/actor-0.log");
-  EXPECT_EQ(occurrences(actor_log, "parameters from the learner's shared memory"), 2u)
+  // Once per welcome: the first learner's, then the restarted one's (a
+  // repeated hello may bring one more).
+  EXPECT_GE(occurrences(actor_log, "parameters from the learner's shared memory"), 2u)
       << "the actor opened the new learner's segment: " << actor_log;
+  EXPECT_EQ(actor_log.find("parameters over the socket"), std::string::npos) << actor_log;
   // The metrics continue from the saved version.
   const MetricRows m = read_metrics(run_dir_);
   bool resumed_row = false;

@@ -81,11 +81,13 @@ SharedParameterWriter::SharedParameterWriter(const std::string& name, uint64_t t
   bytes_ = segment_bytes(floats, static_cast<uint64_t>(slots));
   const int fd = shm_open(name.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
   if (fd < 0) throw std::runtime_error("cannot create shared memory " + name + ": " + errno_text());
-  if (ftruncate(fd, static_cast<off_t>(bytes_)) != 0) {
-    const std::string why = errno_text();
+  // Allocated up front, not just sized: a full /dev/shm then fails here
+  // instead of raising SIGBUS at the first write.
+  if (const int err = posix_fallocate(fd, 0, static_cast<off_t>(bytes_)); err != 0) {
     close(fd);
     shm_unlink(name.c_str());
-    throw std::runtime_error("cannot size shared memory " + name + " to " + std::to_string(bytes_) + " bytes: " + why);
+    throw std::runtime_error("cannot allocate " + std::to_string(bytes_) + " bytes of shared memory for " + name +
+                             ": " + std::strerror(err));
   }
   base_ = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
   close(fd);

@@ -205,11 +205,17 @@ TEST_F(CurveTest, AKeyRemovedFromTheAllowListIsRefusedAtItsNextConnection) {
   client.connect(endpoint, &curve);
   ASSERT_TRUE(delivered(client, server, "before", 10));
   fs::remove(path("allowed/revoked.pub"));
-  // The list is read again at most once a second: early reconnects may still get in.
+  // The list is read again at most once a second: reconnects in that second
+  // may still get in. Bounded by time, not by a count: 20 reconnects once
+  // all fitted in that second.
   bool refused = false;
-  for (int i = 0; i < 20 && !refused; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!refused && std::chrono::steady_clock::now() < deadline) {
     client.connect(endpoint, &curve);
-    if (delivered(client, server, "after", 0.5)) continue;
+    if (delivered(client, server, "after", 0.5)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
     refused = eventually([&] { return client.handshake_failure().find("refused") != std::string::npos; }, 2);
   }
   EXPECT_TRUE(refused) << client.handshake_failure();

@@ -137,16 +137,21 @@ struct Actor::State {
     }
   }
 
+  // Until the learner answers with a welcome, this actor does no work.
+  void hello_again() {
+    welcomed = false;
+    credits = 0;
+    send_hello();
+    last_hello_s = now_s();
+  }
+
   // A notice this actor cannot follow: take parameters over the socket from
   // now on, and get the current ones with a fresh welcome.
   void fall_back_to_socket(uint64_t version) {
     spdlog::warn("{}: could not read parameters v{} from shared memory; taking them over the socket", tag(), version);
     shared.reset();
     shared_failed = true;
-    welcomed = false;
-    credits = 0;
-    send_hello();
-    last_hello_s = now_s();
+    hello_again();
   }
 
   void on_welcome(const proto::Welcome& w) {
@@ -227,10 +232,7 @@ struct Actor::State {
         // Until the hello is answered, further rejects are echoes of it.
         if (welcomed) {
           spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
-          welcomed = false;
-          credits = 0;
-          send_hello();
-          last_hello_s = now_s();
+          hello_again();
         }
         break;
       }

@@ -41,6 +41,11 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+uint64_t random_u64() {
+  std::random_device rd;
+  return (static_cast<uint64_t>(rd()) << 32) ^ rd();
+}
+
 std::string fresh_run_id() {
   std::random_device rd;
   char buf[32];
@@ -111,12 +116,15 @@ struct Learner::State {
   double last_expire_s = 0.0;
   double last_update_end_s = 0.0;
   std::optional<proto::FrozenModel> frozen_model;  // served with every welcome
-  std::string params_message;
-  uint64_t params_message_version = 0;
+  // A parameter message serialized once per version.
+  struct VersionedMessage {
+    std::string bytes;
+    uint64_t version = 0;
+  };
+  VersionedMessage params_message;  // with the values
+  VersionedMessage notice_message;  // values in `shared`
   // Same-host actors' parameters (runtime.shared_memory_parameters).
   std::unique_ptr<net::SharedParameterWriter> shared;
-  std::string notice_message;
-  uint64_t notice_message_version = 0;
   int next_credit_actor = 0;
 
   std::map<std::string, uint64_t> dropped;   // used-to-be-valid input discarded (stale, queue_full)
@@ -169,28 +177,18 @@ struct Learner::State {
     p->set_learner_incarnation(incarnation);
   }
 
-  // The current version as a message, serialized once per version.
-  const std::string& parameters_message() {
-    if (params_message_version != version || params_message.empty()) {
+  // The current version as a message: with the values, or for an actor that
+  // reads the shared segment, a notice (the values written there once).
+  const std::string& parameters_message(bool values_in_shared_memory) {
+    VersionedMessage& m = values_in_shared_memory ? notice_message : params_message;
+    if (m.version != version || m.bytes.empty()) {
+      if (values_in_shared_memory) shared->publish(version, method->parameters());
       proto::Envelope e = wire::make_envelope(run_id);
-      fill_parameters(e.mutable_parameters());
-      params_message = wire::encode_envelope(e);
-      params_message_version = version;
+      fill_parameters(e.mutable_parameters(), values_in_shared_memory);
+      m.bytes = wire::encode_envelope(e);
+      m.version = version;
     }
-    return params_message;
-  }
-
-  // The current version for an actor that reads the shared segment: written
-  // there once, and a notice without the values, serialized once per version.
-  const std::string& parameter_notice() {
-    if (notice_message_version != version || notice_message.empty()) {
-      shared->publish(version, method->parameters());
-      proto::Envelope e = wire::make_envelope(run_id);
-      fill_parameters(e.mutable_parameters(), true);
-      notice_message = wire::encode_envelope(e);
-      notice_message_version = version;
-    }
-    return notice_message;
+    return m.bytes;
   }
 
   void start_shared_parameters() {
@@ -198,12 +196,10 @@ struct Learner::State {
     if (const int stale = net::remove_stale_shared_parameters(run_id); stale > 0) {
       spdlog::info("removed {} shared-memory segment(s) left by earlier learners of this run", stale);
     }
-    std::random_device rd;
-    const uint64_t token = (static_cast<uint64_t>(rd()) << 32) ^ rd();
     try {
-      shared = std::make_unique<net::SharedParameterWriter>(
-          net::shared_parameters_name(run_id, incarnation), token, static_cast<uint64_t>(method->parameter_count()),
-          config.runtime().max_policy_lag() + 2);
+      shared = std::make_unique<net::SharedParameterWriter>(net::shared_parameters_name(run_id, incarnation),
+                                                            random_u64(), method->parameter_count(),
+                                                            config.runtime().max_policy_lag() + 2);
     } catch (const std::exception& e) {
       spdlog::warn("{}; actors on this host get parameters over the socket", e.what());
     }
@@ -453,7 +449,7 @@ struct Learner::State {
       pipeline += pick->num_envs;
       // Each version reaches each actor once, just before the credit that uses it.
       if (pick->sent_version < version) {
-        server->send(pick->peer, pick->reads_shared_parameters ? parameter_notice() : parameters_message());
+        server->send(pick->peer, parameters_message(pick->reads_shared_parameters));
         pick->sent_version = version;
       }
       proto::Envelope e;
@@ -728,8 +724,7 @@ std::string Learner::start() {
   State& s = *s_;
   fs::create_directories(s.opt.run_dir);
   s.run_id = read_or_create_run_id(s.opt.run_dir);
-  std::random_device rd;
-  s.incarnation = (static_cast<uint64_t>(rd()) << 32) ^ rd();
+  s.incarnation = random_u64();
   config::save_run_config(s.config, s.opt.run_dir + "/config.pbtxt");
   s.rng.seed_with(env::mix_seed(s.config.seed(), 7));
   s.method = methods::make_learner_method(s.config);

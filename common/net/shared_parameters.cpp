@@ -110,7 +110,6 @@ SharedParameterWriter::~SharedParameterWriter() {
 }
 
 void SharedParameterWriter::publish(uint64_t version, const float* values) {
-  if (has(version)) return;
   const int slot = static_cast<int>(version % static_cast<uint64_t>(slots_));
   SlotHeader* h = slot_header(base_, slot);
   const uint64_t s = h->sequence.load(std::memory_order_relaxed);
@@ -119,8 +118,6 @@ void SharedParameterWriter::publish(uint64_t version, const float* values) {
   h->version.store(version, std::memory_order_relaxed);
   std::memcpy(slot_data(base_, floats_, static_cast<uint64_t>(slots_), slot), values, floats_ * sizeof(float));
   h->sequence.store(s + 2, std::memory_order_release);
-  published_ = true;
-  published_version_ = version;
 }
 
 std::unique_ptr<SharedParameterReader> SharedParameterReader::open(const std::string& name, uint64_t token,

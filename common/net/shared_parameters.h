@@ -32,10 +32,8 @@ class SharedParameterWriter {
   SharedParameterWriter(const SharedParameterWriter&) = delete;
   SharedParameterWriter& operator=(const SharedParameterWriter&) = delete;
 
-  // Writes `floats` values as `version` (once per version; later calls for
-  // the same version do nothing).
+  // Writes `floats` values as `version`, into slot version % slots.
   void publish(uint64_t version, const float* values);
-  bool has(uint64_t version) const { return published_ && published_version_ == version; }
 
   const std::string& name() const { return name_; }
   uint64_t token() const { return token_; }
@@ -47,8 +45,6 @@ class SharedParameterWriter {
   int slots_;
   size_t bytes_ = 0;
   void* base_ = nullptr;
-  bool published_ = false;
-  uint64_t published_version_ = 0;
 };
 
 class SharedParameterReader {

@@ -2,12 +2,13 @@
 
 namespace irvic::wire {
 
-void encode_parameter_notice(proto::Parameters* out, uint64_t version, const std::string& signature,
-                             const std::vector<NamedFloats>& state) {
+namespace {
+
+// Everything but the flat values.
+void encode_version_and_state(proto::Parameters* out, uint64_t version, const std::string& signature,
+                              const std::vector<NamedFloats>& state) {
   out->set_version(version);
   out->set_model_signature(signature);
-  out->clear_flat();
-  out->set_flat_in_shared_memory(true);
   out->clear_state();
   for (const auto& s : state) {
     auto* nt = out->add_state();
@@ -16,11 +17,20 @@ void encode_parameter_notice(proto::Parameters* out, uint64_t version, const std
   }
 }
 
+}  // namespace
+
 void encode_parameters(proto::Parameters* out, uint64_t version, const std::string& signature, const float* flat,
                        int64_t size, const std::vector<NamedFloats>& state) {
-  encode_parameter_notice(out, version, signature, state);
+  encode_version_and_state(out, version, signature, state);
   out->clear_flat_in_shared_memory();
   encode_tensor(out->mutable_flat(), {size}, flat);
+}
+
+void encode_parameter_notice(proto::Parameters* out, uint64_t version, const std::string& signature,
+                             const std::vector<NamedFloats>& state) {
+  encode_version_and_state(out, version, signature, state);
+  out->clear_flat();
+  out->set_flat_in_shared_memory(true);
 }
 
 DecodedParameters decode_parameters(const proto::Parameters& p) {

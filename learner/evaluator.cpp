@@ -10,7 +10,15 @@ namespace irvic::learner {
 
 uint64_t final_test_seed(const proto::RunConfig& config) { return env::mix_seed(config.seed(), 1u << 30); }
 
-Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split) : config_(config), split_(split) {
+Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split)
+    : Evaluator(config, config::evaluation_layout_choice(config, split)) {
+  env_seed_ = env::mix_seed(config_.seed(), 9000 + static_cast<uint64_t>(split));
+}
+
+Evaluator::Evaluator(const proto::RunConfig& config, const env::LayoutChoice& layouts)
+    : config_(config), layouts_(layouts), env_seed_(env::mix_seed(config.seed(), 9100)) {
+  // The task itself: no random cut-off (a training device, transfer_gap.md D10).
+  config_.mutable_env()->set_random_cutoff_prob(0.0f);
   // The policy acts without the bonus: it needs neither the frozen model nor counts.
   if (config_.method().has_goal()) config_.mutable_method()->mutable_goal()->mutable_bonus()->set_kind(proto::BonusConfig::NONE);
 }
@@ -20,8 +28,8 @@ EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64
   env::VectorEnvOptions vo;
   vo.spec = config::env_spec(config_);
   vo.num_envs = n;
-  vo.layouts = config::evaluation_layout_choice(config_, split_);
-  vo.seed = env::mix_seed(config_.seed(), 9000 + static_cast<uint64_t>(split_));
+  vo.layouts = layouts_;
+  vo.seed = env_seed_;
   env::VectorEnv envs(vo);
   envs.reset_all();
   auto policy = methods::make_actor_policy(config_, n, seed);

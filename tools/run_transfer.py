@@ -54,12 +54,16 @@ PRETRAINED = {
 #   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
 # IR-VIC on N6S25, seed 1, 3e7 steps (no method learns N6S25 in the paper's
 # 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
+# Random network on N6S25: the paper's 0.001 is for the authors' unscaled
+# bonus; ours is rescaled to a mean of 1 (random_rescale, the count bonus's
+# b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
+# 0.1 as on N5S4.
 METHODS = {
     "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.03}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
-    "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.001}),
+    "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "none": ("NONE", {"n3s4": 0.0, "n5s4": 0.0, "n6s25": 0.0}),
 }

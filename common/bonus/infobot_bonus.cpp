@@ -41,6 +41,24 @@ void InfoBotBonus::start_episodes(const float* obs, const uint8_t* starting, int
   state_.index_copy_(0, index, h);
 }
 
+void InfoBotBonus::score_final(const float* obs, const int* env_index, int k, float* out) {
+  torch::InferenceMode inference;
+  if (k == 0) return;
+  const auto rows = torch::from_blob(const_cast<int*>(env_index), {k}, torch::kInt32).to(torch::kLong);
+  const auto x = torch::from_blob(const_cast<float*>(obs), {k, layout_.size});
+  const auto h = net_->gru()->step(net_->features(x), state_.index_select(0, rows));
+  const auto kl = models::kl_to_standard_normal(net_->encode(h, net_->goal(x))).contiguous();
+  std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(k));
+}
+
+void InfoBotBonus::reset_episodes(const uint8_t* starting, int n) {
+  torch::InferenceMode inference;
+  if (!state_.defined() || state_.size(0) != n) state_ = torch::zeros({n, net_->hidden()});
+  for (int i = 0; i < n; ++i) {
+    if (starting[i]) state_[i].zero_();
+  }
+}
+
 void InfoBotBonus::compute(const float* obs, int n, float* out) {
   torch::InferenceMode inference;
   if (!state_.defined() || state_.size(0) != n) state_ = torch::zeros({n, net_->hidden()});

@@ -15,7 +15,9 @@ class InfoBotBonus final : public StateBonusModel {
  public:
   InfoBotBonus(const FrozenModel& frozen, const env::ObservationLayout& layout);
   void compute(const float* obs, int n, float* out) override;
+  void score_final(const float* obs, const int* env_index, int k, float* out) override;
   void start_episodes(const float* obs, const uint8_t* starting, int n) override;
+  void reset_episodes(const uint8_t* starting, int n) override;
 
  private:
   env::ObservationLayout layout_;

@@ -155,6 +155,8 @@ void validate(const RunConfig& c) {
   }
   const auto& layouts = c.env().layouts();
   require(layouts.train_size() > 0, "env.layouts.train_size", "must be positive");
+  require(!(layouts.fresh_train_layouts() && layouts.fixed()), "env.layouts.fresh_train_layouts",
+          "cannot be combined with env.layouts.fixed (one layout for every episode)");
   require(layouts.validation_size() > 0, "env.layouts.validation_size", "must be positive");
   require(layouts.test_size() > 0, "env.layouts.test_size", "must be positive");
 
@@ -283,6 +285,8 @@ env::EnvSpec env_spec(const RunConfig& config) {
   spec.max_steps = e.max_steps();
   spec.doors_open = e.doors_open();
   spec.goal = e.goal();
+  spec.start_direction = e.start_direction();
+  spec.random_cutoff_prob = e.random_cutoff_prob();
   return spec;
 }
 
@@ -295,6 +299,7 @@ env::LayoutChoice layout_choice(const RunConfig& config) {
   choice.train_size = l.train_size();
   choice.validation_size = l.validation_size();
   choice.test_size = l.test_size();
+  choice.fresh = l.fresh_train_layouts() && !l.fixed();
   return choice;
 }
 
@@ -303,6 +308,7 @@ env::LayoutChoice evaluation_layout_choice(const RunConfig& config, env::LayoutS
   if (choice.mode == env::LayoutChoice::Mode::Split) {
     choice.split = split;
     choice.sequential = true;
+    choice.fresh = false;
   }
   return choice;
 }

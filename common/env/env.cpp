@@ -29,6 +29,15 @@ void Env::reset(const Layout& layout) {
   apply_episode_variants(spec_, layout_, world_, episode_rng_);
 }
 
+StepOutcome Env::step(Action action) {
+  StepOutcome out = world_.step(action);
+  if (spec_.random_cutoff_prob > 0.0 && !out.terminated && !out.truncated &&
+      episode_rng_.uniform01() < spec_.random_cutoff_prob) {
+    out.truncated = true;
+  }
+  return out;
+}
+
 void Env::observe(Cell* image) const {
   observe_view(world_.grid(), world_.agent_pos(), world_.agent_dir(), spec_.view_size, image);
 }
@@ -56,6 +65,7 @@ void apply_episode_variants(const EnvSpec& spec, const Layout& layout, GridWorld
       break;
     }
   }
+  if (spec.start_direction >= 0) world.set_agent(world.agent_pos(), spec.start_direction);
 }
 
 }  // namespace irvic::env

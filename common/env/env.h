@@ -20,7 +20,8 @@ class Env {
   // Starts an episode on the given layout, applying the spec's variants.
   void reset(const Layout& layout);
 
-  StepOutcome step(Action action) { return world_.step(action); }
+  // The world's step, then the spec's random cut-off (drawn only when it is on).
+  StepOutcome step(Action action);
 
   const EnvSpec& spec() const { return spec_; }
   const LayoutGenerator& generator() const { return *generator_; }

@@ -36,6 +36,13 @@ void EnvSpec::validate() const {
   if (spawn == Spawn::FirstRoom && family != Family::MultiRoom) {
     throw std::invalid_argument("env.spawn = first_room needs the MultiRoom family (only it has rooms)");
   }
+  if (start_direction < -1 || start_direction >= kNumDirections) {
+    throw std::invalid_argument("env.start_direction must be -1 (drawn) or 0..3 (east, south, west, north), got " +
+                                std::to_string(start_direction));
+  }
+  if (!(random_cutoff_prob >= 0.0 && random_cutoff_prob < 1.0)) {
+    throw std::invalid_argument("env.random_cutoff_prob must be in [0, 1), got " + std::to_string(random_cutoff_prob));
+  }
   if (family == Family::Map && map.empty()) throw std::invalid_argument("env.map must name a map for the Map family");
   make_generator(*this);  // validates the family's own parameters
 }

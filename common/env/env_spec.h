@@ -33,6 +33,10 @@ struct EnvSpec {
   Spawn spawn = Spawn::Layout;
   // false: no goal and fixed-length episodes of max_steps (option pretraining)
   bool goal = true;
+  // -1: the direction the layout or spawn draws; 0..3: every episode starts facing it.
+  int start_direction = -1;
+  // Each step ends the episode (truncated, no reward) with this probability.
+  double random_cutoff_prob = 0.0;
 
   // Canonical name, e.g. "MultiRoom-N6-S25-V3" or "FourRooms".
   std::string name() const;

@@ -81,8 +81,21 @@ LayoutCache::Entry& LayoutCache::entry(uint64_t seed) {
   return entries_.emplace(seed, std::move(e)).first->second;
 }
 
+namespace {
+// Fresh layouts are almost never drawn twice: keep only the few in use.
+constexpr size_t kFreshLayoutCacheCapacity = 256;
+}  // namespace
+
 LayoutPool::LayoutPool(const EnvSpec& spec, const LayoutChoice& choice, size_t cache_capacity)
-    : choice_(choice), generator_(make_generator(spec)), cache_(*generator_, cache_capacity) {
+    : choice_(choice),
+      generator_(make_generator(spec)),
+      cache_(*generator_, choice.fresh ? std::min(cache_capacity, kFreshLayoutCacheCapacity) : cache_capacity) {
+  if (choice_.fresh && (choice_.mode != LayoutChoice::Mode::Split || choice_.split != LayoutSplit::Train)) {
+    throw std::invalid_argument("fresh layouts are drawn from the train split only");
+  }
+  if (choice_.mode == LayoutChoice::Mode::List && choice_.seeds.empty()) {
+    throw std::invalid_argument("a layout list needs at least one seed");
+  }
   if (choice_.mode == LayoutChoice::Mode::Split) {
     if (choice_.split_size() == 0) {
       throw std::invalid_argument(std::string("layout split '") + split_name(choice_.split) + "' has size 0");
@@ -104,19 +117,22 @@ LayoutPool::LayoutPool(const EnvSpec& spec, const LayoutChoice& choice, size_t c
 
 uint64_t LayoutPool::next_seed(Rng& rng) {
   if (choice_.mode == LayoutChoice::Mode::Fixed) return choice_.fixed_seed;
-  const uint64_t size = choice_.split_size();
+  if (choice_.mode == LayoutChoice::Mode::List) return choice_.seeds[next_index_++ % choice_.seeds.size()];
+  const uint64_t size = choice_.fresh ? kValidationSeedBase : choice_.split_size();
   uint64_t consecutive_skips = 0;
   for (;;) {
     uint64_t index;
     if (choice_.sequential) {
       index = next_index_++ % size;
+    } else if (choice_.fresh) {
+      index = rng.next_u64() % size;  // size is a power of two: no bias
     } else {
       index = size <= UINT32_MAX ? rng.below(static_cast<uint32_t>(size)) : rng.next_u64() % size;
     }
     const uint64_t seed = layout_seed(choice_.split, index);
     if (!filter_held_out_ || held_out_.count(cache_.fingerprint(seed)) == 0) return seed;
     ++skipped_;
-    if (++consecutive_skips > std::max<uint64_t>(size, 1000)) {
+    if (++consecutive_skips > std::clamp<uint64_t>(size, 1000, 1000000)) {
       throw std::runtime_error("train layouts keep equalling validation/test layouts (" + std::to_string(skipped_) +
                                " skipped): this env has too few distinct layouts for disjoint splits");
     }

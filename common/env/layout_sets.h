@@ -31,14 +31,19 @@ uint64_t layout_fingerprint(const Layout& layout);
 
 // How an env picks the layout of each episode.
 struct LayoutChoice {
-  enum class Mode { Fixed, Split };
+  // List: the layouts `seeds`, in order and cycling (evaluation on a set chosen after training).
+  enum class Mode { Fixed, Split, List };
   Mode mode = Mode::Split;
   uint64_t fixed_seed = 0;                 // Mode::Fixed: every episode on this layout
   LayoutSplit split = LayoutSplit::Train;  // Mode::Split
   bool sequential = false;                 // cycle through the split in order (evaluation) instead of at random
+  // Train split: a fresh layout per episode, its index drawn from the whole
+  // train seed range [0, 2^40) instead of the first train_size.
+  bool fresh = false;
   uint64_t train_size = 10000;
   uint64_t validation_size = 128;
   uint64_t test_size = 256;
+  std::vector<uint64_t> seeds;  // Mode::List
 
   uint64_t split_size() const;
 };

@@ -67,15 +67,21 @@ void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* acti
 
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
-                                  const proto::A2CConfig& a2c) {
+                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask) {
   const int64_t T = shaped.size(0);
   const auto advantages = gae(shaped, values.detach(), dones, a2c.gamma(), a2c.gae_lambda());
   const auto returns = advantages + values.narrow(0, 0, T).detach();
   const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages) : advantages;
   ActorCriticLoss l;
   l.weights = truncated_importance_weights(logp, behaviour_logp, a2c.importance_clip());
-  l.policy_loss = -(l.weights * policy_advantages * logp).mean();
-  l.value_loss = (returns - values.narrow(0, 0, T)).pow(2).mean();
+  auto policy_terms = l.weights * policy_advantages * logp;
+  auto value_terms = (returns - values.narrow(0, 0, T)).pow(2);
+  if (loss_mask.defined()) {
+    policy_terms = policy_terms * loss_mask;
+    value_terms = value_terms * loss_mask;
+  }
+  l.policy_loss = -policy_terms.mean();
+  l.value_loss = value_terms.mean();
   return l;
 }
 

@@ -43,7 +43,8 @@ int sample_categorical(const float* log_probs, int n, double u);
 // The actor-critic part of an A2C loss: GAE advantages of the shaped rewards
 // [T, B] against values [T+1, B] (which keep their graph), optionally
 // normalized per step, truncated importance weights of logp [T, B] against the
-// behaviour's, and the value regression to the GAE returns.
+// behaviour's, and the value regression to the GAE returns. A defined
+// loss_mask [T, B] multiplies both terms per step (the means stay over T * B).
 struct ActorCriticLoss {
   torch::Tensor policy_loss;
   torch::Tensor value_loss;
@@ -51,7 +52,7 @@ struct ActorCriticLoss {
 };
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
-                                  const proto::A2CConfig& a2c);
+                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask = {});
 
 // The actor-critic part of every method's loss: policy + value_loss_coef *
 // value - entropy_loss_coef * entropy.

@@ -7,9 +7,15 @@
 
 namespace irvic::methods {
 namespace {
+models::GoalPolicyInput goal_input(const proto::RunConfig& config) {
+  return config.method().goal().input() == proto::GoalPolicyConfig::FLAT ? models::GoalPolicyInput::Flat
+                                                                         : models::GoalPolicyInput::ConvTrunk;
+}
+
 std::vector<rollout::FieldSpec> goal_fields(int hidden) {
   return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {hidden}, rollout::ValueCheck::Finite},
-          {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite}};
+          {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite},
+          {kStartsEpisode, rollout::ElementType::U8, rollout::Axis::Envs, {}, rollout::ValueCheck::Flag}};
 }
 }  // namespace
 
@@ -17,9 +23,10 @@ GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, u
                                  const bonus::FrozenModel* frozen)
     : layout_(observation_layout(config)),
       num_envs_(num_envs),
-      net_(layout_, config.method().goal().hidden()),
+      net_(layout_, config.method().goal().hidden(), goal_input(config)),
       params_(*net_),
       state_(torch::zeros({num_envs, config.method().goal().hidden()})),
+      starts_episode_(static_cast<size_t>(num_envs), 1),
       rng_(seed) {
   const proto::BonusConfig& b = config.method().goal().bonus();
   if (b.kind() != proto::BonusConfig::NONE) {
@@ -37,9 +44,11 @@ void GoalActorPolicy::begin_rollout(const env::VectorEnv& envs, rollout::Rollout
   if (bonus_ && !bonus_->started()) bonus_->start(envs);
   std::memcpy(rollout.field(kInitialState).bytes.data(), state_.data_ptr<float>(),
               sizeof(float) * static_cast<size_t>(state_.numel()));
+  std::memcpy(rollout.field(kStartsEpisode).bytes.data(), starts_episode_.data(), starts_episode_.size());
 }
 
 void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
+  if (bonus_) bonus_->before_step(obs, num_envs_);
   torch::InferenceMode inference;
   const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
   state_ = net_->gru()->step(net_->features(x), state_);
@@ -57,6 +66,7 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
   }
   torch::InferenceMode inference;
   for (int i = 0; i < num_envs_; ++i) {
+    starts_episode_[i] = envs.done()[i];
     if (envs.done()[i]) state_[i].zero_();
   }
 }
@@ -66,7 +76,7 @@ GoalLearner::GoalLearner(const proto::RunConfig& config)
       a2c_(config.a2c()),
       reward_scale_(config.method().goal().reward_scale()),
       layout_(observation_layout(config)),
-      net_(layout_, config.method().goal().hidden()),
+      net_(layout_, config.method().goal().hidden(), goal_input(config), gru_init(config)),
       params_(*net_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
 
@@ -96,7 +106,13 @@ Metrics GoalLearner::update(const Batch& batch) {
   const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
 
   const auto shaped = reward_scale_ * rewards + bonus - a2c_.entropy_reward_alpha() * logp.detach();
-  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
+  torch::Tensor loss_mask;
+  if (a2c_.mask_first_step_loss()) {
+    // Step t begins an episode where step t - 1 ended one (step 0: as the actor recorded).
+    const auto starts = field_tensor(d, kStartsEpisode, torch::kUInt8, {1, B}).to(torch::kFloat32);
+    loss_mask = 1.0 - torch::cat({starts, dones.narrow(0, 0, T - 1)}, 0);
+  }
+  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_, loss_mask);
   const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_);
   const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
 

@@ -14,8 +14,10 @@
 namespace irvic::methods {
 
 constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
-// f32 [T][M]: kappa(s) b(s) / sqrt(c(s)) of the state step t reached (0 without a bonus)
+// f32 [T][M]: kappa(s) b(s) / sqrt(c(s)) of step t (0 without a bonus)
 constexpr const char* kExplorationBonus = "exploration_bonus";
+// u8 [M]: step 0 of env i is the first of an episode
+constexpr const char* kStartsEpisode = "starts_episode";
 
 class GoalActorPolicy final : public ActorPolicy {
  public:
@@ -34,6 +36,7 @@ class GoalActorPolicy final : public ActorPolicy {
   models::GoalPolicyNet net_;
   models::FlatParameters params_;
   torch::Tensor state_;  // [M, hidden]
+  std::vector<uint8_t> starts_episode_;  // [M]: the next step is an episode's first
   env::Rng rng_;
   std::unique_ptr<bonus::ExplorationBonus> bonus_;  // none without a bonus
 };

@@ -77,7 +77,7 @@ InfoBotLearner::InfoBotLearner(const proto::RunConfig& config)
       a2c_(config.a2c()),
       config_(config.method().infobot()),
       layout_(observation_layout(config)),
-      net_(layout_, config_.hidden(), config_.z_dim()),
+      net_(layout_, config_.hidden(), config_.z_dim(), gru_init(config)),
       params_(*net_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()) {}
 

@@ -16,6 +16,11 @@ env::ObservationLayout observation_layout(const proto::RunConfig& config) {
   return env::ObservationLayout(config::env_spec(config).view_size);
 }
 
+models::GruInit gru_init(const proto::RunConfig& config) {
+  return config.networks().gru_init() == proto::NetworksConfig::ORTHOGONAL ? models::GruInit::Orthogonal
+                                                                          : models::GruInit::Uniform;
+}
+
 int seed_torch(uint64_t seed) {
   torch::manual_seed(seed);
   return 0;

@@ -11,6 +11,7 @@
 #include "common/bonus/frozen_model.h"
 #include "common/env/encoding.h"
 #include "common/env/vector_env.h"
+#include "common/models/gru_init.h"
 #include "common/rollout/named_array.h"
 #include "common/rollout/rollout.h"
 #include "irvic/config.pb.h"
@@ -88,6 +89,8 @@ class LearnerMethod {
 // networks are built).
 env::ObservationLayout observation_layout(const proto::RunConfig& config);
 int seed_torch(uint64_t seed);
+// networks.gru_init: how a learner initializes its GRUs (actors load theirs).
+models::GruInit gru_init(const proto::RunConfig& config);
 
 // `frozen`: the model behind a transfer run's exploration bonus, as the
 // learner served it (nullptr when there is none).

@@ -83,7 +83,8 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
                           ? 1.0f / static_cast<float>(env::make_generator(config::env_spec(config))->width())
                           : 1.0f),
       seeded_(seed_torch(config.seed())),
-      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options(), config_.policy_init_scale()),
+      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options(), config_.policy_init_scale(),
+             gru_init(config)),
       params_(*agent_),
       optimizer_(params_, a2c_.lr(), a2c_.rmsprop_alpha(), a2c_.rmsprop_eps()),
       inference_(diayn_ ? 1 : 2, 128, config_.max_options()),

@@ -5,11 +5,16 @@
 
 namespace irvic::models {
 
-GoalPolicyNetImpl::GoalPolicyNetImpl(const env::ObservationLayout& layout, int hidden)
+GoalPolicyNetImpl::GoalPolicyNetImpl(const env::ObservationLayout& layout, int hidden, GoalPolicyInput input,
+                                     GruInit gru_init)
     : layout_(layout), hidden_(hidden) {
   namespace nn = torch::nn;
-  trunk_ = register_module("trunk", ConvTrunk(env::kCellChannels, layout.view_size, hidden));
-  gru_ = register_module("gru", Gru(hidden + env::kNumDirections + 2, hidden));
+  int view_features = layout.image_size;
+  if (input == GoalPolicyInput::ConvTrunk) {
+    trunk_ = register_module("trunk", ConvTrunk(env::kCellChannels, layout.view_size, hidden));
+    view_features = hidden;
+  }
+  gru_ = register_module("gru", Gru(view_features + env::kNumDirections + 2, hidden, gru_init));
   actor_hidden_ = register_module("actor_hidden", nn::Linear(hidden, 128));
   actor_out_ = register_module("actor_out", nn::Linear(128, env::kNumActions));
   critic_hidden_ = register_module("critic_hidden", nn::Linear(hidden, 128));
@@ -22,7 +27,8 @@ GoalPolicyNetImpl::GoalPolicyNetImpl(const env::ObservationLayout& layout, int h
 
 torch::Tensor GoalPolicyNetImpl::features(const torch::Tensor& obs) {
   const ObservationParts p = split_observation(obs, layout_);
-  return torch::cat({trunk_(p.image), p.direction, p.goal}, 1);
+  const auto view = trunk_ ? trunk_(p.image) : p.image.flatten(1);
+  return torch::cat({view, p.direction, p.goal}, 1);
 }
 
 torch::Tensor GoalPolicyNetImpl::logits(const torch::Tensor& state) {

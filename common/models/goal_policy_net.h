@@ -1,7 +1,8 @@
 #pragma once
 // The goal-conditioned transfer policy pi_gamma(a | x_t, g_t)
-// (shared/design/algorithm.md section 2): trunk + direction + goal vector ->
-// GRU -> actor and critic heads (Linear + tanh).
+// (shared/design/algorithm.md section 2): [trunk(view) or the flattened
+// one-hot view] + direction + goal vector -> GRU -> actor and critic heads
+// (Linear + tanh).
 #include <torch/torch.h>
 
 #include "common/env/encoding.h"
@@ -10,11 +11,17 @@
 
 namespace irvic::models {
 
+enum class GoalPolicyInput {
+  ConvTrunk,  // conv trunk (Linear to hidden) of the view
+  Flat,       // the one-hot view itself, flattened (the authors' transfer policy)
+};
+
 class GoalPolicyNetImpl : public torch::nn::Module {
  public:
-  GoalPolicyNetImpl(const env::ObservationLayout& layout, int hidden);
+  GoalPolicyNetImpl(const env::ObservationLayout& layout, int hidden, GoalPolicyInput input = GoalPolicyInput::ConvTrunk,
+                    GruInit gru_init = GruInit::Uniform);
 
-  // obs [N, layout.size] -> GRU input [N, hidden + 4 + 2]
+  // obs [N, layout.size] -> GRU input [N, (hidden or image size) + 4 + 2]
   torch::Tensor features(const torch::Tensor& obs);
   torch::Tensor logits(const torch::Tensor& state);  // [..., hidden] -> [..., 7]
   torch::Tensor value(const torch::Tensor& state);   // [..., hidden] -> [...]
@@ -24,7 +31,7 @@ class GoalPolicyNetImpl : public torch::nn::Module {
  private:
   env::ObservationLayout layout_;
   int hidden_;
-  ConvTrunk trunk_{nullptr};
+  ConvTrunk trunk_{nullptr};  // empty with GoalPolicyInput::Flat
   Gru gru_{nullptr};
   torch::nn::Linear actor_hidden_{nullptr}, actor_out_{nullptr}, critic_hidden_{nullptr}, critic_out_{nullptr};
 };

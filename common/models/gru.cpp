@@ -4,12 +4,27 @@
 
 namespace irvic::models {
 
-GruImpl::GruImpl(int input_size, int hidden_size) : hidden_(hidden_size) {
-  const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_size));
-  w_ih_ = register_parameter("weight_ih", torch::empty({3 * hidden_size, input_size}).uniform_(-bound, bound));
-  w_hh_ = register_parameter("weight_hh", torch::empty({3 * hidden_size, hidden_size}).uniform_(-bound, bound));
-  b_ih_ = register_parameter("bias_ih", torch::empty({3 * hidden_size}).uniform_(-bound, bound));
-  b_hh_ = register_parameter("bias_hh", torch::empty({3 * hidden_size}).uniform_(-bound, bound));
+GruImpl::GruImpl(int input_size, int hidden_size, GruInit init) : hidden_(hidden_size) {
+  torch::Tensor w_ih = torch::empty({3 * hidden_size, input_size});
+  torch::Tensor w_hh = torch::empty({3 * hidden_size, hidden_size});
+  torch::Tensor b_ih = torch::empty({3 * hidden_size});
+  torch::Tensor b_hh = torch::empty({3 * hidden_size});
+  if (init == GruInit::Orthogonal) {
+    torch::nn::init::orthogonal_(w_ih);
+    torch::nn::init::orthogonal_(w_hh);
+    b_ih.zero_();
+    b_hh.zero_();
+  } else {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(hidden_size));
+    w_ih.uniform_(-bound, bound);
+    w_hh.uniform_(-bound, bound);
+    b_ih.uniform_(-bound, bound);
+    b_hh.uniform_(-bound, bound);
+  }
+  w_ih_ = register_parameter("weight_ih", w_ih);
+  w_hh_ = register_parameter("weight_hh", w_hh);
+  b_ih_ = register_parameter("bias_ih", b_ih);
+  b_hh_ = register_parameter("bias_hh", b_hh);
 }
 
 torch::Tensor GruImpl::cell(const torch::Tensor& input_gates, const torch::Tensor& h) {

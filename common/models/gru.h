@@ -3,11 +3,13 @@
 // unrolled over a rollout with the input projection done once for all steps.
 #include <torch/torch.h>
 
+#include "common/models/gru_init.h"
+
 namespace irvic::models {
 
 class GruImpl : public torch::nn::Module {
  public:
-  GruImpl(int input_size, int hidden_size);
+  GruImpl(int input_size, int hidden_size, GruInit init = GruInit::Uniform);
 
   // One step: x [B, In], h [B, H] -> h' [B, H].
   torch::Tensor step(const torch::Tensor& x, const torch::Tensor& h);

@@ -5,11 +5,11 @@
 
 namespace irvic::models {
 
-InfoBotNetImpl::InfoBotNetImpl(const env::ObservationLayout& layout, int hidden, int z_dim)
+InfoBotNetImpl::InfoBotNetImpl(const env::ObservationLayout& layout, int hidden, int z_dim, GruInit gru_init)
     : layout_(layout), hidden_(hidden), z_dim_(z_dim) {
   namespace nn = torch::nn;
   trunk_ = register_module("trunk", ConvTrunk(env::kCellChannels, layout.view_size, hidden));
-  gru_ = register_module("gru", Gru(hidden + env::kNumDirections, hidden));
+  gru_ = register_module("gru", Gru(hidden + env::kNumDirections, hidden, gru_init));
   z_hidden_ = register_module("z_hidden", nn::Linear(hidden + 2, 128));
   mu_ = register_module("mu", nn::Linear(128, z_dim));
   std_ = register_module("std", nn::Linear(128, z_dim));

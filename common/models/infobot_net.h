@@ -14,7 +14,7 @@ namespace irvic::models {
 
 class InfoBotNetImpl : public torch::nn::Module {
  public:
-  InfoBotNetImpl(const env::ObservationLayout& layout, int hidden, int z_dim);
+  InfoBotNetImpl(const env::ObservationLayout& layout, int hidden, int z_dim, GruInit gru_init = GruInit::Uniform);
   // trunk(x) + direction: the GRU's input, [N, hidden + 4]
   torch::Tensor features(const torch::Tensor& obs);
   // The goal vector of the observations, [N, 2].

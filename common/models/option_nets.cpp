@@ -10,11 +10,12 @@ torch::Tensor kl_to_standard_normal(const Gaussian& g) {
   return 0.5 * (g.mu.pow(2) + var - 1.0 - var.log()).sum(-1);
 }
 
-OptionEncoderImpl::OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options)
+OptionEncoderImpl::OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
+                                     GruInit gru_init)
     : layout_(layout), hidden_(hidden) {
   namespace nn = torch::nn;
   trunk_ = register_module("trunk", ConvTrunk(env::kCellChannels, layout.view_size, hidden));
-  gru_ = register_module("gru", Gru(hidden + env::kNumDirections + max_options, hidden));
+  gru_ = register_module("gru", Gru(hidden + env::kNumDirections + max_options, hidden, gru_init));
   hidden_layer_ = register_module("hidden", nn::Linear(hidden, 128));
   mu_ = register_module("mu", nn::Linear(128, z_dim));
   std_ = register_module("std", nn::Linear(128, z_dim));
@@ -63,8 +64,8 @@ torch::Tensor ReactivePolicyImpl::value(const torch::Tensor& features, const tor
 }
 
 OptionAgentImpl::OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
-                                 double policy_init_scale) {
-  encoder = register_module("encoder", OptionEncoder(layout, hidden, z_dim, max_options));
+                                 double policy_init_scale, GruInit gru_init) {
+  encoder = register_module("encoder", OptionEncoder(layout, hidden, z_dim, max_options, gru_init));
   policy = register_module("policy", ReactivePolicy(layout, hidden, z_dim, policy_init_scale));
 }
 

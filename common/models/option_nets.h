@@ -24,7 +24,8 @@ torch::Tensor kl_to_standard_normal(const Gaussian& g);
 
 class OptionEncoderImpl : public torch::nn::Module {
  public:
-  OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options);
+  OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
+                    GruInit gru_init = GruInit::Uniform);
   // obs [N, obs size], option one-hot [N, max_options] -> GRU input
   torch::Tensor inputs(const torch::Tensor& obs, const torch::Tensor& option_one_hot);
   Gaussian head(const torch::Tensor& state);
@@ -60,7 +61,7 @@ TORCH_MODULE(ReactivePolicy);
 class OptionAgentImpl : public torch::nn::Module {
  public:
   OptionAgentImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
-                  double policy_init_scale = 0.01);
+                  double policy_init_scale = 0.01, GruInit gru_init = GruInit::Uniform);
   OptionEncoder encoder{nullptr};
   ReactivePolicy policy{nullptr};
 };

@@ -2,7 +2,9 @@
 // ExplorationBonus writes per step on a real env.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "common/bonus/exploration_bonus.h"
 #include "common/bonus/heuristic_cells.h"
@@ -108,4 +110,55 @@ TEST(ExplorationBonus, HeuristicKappaAppliesAtCornersAndDoorways) {
   }
   EXPECT_GT(corners, 0) << "some spawns are in corners";
   EXPECT_LT(corners, 64) << "and some are not";
+}
+
+namespace {
+// b(x) = 1 + the direction x faces, read from its one-hot: which observation
+// a bonus was scored on shows in its value.
+class DirectionModel final : public bonus::StateBonusModel {
+ public:
+  explicit DirectionModel(const env::ObservationLayout& layout) : layout_(layout) {}
+  void compute(const float* obs, int n, float* out) override {
+    for (int i = 0; i < n; ++i) {
+      const float* d = obs + static_cast<size_t>(i) * layout_.size + layout_.direction_offset;
+      out[i] = 1.0f + static_cast<float>(std::max_element(d, d + env::kNumDirections) - d);
+    }
+  }
+
+ private:
+  env::ObservationLayout layout_;
+};
+
+int facing(const env::VectorEnv& envs) { return envs.env(0).world().agent_dir(); }
+}  // namespace
+
+TEST(ExplorationBonus, ScoredBeforeTheActionUsesThePreActionViewAndTheFinalOneWithCountOneAtEpisodeEnds) {
+  for (const bool before_action : {false, true}) {
+    env::VectorEnv envs(one_multiroom_env());
+    envs.reset_all();
+    proto::BonusConfig config;
+    config.set_kind(proto::BonusConfig::IRVIC);
+    config.set_kappa(0.1f);
+    config.set_scored_on(before_action ? proto::BonusConfig::BEFORE_ACTION : proto::BonusConfig::REACHED);
+    bonus::ExplorationBonus bonus(config, std::make_unique<DirectionModel>(envs.observation_layout()));
+    bonus.start(envs);
+    const int32_t turn_left = 0;
+    float b = 0.0f;
+    for (int t = 1; t <= 40; ++t) {
+      const int dir_before = facing(envs);
+      bonus.before_step(envs.observations(), 1);
+      envs.step(&turn_left);
+      const int dir_reached = (dir_before + 3) % 4;  // a left turn
+      bonus.after_step(envs, &b);
+      if (t < 40) {
+        const int dir = before_action ? dir_before : dir_reached;
+        ASSERT_NEAR(b, 0.1f * (1.0f + dir) / std::sqrt(1.0f + t), 1e-6) << "step " << t;
+      } else {
+        ASSERT_TRUE(envs.done()[0]) << "the time limit, 40 steps";
+        // Both score the final view; before the action the count is taken as 1.
+        const float c = before_action ? 1.0f : 41.0f;
+        EXPECT_NEAR(b, 0.1f * (1.0f + dir_reached) / std::sqrt(c), 1e-6) << "before_action " << before_action;
+      }
+    }
+  }
 }

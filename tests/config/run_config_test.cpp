@@ -81,6 +81,24 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
   check("method.goal.bonus.kappa=-0.1", "method.goal.bonus.kappa");
   check("method.goal.bonus.random_options=0", "method.goal.bonus.random_options");
   check("evaluation.episodes=0", "evaluation.episodes");
+  check("env.start_direction=4", "env");
+  check("env.random_cutoff_prob=1", "env");
+  {
+    auto c = config::parse_run_config("env { layouts { fixed: true fresh_train_layouts: true } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "env.layouts.fresh_train_layouts"));
+  }
+}
+
+TEST(RunConfigTest, TheAuthorsTransferSettingsReachTheEnvAndItsLayouts) {
+  auto c = config::parse_run_config(
+      "env { start_direction: 0 random_cutoff_prob: 1e-4 layouts { fresh_train_layouts: true } }", "test");
+  config::validate(c);
+  const env::EnvSpec s = config::env_spec(c);
+  EXPECT_EQ(s.start_direction, 0);
+  EXPECT_NEAR(s.random_cutoff_prob, 1e-4, 1e-9);
+  EXPECT_TRUE(config::layout_choice(c).fresh);
+  EXPECT_FALSE(config::evaluation_layout_choice(c, env::LayoutSplit::Validation).fresh)
+      << "held-out layouts stay the fixed lists";
 }
 
 TEST(RunConfigTest, TextRoundTripKeepsEveryValue) {

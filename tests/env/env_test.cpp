@@ -154,3 +154,53 @@ TEST(EnvTest, RoomIndexMapsInteriorsToTheirRoomAndDoorwaysToNone) {
   }
   EXPECT_EQ(room_index({}, layout.agent_pos), -1);
 }
+
+TEST(EnvTest, StartDirectionOverridesTheDrawnOneForEveryEpisode) {
+  EnvSpec s = env_spec_from_name("MultiRoom-N3-S4-V3");
+  std::map<int, int> drawn;
+  Env free_env(s, 5);
+  for (uint64_t seed = 0; seed < 64; ++seed) {
+    free_env.reset(seed);
+    ++drawn[free_env.world().agent_dir()];
+  }
+  EXPECT_EQ(drawn.size(), 4u) << "MiniGrid draws the start direction";
+  s.start_direction = 0;
+  Env east(s, 5);
+  for (uint64_t seed = 0; seed < 64; ++seed) {
+    east.reset(seed);
+    ASSERT_EQ(east.world().agent_dir(), 0) << "layout " << seed;
+    ASSERT_EQ(east.world().agent_pos(), east.layout().agent_pos) << "only the direction changes";
+  }
+  s.spawn = Spawn::FirstRoom;
+  Env east_first_room(s, 5);
+  for (uint64_t seed = 0; seed < 64; ++seed) {
+    east_first_room.reset(seed);
+    ASSERT_EQ(east_first_room.world().agent_dir(), 0) << "also over a spawn variant's draw";
+  }
+  s.start_direction = 4;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}
+
+TEST(EnvTest, RandomCutoffTruncatesStepsAtItsRateAndIsOffByDefault) {
+  EnvSpec s = env_spec_from_name("MultiRoom-N2-S4-V3");
+  const auto turn_left = static_cast<Action>(0);
+  auto cut_rate = [&](double p) {
+    s.random_cutoff_prob = p;
+    Env env(s, 7);
+    env.reset(uint64_t{3});
+    int steps = 0, cuts = 0;
+    for (int i = 0; i < 200000; ++i) {
+      const StepOutcome out = env.step(turn_left);
+      ++steps;
+      // Turning never reaches the goal: any end before the time limit is a cut.
+      if (out.truncated && env.world().step_count() < env.max_steps()) ++cuts;
+      if (out.terminated || out.truncated) env.reset(uint64_t{3});
+    }
+    return static_cast<double>(cuts) / steps;
+  };
+  EXPECT_EQ(cut_rate(0.0), 0.0);
+  // 200k steps at 0.01: 2000 cuts expected, standard deviation about 45.
+  EXPECT_NEAR(cut_rate(0.01), 0.01 * (1.0 - 1.0 / 40.0), 0.0012);
+  s.random_cutoff_prob = 1.0;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
+}

@@ -104,3 +104,39 @@ TEST(LayoutSetsTest, CacheGeneratesEachSeedOnceAndEvictsTheOldest) {
   EXPECT_EQ(cache.generated(), 4u);
   EXPECT_EQ(cache.get(10).grid, expected.grid);
 }
+
+TEST(LayoutSetsTest, FreshTrainLayoutsComeFromTheWholeSeedRangeAndSkipHeldOutOnes) {
+  EnvSpec spec;
+  spec.family = Family::MultiRoom;
+  spec.min_rooms = spec.max_rooms = 1;
+  spec.max_room_size = 4;
+  spec.grid_size = 6;
+  LayoutChoice choice;
+  choice.train_size = 10;  // ignored when fresh
+  choice.validation_size = 3;
+  choice.test_size = 3;
+  choice.fresh = true;
+  LayoutPool pool(spec, choice);
+  const auto gen = make_generator(spec);
+  std::unordered_set<uint64_t> held_out;
+  for (uint64_t i = 0; i < 3; ++i) {
+    for (LayoutSplit split : {LayoutSplit::Validation, LayoutSplit::Test}) {
+      Rng rng(layout_seed(split, i));
+      held_out.insert(layout_fingerprint(gen->generate(rng)));
+    }
+  }
+  Rng rng(1);
+  std::unordered_set<uint64_t> seeds;
+  for (int i = 0; i < 2000; ++i) {
+    const uint64_t seed = pool.next_seed(rng);
+    ASSERT_LT(seed, kValidationSeedBase) << "a train seed";
+    ASSERT_EQ(held_out.count(layout_fingerprint(pool.layout(seed))), 0u);
+    seeds.insert(seed);
+  }
+  EXPECT_GT(seeds.size(), 1990u) << "a fresh seed nearly every time";
+  EXPECT_GT(pool.skipped_held_out(), 0u);
+
+  LayoutChoice bad = choice;
+  bad.split = LayoutSplit::Test;
+  EXPECT_THROW(LayoutPool(spec, bad), std::invalid_argument) << "held-out splits are fixed lists";
+}

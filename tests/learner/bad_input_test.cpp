@@ -72,6 +72,7 @@ class LearnerUnderAttack : public ::testing::Test {
     auto specs = rollout::common_fields(3);
     specs.push_back({"h0", rollout::ElementType::F32, rollout::Axis::Envs, {128}, rollout::ValueCheck::Finite});
     specs.push_back({"exploration_bonus", rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite});
+    specs.push_back({"starts_episode", rollout::ElementType::U8, rollout::Axis::Envs, {}, rollout::ValueCheck::Flag});
     rollout::Rollout r(specs, 5, 4);
     proto::Envelope e = wire::make_envelope(run_id);
     wire::encode_rollout(r, e.mutable_rollout());

@@ -40,3 +40,23 @@ TEST(EvaluatorTest, SameParametersAndSeedGiveTheSameResult) {
   EXPECT_EQ(a.rooms_reached, b.rooms_reached);
   EXPECT_EQ(a.average_return, b.average_return);
 }
+
+TEST(EvaluatorTest, ALayoutListOfTheValidationSeedsScoresAsTheValidationSplitAndOthersDiffer) {
+  auto cfg = config::parse_run_config("env { name: 'MultiRoom-N3-S4-V3' } method { goal {} } evaluation { episodes: 64 }",
+                                      "test");
+  config::validate(cfg);
+  methods::GoalLearner learner(cfg);
+  const methods::ParameterView params{1, learner.parameters(), learner.parameter_count(), learner.actor_state()};
+  env::LayoutChoice validation_seeds;
+  validation_seeds.mode = env::LayoutChoice::Mode::List;
+  for (uint64_t i = 0; i < 64; ++i) validation_seeds.seeds.push_back(env::layout_seed(env::LayoutSplit::Validation, i));
+  const auto split = learner::Evaluator(cfg, env::LayoutSplit::Validation).run(params, 7);
+  const auto listed = learner::Evaluator(cfg, validation_seeds).run(params, 7);
+  // The untrained policy never succeeds (return 0, 60 steps); how far it gets tells the layouts apart.
+  EXPECT_EQ(listed.rooms_reached, split.rooms_reached);
+  EXPECT_EQ(listed.average_return, split.average_return);
+  env::LayoutChoice others = validation_seeds;
+  for (auto& s : others.seeds) s = 5000 + s % 1000;
+  EXPECT_NE(learner::Evaluator(cfg, others).run(params, 7).rooms_reached, split.rooms_reached)
+      << "other layouts, other episodes";
+}

@@ -54,3 +54,23 @@ TEST(A2CTest, CategoricalSamplingInvertsTheCdf) {
   EXPECT_EQ(sample_categorical(lp, 3, 0.71), 2);
   EXPECT_EQ(sample_categorical(lp, 3, 0.9999999), 2);
 }
+
+TEST(A2CTest, ALossMaskDropsMaskedStepsFromBothTermsAndKeepsTheMeanOverAllSteps) {
+  irvic::proto::A2CConfig a2c;
+  a2c.set_normalize_advantages(false);
+  const auto shaped = torch::tensor({{1.0f, 2.0f}, {0.5f, -1.0f}});
+  const auto values = torch::tensor({{0.1f, 0.2f}, {0.3f, 0.4f}, {0.0f, 0.5f}}).requires_grad_(true);
+  const auto dones = torch::zeros({2, 2});
+  const auto logp = torch::tensor({{-1.0f, -2.0f}, {-0.5f, -1.5f}}).requires_grad_(true);
+  const auto behaviour = logp.detach();
+  const auto full = actor_critic_loss(shaped, values, dones, logp, behaviour, a2c);
+  const auto ones = actor_critic_loss(shaped, values, dones, logp, behaviour, a2c, torch::ones({2, 2}));
+  EXPECT_NEAR(ones.policy_loss.item<float>(), full.policy_loss.item<float>(), 1e-6);
+  EXPECT_NEAR(ones.value_loss.item<float>(), full.value_loss.item<float>(), 1e-6);
+  // Only step 1 of env 0 kept: its terms over all four steps.
+  const auto mask = torch::tensor({{0.0f, 0.0f}, {1.0f, 0.0f}});
+  const auto one = actor_critic_loss(shaped, values, dones, logp, behaviour, a2c, mask);
+  const auto adv = gae(shaped, values.detach(), dones, a2c.gamma(), a2c.gae_lambda());
+  EXPECT_NEAR(one.policy_loss.item<float>(), -(adv[1][0] * logp[1][0]).item<float>() / 4, 1e-6);
+  EXPECT_NEAR(one.value_loss.item<float>(), adv[1][0].pow(2).item<float>() / 4, 1e-6);
+}

@@ -133,6 +133,36 @@ TEST(GoalPolicyNetTest, ShapesFor3And7Views) {
   }
 }
 
+TEST(GoalPolicyNetTest, FlatInputFeedsTheOneHotViewToTheGruWithoutATrunk) {
+  irvic::env::ObservationLayout layout(3);
+  GoalPolicyNet net(layout, 32, GoalPolicyInput::Flat);
+  for (const auto& p : net->named_parameters()) {
+    EXPECT_EQ(p.key().rfind("trunk", 0), std::string::npos) << p.key();
+  }
+  auto obs = torch::rand({4, layout.size});
+  const auto f = net->features(obs);
+  ASSERT_EQ(f.size(1), layout.image_size + 4 + 2);
+  EXPECT_TRUE(torch::equal(f.narrow(1, 0, layout.image_size), obs.narrow(1, layout.image_offset, layout.image_size)));
+  EXPECT_TRUE(torch::equal(f.narrow(1, layout.image_size + 4, 2), obs.narrow(1, layout.goal_offset, 2)))
+      << "the goal vector, not the raw position";
+  EXPECT_EQ(net->gru()->named_parameters()["weight_ih"].size(1), layout.image_size + 4 + 2);
+}
+
+TEST(GruTest, OrthogonalInitHasOrthonormalColumnsAndZeroBiases) {
+  torch::manual_seed(3);
+  Gru gru(20, 16, GruInit::Orthogonal);
+  auto params = gru->named_parameters();
+  for (const char* name : {"weight_ih", "weight_hh"}) {
+    const auto w = params[name];  // [48, In], In <= 48: the columns are orthonormal
+    const auto gram = torch::matmul(w.t(), w);
+    EXPECT_TRUE(torch::allclose(gram, torch::eye(w.size(1)), 1e-5, 1e-5)) << name;
+  }
+  EXPECT_EQ(params["bias_ih"].abs().max().item<float>(), 0.0f);
+  EXPECT_EQ(params["bias_hh"].abs().max().item<float>(), 0.0f);
+  Gru uniform(20, 16);
+  EXPECT_GT(uniform->named_parameters()["bias_hh"].abs().max().item<float>(), 0.0f) << "PyTorch's default stays";
+}
+
 TEST(ConvTrunkTest, InferenceOnA3x3ViewMatchesTheConvolutionsAndFollowsNewWeights) {
   torch::manual_seed(3);
   ConvTrunk trunk(irvic::env::kCellChannels, 3, 64);

@@ -1,14 +1,20 @@
-// irvic-evaluate --run-dir DIR [--split test|validation] [--parameters final|best]
-//   [--episodes N] [--seed S]: the held-out evaluation of a goal-driven run
-// (transfer or InfoBot) from its newest checkpoint, after the fact: the same
-// Evaluator the learner runs (sampled policy, no bonus, one episode per fixed
-// layout of the split), printed as one JSON line. "best" is the
-// best-by-validation parameters the checkpoint carries. The default seed is
-// the learner's final-test seed, so on the machine that ran it the final
-// test of a finished run is reproduced exactly.
+// irvic-evaluate --run-dir DIR [--split test|validation | --layout-seeds A-B|A,B,...|FILE]
+//   [--parameters final|best] [--episodes N] [--seed S]: the held-out evaluation
+// of a goal-driven run (transfer or InfoBot) from its newest checkpoint, after
+// the fact: the same Evaluator the learner runs (sampled policy, no bonus, one
+// episode per layout, in order), printed as one JSON line. --layout-seeds
+// scores any layouts of the run's env, chosen after training: a range A-B
+// (inclusive), a comma list, or a file of seeds (one per line, # comments);
+// episodes default to one per seed. "best" is the best-by-validation parameters
+// the checkpoint carries. The default seed is the learner's final-test seed,
+// so on the machine that ran it the final test of a finished run is
+// reproduced exactly.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "common/config/run_config.h"
@@ -19,15 +25,60 @@
 
 using namespace irvic;
 
+namespace {
+
+uint64_t parse_seed(const std::string& text, const std::string& where) {
+  size_t used = 0;
+  uint64_t v = 0;
+  try {
+    if (!text.empty() && text[0] != '-') v = std::stoull(text, &used, 10);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::invalid_argument("--layout-seeds: '" + text + "' in " + where + " is not a non-negative integer seed");
+  }
+  return v;
+}
+
+// "A-B", "A,B,C" or a file of seeds.
+std::vector<uint64_t> parse_layout_seeds(const std::string& spec) {
+  std::vector<uint64_t> seeds;
+  std::ifstream file(spec);
+  if (file) {
+    std::string line;
+    for (int n = 1; std::getline(file, line); ++n) {
+      line = line.substr(0, line.find('#'));
+      std::istringstream words(line);
+      for (std::string w; words >> w;) seeds.push_back(parse_seed(w, spec + ":" + std::to_string(n)));
+    }
+  } else if (const auto dash = spec.find('-'); dash != std::string::npos && spec.find(',') == std::string::npos) {
+    const uint64_t a = parse_seed(spec.substr(0, dash), spec), b = parse_seed(spec.substr(dash + 1), spec);
+    if (b < a) throw std::invalid_argument("--layout-seeds: the range " + spec + " ends before it starts");
+    if (b - a >= 1u << 20) throw std::invalid_argument("--layout-seeds: the range " + spec + " has over 2^20 seeds");
+    for (uint64_t s = a; s <= b; ++s) seeds.push_back(s);
+  } else {
+    std::istringstream parts(spec);
+    for (std::string p; std::getline(parts, p, ',');) seeds.push_back(parse_seed(p, spec));
+  }
+  if (seeds.empty()) throw std::invalid_argument("--layout-seeds: '" + spec + "' names no seeds");
+  return seeds;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"Evaluate a goal-driven irvic run's checkpoint on its validation or test layouts"};
-  std::string run_dir, split_name = "test", which = "final";
+  CLI::App app{"Evaluate a goal-driven irvic run's checkpoint on held-out layouts"};
+  std::string run_dir, split_name = "test", which = "final", layout_seeds;
   int episodes = 0;
   uint64_t seed = 0;
   app.add_option("--run-dir", run_dir, "the run (config.pbtxt and checkpoints/)")->required();
-  app.add_option("--split", split_name, "layout set")->check(CLI::IsMember({"validation", "test"}));
+  auto* split_option =
+      app.add_option("--split", split_name, "layout set")->check(CLI::IsMember({"validation", "test"}));
+  app.add_option("--layout-seeds", layout_seeds, "layouts by seed instead of a split: A-B, A,B,... or a file")
+      ->excludes(split_option);
   app.add_option("--parameters", which, "final or best-by-validation")->check(CLI::IsMember({"final", "best"}));
-  app.add_option("--episodes", episodes, "episodes (default: the run's evaluation.episodes)")
+  app.add_option("--episodes", episodes, "episodes (default: the run's evaluation.episodes, or one per layout seed)")
       ->check(CLI::Range(1, 4096));
   auto* seed_option = app.add_option("--seed", seed, "drives the sampled actions (default: the final test's)");
   CLI11_PARSE(app, argc, argv);
@@ -37,6 +88,18 @@ int main(int argc, char** argv) {
     auto cfg = config::load_run_config(run_dir + "/config.pbtxt");
     if (!cfg.method().has_goal() && !cfg.method().has_infobot())
       throw std::runtime_error(run_dir + " is not a goal-driven run (transfer or InfoBot): nothing to evaluate");
+    env::LayoutChoice layouts;
+    std::string layouts_name = split_name;
+    if (!layout_seeds.empty()) {
+      layouts.mode = env::LayoutChoice::Mode::List;
+      layouts.seeds = parse_layout_seeds(layout_seeds);
+      layouts_name = "seeds " + layout_seeds;
+      if (episodes == 0) {
+        if (layouts.seeds.size() > 4096)
+          throw std::invalid_argument("--layout-seeds names over 4096 layouts: set --episodes (at most 4096)");
+        episodes = static_cast<int>(layouts.seeds.size());
+      }
+    }
     if (episodes > 0) cfg.mutable_evaluation()->set_episodes(episodes);
     std::string path;
     auto ckpt = learner::load_latest_checkpoint(run_dir + "/checkpoints", &path);
@@ -61,13 +124,15 @@ int main(int argc, char** argv) {
     view.state = method->actor_state();
 
     if (!*seed_option) seed = learner::final_test_seed(cfg);
-    const learner::Evaluator evaluator(cfg, env::split_from_name(split_name));
+    const learner::Evaluator evaluator = layout_seeds.empty()
+                                             ? learner::Evaluator(cfg, env::split_from_name(split_name))
+                                             : learner::Evaluator(cfg, layouts);
     const learner::EvaluationResult r = evaluator.run(view, seed);
     std::printf(
         "{\"run_dir\": \"%s\", \"checkpoint\": \"%s\", \"env_steps\": %llu, \"parameters\": \"%s\", \"split\": \"%s\", "
         "\"episodes\": %d, \"success_rate\": %g, \"average_return\": %g, \"episode_length\": %g, \"rooms_reached\": %g}\n",
         run_dir.c_str(), path.c_str(), static_cast<unsigned long long>(ckpt->env_steps), which.c_str(),
-        split_name.c_str(), r.episodes, r.success_rate, r.average_return, r.episode_length, r.rooms_reached);
+        layouts_name.c_str(), r.episodes, r.success_rate, r.average_return, r.episode_length, r.rooms_reached);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-evaluate: %s\n", e.what());
     return 1;

@@ -25,3 +25,6 @@ target_link_libraries(irvic-evaluate PRIVATE irvic_learner irvic_actor CLI11::CL
 
 add_executable(irvic-keygen keygen/main.cpp)
 target_link_libraries(irvic-keygen PRIVATE irvic_net CLI11::CLI11)
+
+add_executable(irvic-bonus-map bonus_map/main.cpp)
+target_link_libraries(irvic-bonus-map PRIVATE irvic_learner CLI11::CLI11)

@@ -5,11 +5,13 @@ jobs (tools/run_transfer.py's run_job: deploy/launch.sh, learner + 2 actor proce
 
     tools/run_ablation.py [--env n6s25] [--method count] [--rows ROW,ROW,...] [--seeds 3]
                           [--jobs 1] [--root runs/ablation] [--results results/ablation]
+    tools/run_ablation.py --rows authors --set a2c.entropy_loss_coef=0.01 --tag ent0.01   # a variant row
     tools/run_ablation.py --list                 # the rows and the settings each one runs
     tools/run_ablation.py --report-only          # the table from finished jobs
 
 Every row spells out all ten settings (ours or the authors'), so a row means the same
-whatever the committed config's defaults are. Finished jobs (evaluation.json present) are
+whatever the committed config's defaults are. --set with --tag T runs a variant of each
+row as row "ROW+T" (its overrides are kept in the row's sets.txt). Finished jobs (evaluation.json present) are
 not run again; an interrupted one resumes. Writes <results>/<env>-<method>.md and .csv: per
 row, test success of the best-by-validation and of the final parameters, the running best
 of validation success (the authors' protocol, transfer_gap.md D7), rooms reached, wall time.
@@ -52,6 +54,11 @@ DIFFERENCES = {
             ["env.random_cutoff_prob=1e-4", "a2c.mask_first_step_loss=true"]),
 }
 ORDER = ["D1", "D4", "D3", "D2", "D6", "D8", "D9", "D10"]  # transfer_gap.md's ranking
+# What our side of each difference is, in words.
+OURS = {"D1": "advantages not normalized", "D2": "the CNN trunk", "D3": "PyTorch's uniform GRU init",
+        "D4": "alpha 3e-3 (N3S4 / N5S4: and an entropy loss of 0.01, 16 envs)", "D6": "the bonus on the reached state",
+        "D8": "a random start direction", "D9": "10,000 fixed train layouts",
+        "D10": "no cut-off, every step in the loss"}
 
 
 def rows():
@@ -64,7 +71,7 @@ def rows():
         r[f"upto-{ORDER[i - 1]}"] = ("ours + " + " + ".join(ORDER[:i]), taken)
     r["authors"] = ("the authors' setup (every difference theirs)", set(ORDER))
     for d in ORDER:
-        r[f"authors-minus-{d}"] = (f"the authors' setup with our {d} ({DIFFERENCES[d][0]})", set(ORDER) - {d})
+        r[f"authors-minus-{d}"] = (f"the authors' setup but {d} ours: {OURS[d]}", set(ORDER) - {d})
     return r
 
 
@@ -75,6 +82,16 @@ def settings(env, taken):
         chosen = theirs if d in taken else ours
         out += chosen[env] if isinstance(chosen, dict) else chosen
     return out
+
+
+def describe(name, described, root, env, method):
+    """What a row is, a variant row ("ROW+TAG") included."""
+    base, _, tag = name.partition("+")
+    if not tag:
+        return described[base][0]
+    path = os.path.join(root, env, method, name, "sets.txt")
+    sets = open(path).read().split() if os.path.exists(path) else [tag]
+    return f"{described[base][0]}, with {' '.join(sets)}"
 
 
 def job(root, env, method, row, seed):
@@ -125,7 +142,7 @@ def fmt(xs, scale=100.0, digits=1):
     return f"{m:.{digits}f}" + (f" ± {se:.{digits}f}" if math.isfinite(se) else "") + f" (n={len(xs)})"
 
 
-def write(results, env, method, table, names, command):
+def write(results, root, env, method, table, names, command):
     os.makedirs(results, exist_ok=True)
     base = os.path.join(results, f"{env}-{method}")
     fields = ["row", "seed", "best_validation_test_success", "final_test_success", "running_best_validation_success",
@@ -149,7 +166,7 @@ def write(results, env, method, table, names, command):
             continue
         walls = [r["wall_s"] for r in rs if math.isfinite(r["wall_s"])]
         firsts = ", ".join(str(r["first_validation_ge_half_steps"]) or "never" for r in rs)
-        lines.append(f"| `{row}` | {described[row][0]} | {fmt([r['best_validation_test_success'] for r in rs])} | "
+        lines.append(f"| `{row}` | {describe(row, described, root, env, method)} | {fmt([r['best_validation_test_success'] for r in rs])} | "
                      f"{fmt([r['final_test_success'] for r in rs])} | "
                      f"{fmt([r['running_best_validation_success'] for r in rs])} | "
                      f"{fmt([r['final_test_rooms_reached'] for r in rs], 1.0, 2)} | {firsts} | "
@@ -158,6 +175,35 @@ def write(results, env, method, table, names, command):
     with open(base + ".md", "w") as f:
         f.write("\n".join(lines))
     print(f"wrote {base}.md and {base}.csv")
+
+
+def plot(results, root, env, method, names):
+    """Validation success vs env steps, one thin line per seed, one colour per row."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (apt-get install python3-matplotlib); no curves drawn", file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, row in enumerate(names):
+        base = os.path.join(root, env, method, row)
+        seeds = sorted(s for s in os.listdir(base) if os.path.exists(os.path.join(base, s, "evaluation.json")))
+        for j, s in enumerate(seeds):
+            hist = validation_history(os.path.join(base, s))
+            ax.plot([h[0] for h in hist], [h[1] for h in hist], color=colours[i % len(colours)], lw=1, alpha=0.8,
+                    label=f"{row} ({len(seeds)} seeds)" if j == 0 else None)
+    ax.set_xlabel("env steps")
+    ax.set_ylabel("validation success (256 episodes)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_title(f"MultiRoom-{env.upper()}, {rt.LABELS[method]} bonus: every seed")
+    ax.legend(fontsize=8)
+    path = os.path.join(results, f"{env}-{method}-curves.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {path}")
 
 
 def main():
@@ -171,7 +217,11 @@ def main():
     p.add_argument("--results", default="results/ablation")
     p.add_argument("--report-only", action="store_true")
     p.add_argument("--list", action="store_true")
-    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE", help="extra override for every job")
+    p.add_argument("--plot", action="store_true", help="also <results>/<env>-<method>-curves.png (matplotlib)")
+    p.add_argument("--rows-only", action="store_true", help="plot only the --rows given, not every finished row")
+    p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                   help="extra override for every job (with --tag: a variant row)")
+    p.add_argument("--tag", default="", help="name of the variant that --set makes: rows run as ROW+TAG")
     a = p.parse_args()
     described = rows()
     if a.list:
@@ -182,17 +232,31 @@ def main():
     for r in names:
         if r not in described:
             sys.exit(f"run_ablation.py: unknown row {r!r} (--list shows them)")
+    if a.set and not a.tag:
+        sys.exit("run_ablation.py: --set changes what a row means: name the variant with --tag")
     seeds = [int(s) for s in a.seeds.split(",")] if "," in a.seeds else list(range(1, int(a.seeds) + 1))
     root = a.root if os.path.isabs(a.root) else os.path.join(rt.ROOT, a.root)
     results = a.results if os.path.isabs(a.results) else os.path.join(rt.ROOT, a.results)
     command = "tools/run_ablation.py " + " ".join(sys.argv[1:])
+    run_names = [f"{r}+{a.tag}" if a.tag else r for r in names]
     if not a.report_only:
         rt.ensure_pretrained([a.method], [a.env])
+        for r in run_names:
+            os.makedirs(os.path.join(root, a.env, a.method, r), exist_ok=True)
+            if a.tag:
+                with open(os.path.join(root, a.env, a.method, r, "sets.txt"), "w") as f:
+                    f.write(" ".join(a.set) + "\n")
         jobs = [(root, a.env, a.method, s, 1.0, settings(a.env, described[r][1]) + a.set, None,
-                 job(root, a.env, a.method, r, s)) for r in names for s in seeds]
+                 job(root, a.env, a.method, rn, s)) for r, rn in zip(names, run_names) for s in seeds]
         rt.run_all(jobs, a)
-    all_rows = [r for r in described if os.path.isdir(os.path.join(root, a.env, a.method, r))]
-    write(results, a.env, a.method, collect(root, a.env, a.method, all_rows, sorted(
+    found = sorted(os.listdir(os.path.join(root, a.env, a.method))) if os.path.isdir(
+        os.path.join(root, a.env, a.method)) else []
+    order = list(described)
+    all_rows = sorted((r for r in found if r.partition("+")[0] in described),
+                      key=lambda r: (order.index(r.partition("+")[0]), r))
+    if a.plot:
+        plot(results, root, a.env, a.method, [r for r in run_names if r in all_rows] if a.rows_only else all_rows)
+    write(results, root, a.env, a.method, collect(root, a.env, a.method, all_rows, sorted(
         {int(s.split("-")[1]) for r in all_rows for s in os.listdir(os.path.join(root, a.env, a.method, r))
          if s.startswith("seed-")})), all_rows, command)
 

@@ -3,10 +3,11 @@
 goal-driven A2C on MultiRoom with each method's exploration bonus, then Table 1
 and learning curves from the runs' held-out evaluations.
 
-    tools/run_transfer.py [--envs n3s4,n5s4] [--methods irvic,count,...] [--seeds 5]
-                          [--scale 1.0] [--jobs 1] [--root runs/transfer] [--results DIR]
+    tools/run_transfer.py                        # Table 1: every method, N3S4 / N5S4 / N6S25, 10 seeds
+    tools/run_transfer.py [--envs n3s4,n5s4,n6s25] [--methods irvic,count,...] [--seeds 10]
+                          [--scale 1.0] [--jobs 2] [--root runs/transfer] [--results DIR]
     tools/run_transfer.py --report-only          # tables and plots from finished runs
-    tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-2 --seeds 3   # N6S25 validation return vs beta
+    tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-3,1e-2 --seeds 3   # N6S25 success vs beta
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
 configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A job
@@ -183,6 +184,7 @@ def collect(root, envs, methods, seeds):
                     with open(os.path.join(d, "wall_s")) as f:
                         wall = float(f.read())
                 best = e.get("best", e["final"])
+                validation = [s for _, s in validation_successes(d)]
                 rows.append({"env": env, "method": method, "seed": seed, "env_steps": e["env_steps"],
                              "final_test_success": e["final"]["test"]["success_rate"],
                              "final_test_return": e["final"]["test"]["average_return"],
@@ -190,12 +192,23 @@ def collect(root, envs, methods, seeds):
                              "best_validation_test_success": best["test"]["success_rate"],
                              "best_validation_test_return": best["test"]["average_return"],
                              "final_test_rooms_reached": final_test_rooms_reached(d, e),
+                             "running_best_validation_success": max(validation) if validation else math.nan,
                              "learner_elapsed_s": e["elapsed_s"], "wall_s": wall})
     return rows
 
 
+def validation_successes(d):
+    """[(env steps, success)] of a job's validation evaluations, in order."""
+    out = []
+    with open(os.path.join(d, "evaluation.csv")) as f:
+        for r in csv.DictReader(f):
+            if r["split"] == "validation":
+                out.append((int(r["env_steps"]), float(r["success_rate"])))
+    return out
+
+
 def cell(rows, env, method, key, scale=100.0, digits=1):
-    xs = [scale * r[key] for r in rows if r["env"] == env and r["method"] == method]
+    xs = [scale * r[key] for r in rows if r["env"] == env and r["method"] == method and math.isfinite(r[key])]
     if not xs:
         return "not run"
     m, se = mean_se(xs)
@@ -208,7 +221,7 @@ def write_tables(rows, envs, methods, results, command):
     with open(os.path.join(results, "table1.csv"), "w", newline="") as f:
         fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
                   "best_validation_version", "best_validation_test_success", "best_validation_test_return",
-                  "final_test_rooms_reached", "learner_elapsed_s", "wall_s"]
+                  "final_test_rooms_reached", "running_best_validation_success", "learner_elapsed_s", "wall_s"]
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
@@ -219,7 +232,10 @@ def write_tables(rows, envs, methods, results, command):
              "success in % on 256 test episodes (sampled policy), mean ± standard error over seeds, "
              "the paper's number in brackets.", ""]
     for key, title in [("best_validation_test_success", "Parameters chosen on the validation layouts"),
-                       ("final_test_success", "Final parameters")]:
+                       ("final_test_success", "Final parameters"),
+                       ("running_best_validation_success",
+                        "The authors' protocol: running best of validation success (validation layouts, "
+                        "transfer_gap.md D7)")]:
         lines += [f"## {title}", "", "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |",
                   "|---|" + "---|" * len(envs)]
         for m in order:
@@ -249,13 +265,8 @@ def write_tables(rows, envs, methods, results, command):
 
 
 def validation_curve(d):
-    steps, returns = [], []
-    with open(os.path.join(d, "evaluation.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["split"] == "validation":
-                steps.append(int(r["env_steps"]))
-                returns.append(float(r["average_return"]))
-    return steps, returns
+    hist = validation_successes(d)
+    return [h[0] for h in hist], [h[1] for h in hist]
 
 
 def plot_curves(root, envs, methods, seeds, results):
@@ -287,7 +298,7 @@ def plot_curves(root, envs, methods, seeds, results):
             plt.close(fig)
             continue
         ax.set_xlabel("env steps")
-        ax.set_ylabel("average return (validation layouts)")
+        ax.set_ylabel("success (validation layouts, 256 episodes)")
         ax.set_title(f"Transfer to MultiRoom-{env.upper()}: mean ± standard error over seeds")
         ax.legend(fontsize=8)
         path = os.path.join(results, "curves", f"{env}.png")
@@ -296,14 +307,11 @@ def plot_curves(root, envs, methods, seeds, results):
         print(f"wrote {path}")
 
 
-def final_validation(d):
-    """(success, average return) of the last validation evaluation of a finished job."""
-    last = None
-    with open(os.path.join(d, "evaluation.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["split"] == "validation":
-                last = r
-    return float(last["success_rate"]), float(last["average_return"])
+def sweep_point(d):
+    """(final validation success, test success of the best-by-validation parameters) of a finished job."""
+    with open(os.path.join(d, "evaluation.json")) as f:
+        e = json.load(f)
+    return validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
 
 
 def write_beta_sweep(root, betas, seeds, results, command):
@@ -311,13 +319,13 @@ def write_beta_sweep(root, betas, seeds, results, command):
     for beta in betas:
         done = [sweep_dir(root, beta, s) for s in seeds
                 if os.path.exists(os.path.join(sweep_dir(root, beta, s), "evaluation.json"))]
-        vals = [final_validation(d) for d in done]
+        vals = [sweep_point(d) for d in done]
         points.append((beta, [v[0] for v in vals], [v[1] for v in vals]))
     os.makedirs(results, exist_ok=True)
     with open(os.path.join(results, "beta_sweep.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["beta", "seeds", "validation_success_mean", "validation_success_se", "validation_return_mean",
-                    "validation_return_se"])
+        w.writerow(["beta", "seeds", "final_validation_success_mean", "final_validation_success_se",
+                    "best_by_validation_test_success_mean", "best_by_validation_test_success_se"])
         for beta, succ, ret in points:
             w.writerow([beta, len(succ), *mean_se(succ), *mean_se(ret)])
     print(f"wrote {results}/beta_sweep.csv")
@@ -338,7 +346,7 @@ def write_beta_sweep(root, betas, seeds, results, command):
     ax.set_xticks(range(len(drawn)))
     ax.set_xticklabels([f"{b}\n(n={len(r)})" for b, r in drawn])
     ax.set_xlabel("beta of the N2-S10 IR-VIC encoder (0: VIC)")
-    ax.set_ylabel("final average return, validation layouts")
+    ax.set_ylabel("test success, best-by-validation parameters")
     ax.set_title("IR-VIC bonus on MultiRoom-N6-S25: beta sweep")
     path = os.path.join(results, "beta_sweep.png")
     fig.savefig(path, dpi=110, bbox_inches="tight")
@@ -359,11 +367,13 @@ def run_all(jobs, a):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--envs", default="n3s4,n5s4")
+    p.add_argument("--envs", default="n3s4,n5s4,n6s25")
     p.add_argument("--methods", default="irvic,infobot,count,diayn,random,heuristic,none")
-    p.add_argument("--seeds", type=int, default=5, help="seeds 1..N")
+    p.add_argument("--seeds", type=int, default=10, help="seeds 1..N (the paper reports 10)")
     p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
-    p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
+    p.add_argument("--jobs", type=int, default=2,
+                   help="jobs at once (each is a learner and 2 actors); on 2 cores two N6S25 jobs at once took "
+                        "339-343 s each against 235 s alone, 1.4x the throughput")
     p.add_argument("--root", default=None, help="run root (default runs/transfer, or runs/transfer-scale-S)")
     p.add_argument("--results", default=None,
                    help="where tables and plots go (default: results/ for runs/transfer, else <root>/results, "

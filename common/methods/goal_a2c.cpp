@@ -1,5 +1,6 @@
 #include "common/methods/goal_a2c.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "common/config/run_config.h"
@@ -74,6 +75,7 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
 GoalLearner::GoalLearner(const proto::RunConfig& config)
     : seeded_(seed_torch(config.seed())),
       a2c_(config.a2c()),
+      total_env_steps_(config.runtime().total_env_steps()),
       reward_scale_(config.method().goal().reward_scale()),
       layout_(observation_layout(config)),
       net_(layout_, config.method().goal().hidden(), goal_input(config), gru_init(config)),
@@ -114,19 +116,35 @@ Metrics GoalLearner::update(const Batch& batch) {
   }
   const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_, loss_mask);
   const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_);
+  if (a2c_.linear_lr_decay()) {
+    const double left = 1.0 - static_cast<double>(env_steps_) / static_cast<double>(total_env_steps_);
+    optimizer_.set_lr(a2c_.lr() * std::max(0.0, left));
+  }
   const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
+  env_steps_ += static_cast<uint64_t>(T * B);
 
   Metrics m = actor_critic_metrics(ac, entropy, grad_norm, logp, behaviour_logp);
   m.emplace_back("value_mean", values.mean().item<double>());
   m.emplace_back("bonus_mean", bonus.mean().item<double>());
+  m.emplace_back("lr", optimizer_.lr());
   return m;
 }
 
-std::vector<NamedArray> GoalLearner::checkpoint_state() const { return {rmsprop_state(optimizer_)}; }
+std::vector<NamedArray> GoalLearner::checkpoint_state() const {
+  NamedArray counters{"goal.counters", {2}, {}};
+  rollout::append_count(env_steps_, counters.values);
+  return {rmsprop_state(optimizer_), counters};
+}
 
 void GoalLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
   restore_rmsprop(optimizer_, state, params_.size());
+  env_steps_ = 0;  // checkpoints from before the counter: the decay restarts
+  for (const auto& a : state) {
+    if (a.name != "goal.counters") continue;
+    if (a.values.size() != 2) throw std::invalid_argument("checkpoint: bad goal counters");
+    env_steps_ = rollout::read_count(a.values.data());
+  }
 }
 
 }  // namespace irvic::methods

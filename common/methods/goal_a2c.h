@@ -57,6 +57,8 @@ class GoalLearner final : public LearnerMethod {
  private:
   int seeded_;  // first member: seeds torch before the network is built
   proto::A2CConfig a2c_;
+  uint64_t total_env_steps_;
+  uint64_t env_steps_ = 0;  // trained on so far (checkpointed): drives the lr decay
   float reward_scale_;
   env::ObservationLayout layout_;
   models::GoalPolicyNet net_;

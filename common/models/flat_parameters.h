@@ -48,6 +48,8 @@ class FlatRmsProp {
   FlatRmsProp(FlatParameters& params, double lr, double alpha, double eps);
   void step();
   torch::Tensor& square_avg() { return square_avg_; }
+  void set_lr(double lr) { lr_ = lr; }
+  double lr() const { return lr_; }
 
  private:
   FlatParameters& params_;

@@ -3,6 +3,7 @@
 D1-D10): one row per change on its own and one per cumulative step, each a set of transfer
 jobs (tools/run_transfer.py's run_job: deploy/launch.sh, learner + 2 actor processes).
 
+    tools/run_ablation.py --rows all --seeds 3 --jobs 2    # every row, count bonus, N6S25 (the whole ablation)
     tools/run_ablation.py [--env n6s25] [--method count] [--rows ROW,ROW,...] [--seeds 3]
                           [--jobs 1] [--root runs/ablation] [--results results/ablation]
     tools/run_ablation.py --rows authors --set a2c.entropy_loss_coef=0.01 --tag ent0.01   # a variant row
@@ -98,16 +99,6 @@ def job(root, env, method, row, seed):
     return os.path.join(root, env, method, row, f"seed-{seed}")
 
 
-def validation_history(d):
-    """[(env steps, validation success)] of a job."""
-    out = []
-    with open(os.path.join(d, "evaluation.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["split"] == "validation":
-                out.append((int(r["env_steps"]), float(r["success_rate"])))
-    return out
-
-
 def collect(root, env, method, names, seeds):
     out = []
     for row in names:
@@ -119,7 +110,7 @@ def collect(root, env, method, names, seeds):
             with open(path) as f:
                 e = json.load(f)
             best = e.get("best", e["final"])
-            hist = validation_history(d)
+            hist = rt.validation_successes(d)
             wall = math.nan
             if os.path.exists(os.path.join(d, "wall_s")):
                 with open(os.path.join(d, "wall_s")) as f:
@@ -179,12 +170,8 @@ def write(results, root, env, method, table, names, command):
 
 def plot(results, root, env, method, names):
     """Validation success vs env steps, one thin line per seed, one colour per row."""
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is missing (apt-get install python3-matplotlib); no curves drawn", file=sys.stderr)
+    plt = rt.pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(8, 4.8))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -192,7 +179,7 @@ def plot(results, root, env, method, names):
         base = os.path.join(root, env, method, row)
         seeds = sorted(s for s in os.listdir(base) if os.path.exists(os.path.join(base, s, "evaluation.json")))
         for j, s in enumerate(seeds):
-            hist = validation_history(os.path.join(base, s))
+            hist = rt.validation_successes(os.path.join(base, s))
             ax.plot([h[0] for h in hist], [h[1] for h in hist], color=colours[i % len(colours)], lw=1, alpha=0.8,
                     label=f"{row} ({len(seeds)} seeds)" if j == 0 else None)
     ax.set_xlabel("env steps")
@@ -210,7 +197,9 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--env", default="n6s25", choices=sorted(rt.ENVS))
     p.add_argument("--method", default="count", choices=sorted(rt.METHODS))
-    p.add_argument("--rows", default="ours,authors", help="comma-separated row names (--list shows them)")
+    p.add_argument("--rows", default="ours,authors",
+                   help="comma-separated row names (--list shows them) or groups: all, single, cumulative, "
+                        "leave-one-out")
     p.add_argument("--seeds", default="3", help="N for seeds 1..N, or a list like 4,5")
     p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
     p.add_argument("--root", default="runs/ablation")
@@ -228,7 +217,12 @@ def main():
         for name, (what, taken) in described.items():
             print(f"{name}: {what}\n    {' '.join(settings(a.env, taken))}")
         return
-    names = [r for r in a.rows.split(",") if r]
+    groups = {"all": list(described), "single": [r for r in described if r.startswith("only-")],
+              "cumulative": [r for r in described if r.startswith("upto-")],
+              "leave-one-out": [r for r in described if r.startswith("authors-minus-")]}
+    names = []
+    for r in (r for r in a.rows.split(",") if r):
+        names += [g for g in groups.get(r, [r]) if g not in names]
     for r in names:
         if r not in described:
             sys.exit(f"run_ablation.py: unknown row {r!r} (--list shows them)")

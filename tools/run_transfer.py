@@ -264,18 +264,26 @@ def write_tables(rows, envs, methods, results, command):
     print(f"wrote {results}/table1.csv and {results}/table1.md")
 
 
+def pyplot():
+    """matplotlib's pyplot for PNG output, or None (with a message) when matplotlib is missing."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (apt-get install python3-matplotlib); no plots drawn", file=sys.stderr)
+        return None
+    return plt
+
+
 def validation_curve(d):
     hist = validation_successes(d)
     return [h[0] for h in hist], [h[1] for h in hist]
 
 
 def plot_curves(root, envs, methods, seeds, results):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is missing (apt-get install python3-matplotlib); no curves drawn", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return
     os.makedirs(os.path.join(results, "curves"), exist_ok=True)
     for env in envs:
@@ -329,12 +337,8 @@ def write_beta_sweep(root, betas, seeds, results, command):
         for beta, succ, ret in points:
             w.writerow([beta, len(succ), *mean_se(succ), *mean_se(ret)])
     print(f"wrote {results}/beta_sweep.csv")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is missing (apt-get install python3-matplotlib); no sweep plot", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return
     drawn = [(b, r) for b, _, r in points if r]
     if not drawn:

@@ -36,19 +36,20 @@ TEST(LayoutSetsTest, ValidationAndTestLayoutsOfNamedConfigsAreDistinct) {
   }
 }
 
+namespace {
 // One 4x4 room in a 6x6 grid has only a handful of layouts, so train draws
 // collide with held-out ones and must be skipped.
-TEST(LayoutSetsTest, TrainDrawsNeverReturnAHeldOutLayout) {
+EnvSpec one_small_room() {
   EnvSpec spec;
   spec.family = Family::MultiRoom;
   spec.min_rooms = spec.max_rooms = 1;
   spec.max_room_size = 4;
   spec.grid_size = 6;
-  LayoutChoice choice;
-  choice.train_size = 200;
-  choice.validation_size = 3;
-  choice.test_size = 3;
-  LayoutPool pool(spec, choice);
+  return spec;
+}
+
+// Fingerprints of the first three validation and test layouts.
+std::unordered_set<uint64_t> three_held_out_each(const EnvSpec& spec) {
   const auto gen = make_generator(spec);
   std::unordered_set<uint64_t> held_out;
   for (uint64_t i = 0; i < 3; ++i) {
@@ -57,6 +58,18 @@ TEST(LayoutSetsTest, TrainDrawsNeverReturnAHeldOutLayout) {
       held_out.insert(layout_fingerprint(gen->generate(rng)));
     }
   }
+  return held_out;
+}
+}  // namespace
+
+TEST(LayoutSetsTest, TrainDrawsNeverReturnAHeldOutLayout) {
+  const EnvSpec spec = one_small_room();
+  LayoutChoice choice;
+  choice.train_size = 200;
+  choice.validation_size = 3;
+  choice.test_size = 3;
+  LayoutPool pool(spec, choice);
+  const auto held_out = three_held_out_each(spec);
   Rng rng(1);
   for (int i = 0; i < 1000; ++i) {
     const uint64_t seed = pool.next_seed(rng);
@@ -106,25 +119,14 @@ TEST(LayoutSetsTest, CacheGeneratesEachSeedOnceAndEvictsTheOldest) {
 }
 
 TEST(LayoutSetsTest, FreshTrainLayoutsComeFromTheWholeSeedRangeAndSkipHeldOutOnes) {
-  EnvSpec spec;
-  spec.family = Family::MultiRoom;
-  spec.min_rooms = spec.max_rooms = 1;
-  spec.max_room_size = 4;
-  spec.grid_size = 6;
+  const EnvSpec spec = one_small_room();
   LayoutChoice choice;
   choice.train_size = 10;  // ignored when fresh
   choice.validation_size = 3;
   choice.test_size = 3;
   choice.fresh = true;
   LayoutPool pool(spec, choice);
-  const auto gen = make_generator(spec);
-  std::unordered_set<uint64_t> held_out;
-  for (uint64_t i = 0; i < 3; ++i) {
-    for (LayoutSplit split : {LayoutSplit::Validation, LayoutSplit::Test}) {
-      Rng rng(layout_seed(split, i));
-      held_out.insert(layout_fingerprint(gen->generate(rng)));
-    }
-  }
+  const auto held_out = three_held_out_each(spec);
   Rng rng(1);
   std::unordered_set<uint64_t> seeds;
   for (int i = 0; i < 2000; ++i) {

@@ -71,6 +71,8 @@ def main():
         title += f", doorway ratio {h['doorway_ratio']:.2f}"
         if h.get("doorway_ratio_exact") is not None:
             title += f" (exact {h['doorway_ratio_exact']:.2f})"
+        if h.get("doorway_percentile") is not None:
+            title += f", doorway percentile {h['doorway_percentile']:.2f}"
     fig.suptitle(title, fontsize=10)
     fig.savefig(args.out_png, dpi=110, bbox_inches="tight")
     print(f"wrote {args.out_png}")

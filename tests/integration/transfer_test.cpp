@@ -4,11 +4,12 @@
 // end: the final parameters must not have collapsed. A run is a function of
 // its seed on one machine (max_policy_lag 0, min_actors 2), but
 // floating-point results differ between machines. Measured over seeds 1-20
-// (2026-12-15, AMD EPYC): best-by-validation test success 0.988-1.00 in all
-// 20, final 0.875-1.00 (mean 0.985); the setup before (16 envs, CNN trunk,
-// no advantage normalization) gave best 0.05-1.00 and final 0.00-1.00 over
-// seeds 1-5 (final >= 0.75 in 1 of 5). irvic-evaluate then reproduces the
-// logged test evaluations from the last checkpoint.
+// (2026-12-15, AMD EPYC): best-by-validation test success 0.996-1.00 and
+// final 0.996-1.00 in all 20; without the config's lr decay final 0.875-1.00;
+// the setup before (16 envs, CNN trunk, no advantage normalization) gave best
+// 0.05-1.00 and final 0.00-1.00 over seeds 1-5 (final >= 0.75 in 1 of 5).
+// irvic-evaluate then reproduces the logged test evaluations from the last
+// checkpoint.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -11,9 +11,13 @@
 //   final   per option, how often each cell is the final state
 // It prints the empowerment (with the spawns the run trained with) and, for
 // FourRooms, the ratio of the mean value over the doorway cells to the mean
-// over all visited cells.
+// over all visited cells, and a rank-based statistic that does not rest on
+// the map's minimum cell: the doorway percentile, the mean over doorway cells
+// of the fraction of valued cells below them (ties count half): 0.5 where
+// doorways are typical cells, 1 where they are the map's brightest.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -357,6 +361,31 @@ int main(int argc, char** argv) {
     };
     const double ratio = doorway_ratio(value);
     const double ratio_exact = doorway_ratio(exact);
+    auto doorway_percentile = [&](const Grid2& g) {
+      if (spec.family != env::Family::FourRooms) return static_cast<double>(NAN);
+      const int m = W / 2;
+      std::vector<double> values, doors;
+      for (int y = 0; y < H; ++y) {
+        for (int x = 0; x < W; ++x) {
+          const double v = g.v[static_cast<size_t>(y) * W + x];
+          if (!std::isfinite(v)) continue;
+          values.push_back(v);
+          if (x == m || y == m) doors.push_back(v);
+        }
+      }
+      if (doors.empty()) return static_cast<double>(NAN);
+      std::sort(values.begin(), values.end());
+      double sum = 0.0;
+      for (const double d : doors) {
+        const auto below = std::lower_bound(values.begin(), values.end(), d) - values.begin();
+        const auto not_above = std::upper_bound(values.begin(), values.end(), d) - values.begin();
+        sum += (static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below - 1)) /
+               static_cast<double>(values.size() - 1 > 0 ? values.size() - 1 : 1);
+      }
+      return sum / static_cast<double>(doors.size());
+    };
+    const double percentile = doorway_percentile(value);
+    const double percentile_exact = doorway_percentile(exact);
 
     nlohmann::json out;
     out["run"] = cfg.name();
@@ -370,6 +399,9 @@ int main(int argc, char** argv) {
     out["empowerment"] = empowerment;
     out["doorway_ratio"] = std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json();
     out["doorway_ratio_exact"] = std::isfinite(ratio_exact) ? nlohmann::json(ratio_exact) : nlohmann::json();
+    out["doorway_percentile"] = std::isfinite(percentile) ? nlohmann::json(percentile) : nlohmann::json();
+    out["doorway_percentile_exact"] =
+        std::isfinite(percentile_exact) ? nlohmann::json(percentile_exact) : nlohmann::json();
     std::vector<std::string> ascii;
     for (int y = 0; y < H; ++y) {
       std::string row;
@@ -389,7 +421,10 @@ int main(int argc, char** argv) {
     const std::string method = diayn ? "DIAYN" : out["objective"].get<std::string>() + " (beta " + fmt_g(oc.beta()) + ")";
     std::printf("%s: %s, K %d, empowerment %.3f nats over %d episodes, map over %d episodes", cfg.name().c_str(),
                 method.c_str(), K, empowerment, empowerment_episodes, episodes);
-    if (std::isfinite(ratio)) std::printf(", doorway ratio %.2f (exact map %.2f)", ratio, ratio_exact);
+    if (std::isfinite(ratio)) {
+      std::printf(", doorway ratio %.2f (exact map %.2f), doorway percentile %.2f (exact map %.2f)", ratio,
+                  ratio_exact, percentile, percentile_exact);
+    }
     std::printf("\nwrote %s\n", out_path.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-heatmap: %s\n", e.what());

@@ -10,7 +10,7 @@ jobs (tools/run_transfer.py's run_job: deploy/launch.sh, learner + 2 actor proce
     tools/run_ablation.py --list                 # the rows and the settings each one runs
     tools/run_ablation.py --report-only          # the table from finished jobs
 
-Every row spells out all ten settings (ours or the authors'), so a row means the same
+Finished jobs are archived under results/jobs/ (tools/run_transfer.py). Every row spells out all ten settings (ours or the authors'), so a row means the same
 whatever the committed config's defaults are. --set with --tag T runs a variant of each
 row as row "ROW+T" (its overrides are kept in the row's sets.txt). Finished jobs (evaluation.json present) are
 not run again; an interrupted one resumes. Writes <results>/<env>-<method>.md and .csv: per
@@ -85,13 +85,25 @@ def settings(env, taken):
     return out
 
 
+def listed_dirs(d):
+    """A run-root directory and its archive (results/jobs/), those that exist."""
+    return [c for c in (d, rt.archive_dir(d)) if c and os.path.isdir(c)]
+
+
+def entries(d):
+    """Names in a run-root directory or in its archive."""
+    return sorted({n for c in listed_dirs(d) for n in os.listdir(c)})
+
+
 def describe(name, described, root, env, method):
     """What a row is, a variant row ("ROW+TAG") included."""
     base, _, tag = name.partition("+")
     if not tag:
         return described[base][0]
-    path = os.path.join(root, env, method, name, "sets.txt")
-    sets = open(path).read().split() if os.path.exists(path) else [tag]
+    sets = [tag]
+    for d in listed_dirs(os.path.join(root, env, method, name)):
+        if os.path.exists(os.path.join(d, "sets.txt")):
+            sets = open(os.path.join(d, "sets.txt")).read().split()
     return f"{described[base][0]}, with {' '.join(sets)}"
 
 
@@ -103,11 +115,11 @@ def collect(root, env, method, names, seeds):
     out = []
     for row in names:
         for s in seeds:
-            d = job(root, env, method, row, s)
-            path = os.path.join(d, "evaluation.json")
-            if not os.path.exists(path):
+            rt.archive_if_missing(job(root, env, method, row, s))
+            d = rt.result_dir(job(root, env, method, row, s))
+            if not d:
                 continue
-            with open(path) as f:
+            with open(os.path.join(d, "evaluation.json")) as f:
                 e = json.load(f)
             best = e.get("best", e["final"])
             hist = rt.validation_successes(d)
@@ -177,11 +189,12 @@ def plot(results, root, env, method, names):
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, row in enumerate(names):
         base = os.path.join(root, env, method, row)
-        seeds = sorted(s for s in os.listdir(base) if os.path.exists(os.path.join(base, s, "evaluation.json")))
-        for j, s in enumerate(seeds):
-            hist = rt.validation_successes(os.path.join(base, s))
+        found = [rt.result_dir(os.path.join(base, s)) for s in entries(base) if s.startswith("seed-")]
+        found = [d for d in found if d]
+        for j, d in enumerate(found):
+            hist = rt.validation_successes(d)
             ax.plot([h[0] for h in hist], [h[1] for h in hist], color=colours[i % len(colours)], lw=1, alpha=0.8,
-                    label=f"{row} ({len(seeds)} seeds)" if j == 0 else None)
+                    label=f"{row} ({len(found)} seeds)" if j == 0 else None)
     ax.set_xlabel("env steps")
     ax.set_ylabel("validation success (256 episodes)")
     ax.set_ylim(-0.02, 1.02)
@@ -236,22 +249,24 @@ def main():
     if not a.report_only:
         rt.ensure_pretrained([a.method], [a.env])
         for r in run_names:
-            os.makedirs(os.path.join(root, a.env, a.method, r), exist_ok=True)
-            if a.tag:
-                with open(os.path.join(root, a.env, a.method, r, "sets.txt"), "w") as f:
-                    f.write(" ".join(a.set) + "\n")
+            for d in (os.path.join(root, a.env, a.method, r), rt.archive_dir(os.path.join(root, a.env, a.method, r))):
+                if d is None:
+                    continue
+                os.makedirs(d, exist_ok=True)
+                if a.tag:
+                    with open(os.path.join(d, "sets.txt"), "w") as f:
+                        f.write(" ".join(a.set) + "\n")
         jobs = [(root, a.env, a.method, s, 1.0, settings(a.env, described[r][1]) + a.set, None,
                  job(root, a.env, a.method, rn, s)) for r, rn in zip(names, run_names) for s in seeds]
         rt.run_all(jobs, a)
-    found = sorted(os.listdir(os.path.join(root, a.env, a.method))) if os.path.isdir(
-        os.path.join(root, a.env, a.method)) else []
+    found = entries(os.path.join(root, a.env, a.method))
     order = list(described)
     all_rows = sorted((r for r in found if r.partition("+")[0] in described),
                       key=lambda r: (order.index(r.partition("+")[0]), r))
     if a.plot:
         plot(results, root, a.env, a.method, [r for r in run_names if r in all_rows] if a.rows_only else all_rows)
     write(results, root, a.env, a.method, collect(root, a.env, a.method, all_rows, sorted(
-        {int(s.split("-")[1]) for r in all_rows for s in os.listdir(os.path.join(root, a.env, a.method, r))
+        {int(s.split("-")[1]) for r in all_rows for s in entries(os.path.join(root, a.env, a.method, r))
          if s.startswith("seed-")})), all_rows, command)
 
 

@@ -10,9 +10,12 @@ and learning curves from the runs' held-out evaluations.
     tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-3,1e-2 --seeds 3   # N6S25 success vs beta
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
-configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A job
-whose evaluation.json exists is finished and is not run again; an interrupted
-one resumes from its checkpoint. Missing pretraining artifacts (IR-VIC, DIAYN)
+configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A
+finished job's results (evaluation.json and .csv, wall_s, config.pbtxt) are
+copied to results/jobs/ (mirroring runs/), which is committed: a job whose
+evaluation.json is in its run dir or there is not run again, so the table can
+be filled over several sessions or machines; an interrupted one resumes from
+its checkpoint. Missing pretraining artifacts (IR-VIC, DIAYN)
 are made first with tools/run_option_results.sh. `--scale` multiplies the step
 budgets and validation intervals (quick checks; such runs go to their own
 root). `--set FIELD=VALUE` overrides a config field in every job. Writes
@@ -26,6 +29,7 @@ import csv
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -81,6 +85,45 @@ PAPER = {
 }
 
 
+# A finished job's small outputs are also kept under results/jobs/ (mirroring
+# runs/), committed, so that a later session or machine skips the job and the
+# tables still count it when runs/ is gone.
+ARCHIVE = os.path.join(ROOT, "results", "jobs")
+ARCHIVED_FILES = ("evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt")
+
+
+def archive_dir(d):
+    """Where the results of run dir d are kept, or None for a run dir outside runs/."""
+    rel = os.path.relpath(os.path.abspath(d), os.path.join(ROOT, "runs"))
+    return None if rel.startswith("..") else os.path.join(ARCHIVE, rel)
+
+
+def archive_if_missing(d):
+    """Archives a finished run dir's results unless they already are."""
+    a = archive_dir(d)
+    if a and os.path.exists(os.path.join(d, "evaluation.json")) and not os.path.exists(
+            os.path.join(a, "evaluation.json")):
+        archive(d)
+
+
+def result_dir(d):
+    """The directory holding a finished job's evaluation.json (the run dir, else its archive), or None."""
+    for c in (d, archive_dir(d)):
+        if c and os.path.exists(os.path.join(c, "evaluation.json")):
+            return c
+    return None
+
+
+def archive(d):
+    a = archive_dir(d)
+    if not a:
+        return
+    os.makedirs(a, exist_ok=True)
+    for name in ARCHIVED_FILES:
+        if os.path.exists(os.path.join(d, name)):
+            shutil.copyfile(os.path.join(d, name), os.path.join(a, name))
+
+
 def job_dir(root, env, method, seed):
     return os.path.join(root, env, method, f"seed-{seed}")
 
@@ -113,7 +156,8 @@ def pretraining_missing(names):
 
 def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
     d = d or job_dir(root, env, method, seed)
-    if os.path.exists(os.path.join(d, "evaluation.json")):
+    if result_dir(d):
+        archive_if_missing(d)
         return d, "done before", 0.0
     config, budget, interval = ENVS[env]
     kind, kappas = METHODS[method]
@@ -138,6 +182,7 @@ def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
         raise RuntimeError(f"{d} failed (exit {rc}); see {d}/launch.log and {d}/learner.log")
     with open(os.path.join(d, "wall_s"), "w") as f:
         f.write(f"{wall:.1f}\n")
+    archive(d)
     return d, "ran", wall
 
 
@@ -173,11 +218,11 @@ def collect(root, envs, methods, seeds):
     for env in envs:
         for method in methods:
             for seed in seeds:
-                d = job_dir(root, env, method, seed)
-                path = os.path.join(d, "evaluation.json")
-                if not os.path.exists(path):
+                archive_if_missing(job_dir(root, env, method, seed))
+                d = result_dir(job_dir(root, env, method, seed))
+                if not d:
                     continue
-                with open(path) as f:
+                with open(os.path.join(d, "evaluation.json")) as f:
                     e = json.load(f)
                 wall = math.nan
                 if os.path.exists(os.path.join(d, "wall_s")):
@@ -290,8 +335,8 @@ def plot_curves(root, envs, methods, seeds, results):
         fig, ax = plt.subplots(figsize=(7, 4.5))
         drawn = False
         for method in methods:
-            curves = [validation_curve(job_dir(root, env, method, s)) for s in seeds
-                      if os.path.exists(os.path.join(job_dir(root, env, method, s), "evaluation.json"))]
+            found = [result_dir(job_dir(root, env, method, s)) for s in seeds]
+            curves = [validation_curve(d) for d in found if d]
             if not curves:
                 continue
             n = min(len(c[0]) for c in curves)
@@ -325,8 +370,7 @@ def sweep_point(d):
 def write_beta_sweep(root, betas, seeds, results, command):
     points = []
     for beta in betas:
-        done = [sweep_dir(root, beta, s) for s in seeds
-                if os.path.exists(os.path.join(sweep_dir(root, beta, s), "evaluation.json"))]
+        done = [d for d in (result_dir(sweep_dir(root, beta, s)) for s in seeds) if d]
         vals = [sweep_point(d) for d in done]
         points.append((beta, [v[0] for v in vals], [v[1] for v in vals]))
     os.makedirs(results, exist_ok=True)

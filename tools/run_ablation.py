@@ -224,6 +224,9 @@ def main():
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="extra override for every job (with --tag: a variant row)")
     p.add_argument("--tag", default="", help="name of the variant that --set makes: rows run as ROW+TAG")
+    p.add_argument("--encoder", default=None,
+                   help="the pretraining run (runs/options/NAME) that serves the bonus, instead of the method's "
+                        "default (needs --tag)")
     a = p.parse_args()
     described = rows()
     if a.list:
@@ -239,15 +242,18 @@ def main():
     for r in names:
         if r not in described:
             sys.exit(f"run_ablation.py: unknown row {r!r} (--list shows them)")
-    if a.set and not a.tag:
-        sys.exit("run_ablation.py: --set changes what a row means: name the variant with --tag")
+    if (a.set or a.encoder) and not a.tag:
+        sys.exit("run_ablation.py: --set and --encoder change what a row means: name the variant with --tag")
     seeds = [int(s) for s in a.seeds.split(",")] if "," in a.seeds else list(range(1, int(a.seeds) + 1))
     root = a.root if os.path.isabs(a.root) else os.path.join(rt.ROOT, a.root)
     results = a.results if os.path.isabs(a.results) else os.path.join(rt.ROOT, a.results)
     command = "tools/run_ablation.py " + " ".join(sys.argv[1:])
     run_names = [f"{r}+{a.tag}" if a.tag else r for r in names]
     if not a.report_only:
-        rt.ensure_pretrained([a.method], [a.env])
+        if a.encoder:
+            rt.pretrain([a.encoder])
+        else:
+            rt.ensure_pretrained([a.method], [a.env])
         for r in run_names:
             for d in (os.path.join(root, a.env, a.method, r), rt.archive_dir(os.path.join(root, a.env, a.method, r))):
                 if d is None:
@@ -255,8 +261,8 @@ def main():
                 os.makedirs(d, exist_ok=True)
                 if a.tag:
                     with open(os.path.join(d, "sets.txt"), "w") as f:
-                        f.write(" ".join(a.set) + "\n")
-        jobs = [(root, a.env, a.method, s, 1.0, settings(a.env, described[r][1]) + a.set, None,
+                        f.write(" ".join(a.set + ([f"encoder={a.encoder}"] if a.encoder else [])) + "\n")
+        jobs = [(root, a.env, a.method, s, 1.0, settings(a.env, described[r][1]) + a.set, a.encoder,
                  job(root, a.env, a.method, rn, s)) for r, rn in zip(names, run_names) for s in seeds]
         rt.run_all(jobs, a)
     found = entries(os.path.join(root, a.env, a.method))

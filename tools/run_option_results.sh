@@ -26,6 +26,7 @@ runs=(
   "infobot-multiroom-n2s6|configs/infobot_multiroom_n2s6.pbtxt|"
   "infobot-multiroom-n2s10|configs/infobot_multiroom_n2s10.pbtxt|"
   "multiroom-n2s10-diayn|configs/irvic_multiroom_n2s10.pbtxt|--set method.options.objective=DIAYN"
+  "multiroom-n2s10-irvic-b1e-2-h128-orth|configs/irvic_multiroom_n2s10.pbtxt|--set method.options.hidden=128 --set method.options.z_dim=128 --set networks.gru_init=ORTHOGONAL --set runtime.total_env_steps=48000000"
   "maze-irvic-b1e-3|configs/irvic_maze.pbtxt|"
   "maze-diayn|configs/irvic_maze.pbtxt|--set method.options.objective=DIAYN"
   "maze-irvic-b1|configs/irvic_maze.pbtxt|--set method.options.beta=1"

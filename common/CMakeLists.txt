@@ -56,6 +56,7 @@ add_library(irvic_bonus STATIC
   bonus/exploration_bonus.cpp
   bonus/frozen_model.cpp
   bonus/heuristic_cells.cpp
+  bonus/memoized_bonus.cpp
   bonus/visit_counts.cpp
 )
 target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)

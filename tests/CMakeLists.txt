@@ -14,7 +14,7 @@ add_executable(irvic_env_tests
 )
 target_link_libraries(irvic_env_tests PRIVATE irvic_env GTest::gtest GTest::gtest_main)
 
-add_executable(irvic_bonus_tests bonus/exploration_bonus_test.cpp)
+add_executable(irvic_bonus_tests bonus/exploration_bonus_test.cpp bonus/memoized_bonus_test.cpp)
 target_link_libraries(irvic_bonus_tests PRIVATE irvic_bonus GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_bonus_tests DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(irvic_env_tests DISCOVERY_TIMEOUT 60)

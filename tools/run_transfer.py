@@ -52,19 +52,28 @@ PRETRAINED = {
 # method -> (bonus kind, kappa per env): the paper's table (algorithm.md section
 # 4), except where our frozen model's bonus has another scale than the
 # authors'. There kappa was picked as the paper did (best sample complexity on
-# the transfer task), on the N5S4 validation layouts, seeds 1-3, best
-# validation success, and kept for N3S4:
-#   IR-VIC   0.1: 0.14 / 0.45 / 0.40   0.03: 1.00 / 1.00 / 1.00   0.01: 0.17 / 0.45 / -
+# the transfer task), on the N5S4 validation layouts, best validation
+# success per seed, and kept for N3S4. In the authors' setup, with the N2S6
+# encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
+# --env n5s4 --method irvic --rows authors --seeds 5 --set
+# method.goal.bonus.kappa=K --tag kappaK, results/ablation/n5s4-irvic.md):
+#   IR-VIC   0.01: 0.00 / 0.00 / 0.00   0.03: 0.00 / 0.82 / 0.01
+#            0.1: 0.98 / 0.99 / 0.73 / 0.77 / 0.24   0.15: 1.00 / 1.00 / 0.15 / 1.00 / 0.41
+#            0.2: 0.99 / 0.99 / 0.95 / 0.99 / 0.44   0.3: 1.00 / 0.81 / 0.05
+# (in the earlier setup, with the earlier machine's K 11 encoder, 0.03 gave
+# 1.00 in seeds 1-3 and 0.1 0.14 / 0.45 / 0.40). Seeds 1-3, earlier setup:
 #   random   0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
 #   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
-# IR-VIC on N6S25, seed 1, 3e7 steps (no method learns N6S25 in the paper's
+# IR-VIC on N6S25 (N2S10 encoder), authors' setup, seeds 1-3 at 1e7: 0.03
+# 88.9 +- 3.2 test success, 0.1 54.0 +- 27.4 (results/ablation/n6s25-irvic.md).
+# Earlier setup, seed 1, 3e7 steps (no method learned N6S25 in the paper's
 # 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
 # Random network on N6S25: the paper's 0.001 is for the authors' unscaled
 # bonus; ours is rescaled to a mean of 1 (random_rescale, the count bonus's
 # b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
 # 0.1 as on N5S4.
 METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.03}),
+    "irvic": ("IRVIC", {"n3s4": 0.2, "n5s4": 0.2, "n6s25": 0.03}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "common/bonus/infobot_bonus.h"
+#include "common/bonus/memoized_bonus.h"
 #include "common/config/run_config.h"
 
 namespace irvic::bonus {
@@ -89,14 +90,16 @@ std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig
       }
       const bool diayn_model = frozen->source.method().has_options() &&
                                frozen->source.method().options().objective() == proto::OptionConfig::DIAYN;
+      // Both are functions of the single observation: memoized.
       if (config.kind() == proto::BonusConfig::DIAYN) {
         if (!diayn_model) throw std::invalid_argument("the DIAYN bonus needs a DIAYN pretraining run");
-        return std::make_unique<DiaynBonus>(*frozen, layout);
+        return std::make_unique<MemoizedStateBonus>(std::make_unique<DiaynBonus>(*frozen, layout), layout.size);
       }
       if (config.kind() == proto::BonusConfig::IRVIC && diayn_model) {
         throw std::invalid_argument("the IRVIC bonus needs an IR-VIC (or VIC) pretraining run, not DIAYN");
       }
-      return std::make_unique<OptionInformationBonus>(*frozen, layout);
+      return std::make_unique<MemoizedStateBonus>(std::make_unique<OptionInformationBonus>(*frozen, layout),
+                                                  layout.size);
     }
     case proto::BonusConfig::INFOBOT:
       if (!frozen) throw std::invalid_argument("the INFOBOT bonus needs a frozen model, and the learner sent none");

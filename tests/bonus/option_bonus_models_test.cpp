@@ -126,3 +126,29 @@ TEST(RandomNetworkBonus, RescalingMakesItsMeanOverTheSampleOne) {
   EXPECT_FLOAT_EQ(bonus::rescale_to_unit_mean(model, config, obs.data(), 16, layout), scale)
       << "rescaling again starts from the raw values";
 }
+
+TEST(FrozenModelBonus, IsMemoizedPerObservationAndKeepsTheModelsValues) {
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::RANDOM_NETWORK);
+  const auto frozen = bonus::make_random_option_encoder(config, 3);
+  const env::ObservationLayout layout(3);
+  bonus::OptionInformationBonus direct(frozen, layout);
+  auto memoized = bonus::make_state_bonus_model(config, &frozen, layout);
+  const int n = 8;
+  std::vector<float> obs(static_cast<size_t>(n) * layout.size, 0.0f);
+  for (int r = 0; r < n; ++r) obs[static_cast<size_t>(r) * layout.size + r] = 1.0f;  // distinct rows
+  std::vector<float> alone(n);
+  for (int r = 0; r < n; ++r) direct.compute(obs.data() + r * layout.size, 1, &alone[r]);
+  std::vector<float> first(n), again(n);
+  memoized->compute(obs.data(), n, first.data());
+  std::vector<float> reversed;
+  for (int r = n - 1; r >= 0; --r) {
+    reversed.insert(reversed.end(), obs.begin() + r * layout.size, obs.begin() + (r + 1) * layout.size);
+  }
+  memoized->compute(reversed.data(), n, again.data());
+  for (int r = 0; r < n; ++r) {
+    EXPECT_NEAR(first[r], alone[r], 1e-5f * alone[r]) << "row " << r;
+    EXPECT_EQ(again[n - 1 - r], first[r]) << "a seen observation gets its stored value";
+  }
+  EXPECT_NE(first[0], first[1]) << "the rows differ, so the check above compares different values";
+}

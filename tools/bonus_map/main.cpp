@@ -6,10 +6,13 @@
 // observation. Prints one JSON line: the mean b over all those states, at
 // doorways (door cells), at the cells in front of or behind a door (one step
 // from it) and in room interiors (every other cell), and the doorway /
-// interior ratio. COUNT and HEURISTIC have b = 1 everywhere (their ratio is
+// interior ratio, and quantiles of b over all states (a few cells with a
+// large b can be farmed: kappa b / sqrt(c) summed over c visits grows without
+// bound). COUNT and HEURISTIC have b = 1 everywhere (their ratio is
 // 1); their bonus differs only through kappa and the visit count.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -71,7 +74,7 @@ int main(int argc, char** argv) {
     const env::ObservationEncoder encoder(spec.view_size);
     env::Rng unused(0);
     Sum all, doorway, beside_door, interior;
-    std::vector<float> obs, values;
+    std::vector<float> obs, values, every_b;
     std::vector<int> kind;  // 0 interior, 1 beside a door, 2 doorway
     for (int l = 0; l < layouts; ++l) {
       const env::Layout& lay = pool.layout(pool.next_seed(unused));
@@ -100,16 +103,22 @@ int main(int argc, char** argv) {
       if (model) model->compute(obs.data(), n, values.data());
       for (int i = 0; i < n; ++i) {
         all.add(values[i]);
+        every_b.push_back(values[i]);
         (kind[i] == 2 ? doorway : kind[i] == 1 ? beside_door : interior).add(values[i]);
       }
     }
+    std::sort(every_b.begin(), every_b.end());
+    const auto quantile = [&](double q) {
+      return every_b.empty() ? 0.0 : every_b[static_cast<size_t>(q * static_cast<double>(every_b.size() - 1))];
+    };
     std::printf(
         "{\"config\": \"%s\", \"bonus\": \"%s\", \"layouts\": %d, \"states\": %ld, \"mean_b\": %.6g, "
         "\"doorway_mean_b\": %.6g, \"beside_door_mean_b\": %.6g, \"interior_mean_b\": %.6g, "
-        "\"doorway_interior_ratio\": %.4g, \"kappa\": %g}\n",
+        "\"doorway_interior_ratio\": %.4g, \"b_p50\": %.6g, \"b_p90\": %.6g, \"b_p99\": %.6g, \"b_max\": %.6g, "
+        "\"kappa\": %g}\n",
         config_path.c_str(), proto::BonusConfig::Kind_Name(b.kind()).c_str(), layouts, all.n, all.mean(),
         doorway.mean(), beside_door.mean(), interior.mean(), interior.mean() > 0 ? doorway.mean() / interior.mean() : 0.0,
-        b.kappa());
+        quantile(0.5), quantile(0.9), quantile(0.99), quantile(1.0), b.kappa());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-bonus-map: %s\n", e.what());
     return 1;

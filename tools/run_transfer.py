@@ -238,7 +238,9 @@ def collect(root, envs, methods, seeds):
                     with open(os.path.join(d, "wall_s")) as f:
                         wall = float(f.read())
                 best = e.get("best", e["final"])
-                validation = [s for _, s in validation_successes(d)]
+                hist = validation_successes(d)
+                validation = [s for _, s in hist]
+                after, dips = dips_after_solving(hist)
                 rows.append({"env": env, "method": method, "seed": seed, "env_steps": e["env_steps"],
                              "final_test_success": e["final"]["test"]["success_rate"],
                              "final_test_return": e["final"]["test"]["average_return"],
@@ -247,6 +249,7 @@ def collect(root, envs, methods, seeds):
                              "best_validation_test_return": best["test"]["average_return"],
                              "final_test_rooms_reached": final_test_rooms_reached(d, e),
                              "running_best_validation_success": max(validation) if validation else math.nan,
+                             "validations_after_solving": after, "dips_after_solving": dips,
                              "learner_elapsed_s": e["elapsed_s"], "wall_s": wall})
     return rows
 
@@ -259,6 +262,13 @@ def validation_successes(d):
             if r["split"] == "validation":
                 out.append((int(r["env_steps"]), float(r["success_rate"])))
     return out
+
+
+def dips_after_solving(hist, solved=0.9, dip=0.8):
+    """(validations after the first one >= solved, how many of them fell under dip): collapse after solving."""
+    first = next((i for i, (_, v) in enumerate(hist) if v >= solved), None)
+    after = [] if first is None else [v for _, v in hist[first + 1:]]
+    return len(after), sum(v < dip for v in after)
 
 
 def cell(rows, env, method, key, scale=100.0, digits=1):
@@ -275,7 +285,8 @@ def write_tables(rows, envs, methods, results, command):
     with open(os.path.join(results, "table1.csv"), "w", newline="") as f:
         fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
                   "best_validation_version", "best_validation_test_success", "best_validation_test_return",
-                  "final_test_rooms_reached", "running_best_validation_success", "learner_elapsed_s", "wall_s"]
+                  "final_test_rooms_reached", "running_best_validation_success", "validations_after_solving",
+                  "dips_after_solving", "learner_elapsed_s", "wall_s"]
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
@@ -307,6 +318,23 @@ def write_tables(rows, envs, methods, results, command):
     for m in order:
         lines.append(f"| {LABELS[m]} | " + " | ".join(
             cell(rows, e, m, "final_test_rooms_reached", scale=1.0, digits=2) for e in envs) + " |")
+    lines.append("")
+    lines += ["## Collapse after solving",
+              "",
+              "Per cell: the mean over seeds of best-by-validation minus final test success (points), and of the "
+              "validations after a seed's first one at 0.9 or more, how many fell under 0.8.", "",
+              "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
+    for m in order:
+        cells = []
+        for e in envs:
+            rs = [r for r in rows if r["env"] == e and r["method"] == m]
+            if not rs:
+                cells.append("not run")
+                continue
+            gap = sum(100 * (r["best_validation_test_success"] - r["final_test_success"]) for r in rs) / len(rs)
+            cells.append(f"{gap:+.1f}; {sum(r['dips_after_solving'] for r in rs)} of "
+                         f"{sum(r['validations_after_solving'] for r in rs)} (n={len(rs)})")
+        lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
     lines.append("")
     walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
     if walls:

@@ -27,6 +27,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_transfer as rt  # noqa: E402
 
+# Our earlier N3S4 / N5S4 side of D4.
+OURS_SMALL_ENVS_D4 = ["a2c.entropy_reward_alpha=3e-3", "a2c.entropy_loss_coef=0.01", "a2c.batch_envs=16",
+                      "runtime.envs_per_actor=8"]
 # Each difference: (what it is, ours, the authors'); env-dependent values are dicts by env.
 DIFFERENCES = {
     "D1": ("advantages normalized per step",
@@ -36,10 +39,7 @@ DIFFERENCES = {
     "D3": ("orthogonal GRU, zero biases",
            ["networks.gru_init=UNIFORM"], ["networks.gru_init=ORTHOGONAL"]),
     "D4": ("alpha 1e-3, no entropy loss, 64 envs",
-           {"n3s4": ["a2c.entropy_reward_alpha=3e-3", "a2c.entropy_loss_coef=0.01", "a2c.batch_envs=16",
-                     "runtime.envs_per_actor=8"],
-            "n5s4": ["a2c.entropy_reward_alpha=3e-3", "a2c.entropy_loss_coef=0.01", "a2c.batch_envs=16",
-                     "runtime.envs_per_actor=8"],
+           {"n3s4": OURS_SMALL_ENVS_D4, "n5s4": OURS_SMALL_ENVS_D4,
             "n6s25": ["a2c.entropy_reward_alpha=3e-3", "a2c.entropy_loss_coef=0", "a2c.batch_envs=64",
                       "runtime.envs_per_actor=32"]},
            ["a2c.entropy_reward_alpha=1e-3", "a2c.entropy_loss_coef=0", "a2c.batch_envs=64",

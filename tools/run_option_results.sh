@@ -23,6 +23,7 @@ runs=(
   "multiroom-n2s6-irvic-b1e-2|configs/irvic_multiroom_n2s6.pbtxt|"
   "multiroom-n2s6-diayn|configs/irvic_multiroom_n2s6.pbtxt|--set method.options.objective=DIAYN"
   "multiroom-n2s10-irvic-b1e-2|configs/irvic_multiroom_n2s10.pbtxt|"
+  "multiroom-n2s6-irvic-b1e-2-orth|configs/irvic_multiroom_n2s6.pbtxt|--set networks.gru_init=ORTHOGONAL"
   "infobot-multiroom-n2s6|configs/infobot_multiroom_n2s6.pbtxt|"
   "infobot-multiroom-n2s10|configs/infobot_multiroom_n2s10.pbtxt|"
   "multiroom-n2s10-diayn|configs/irvic_multiroom_n2s10.pbtxt|--set method.options.objective=DIAYN"

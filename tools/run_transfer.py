@@ -310,32 +310,28 @@ def write_tables(rows, envs, methods, results, command):
                 cells.append(f"{cell(rows, e, m, key)} [{paper if paper is not None else 'n/a'}]")
             lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines += ["## Rooms reached, final parameters",
-              "",
-              "Mean number of rooms the agent entered per test episode (the start room counts; N of N is the "
-              "goal room): progress where success is 0.", "",
-              "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
-    for m in order:
-        lines.append(f"| {LABELS[m]} | " + " | ".join(
-            cell(rows, e, m, "final_test_rooms_reached", scale=1.0, digits=2) for e in envs) + " |")
-    lines.append("")
-    lines += ["## Collapse after solving",
-              "",
-              "Per cell: the mean over seeds of best-by-validation minus final test success (points), and of the "
-              "validations after a seed's first one at 0.9 or more, how many fell under 0.8.", "",
-              "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
-    for m in order:
-        cells = []
-        for e in envs:
-            rs = [r for r in rows if r["env"] == e and r["method"] == m]
-            if not rs:
-                cells.append("not run")
-                continue
-            gap = sum(100 * (r["best_validation_test_success"] - r["final_test_success"]) for r in rs) / len(rs)
-            cells.append(f"{gap:+.1f}; {sum(r['dips_after_solving'] for r in rs)} of "
-                         f"{sum(r['validations_after_solving'] for r in rs)} (n={len(rs)})")
-        lines.append(f"| {LABELS[m]} | " + " | ".join(cells) + " |")
-    lines.append("")
+    def section(title, text, cell_text):
+        """A table with a row per method and a column per env, cell_text(env, method) in each cell."""
+        out = [f"## {title}", "", text, "", "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |",
+               "|---|" + "---|" * len(envs)]
+        out += [f"| {LABELS[m]} | " + " | ".join(cell_text(e, m) for e in envs) + " |" for m in order]
+        return out + [""]
+
+    def collapse(env, method):
+        rs = [r for r in rows if r["env"] == env and r["method"] == method]
+        if not rs:
+            return "not run"
+        gap = sum(100 * (r["best_validation_test_success"] - r["final_test_success"]) for r in rs) / len(rs)
+        return (f"{gap:+.1f}; {sum(r['dips_after_solving'] for r in rs)} of "
+                f"{sum(r['validations_after_solving'] for r in rs)} (n={len(rs)})")
+
+    lines += section("Rooms reached, final parameters",
+                     "Mean number of rooms the agent entered per test episode (the start room counts; N of N is "
+                     "the goal room): progress where success is 0.",
+                     lambda e, m: cell(rows, e, m, "final_test_rooms_reached", scale=1.0, digits=2))
+    lines += section("Collapse after solving",
+                     "Per cell: the mean over seeds of best-by-validation minus final test success (points), and of "
+                     "the validations after a seed's first one at 0.9 or more, how many fell under 0.8.", collapse)
     walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
     if walls:
         lines.append(f"{len(rows)} jobs; wall time per job {min(walls):.0f}-{max(walls):.0f} s, "

@@ -68,13 +68,18 @@ PRETRAINED = {
 # 88.9 +- 3.2 test success, 0.1 54.0 +- 27.4 (results/ablation/n6s25-irvic.md).
 # Earlier setup, seed 1, 3e7 steps (no method learned N6S25 in the paper's
 # 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
+# InfoBot on N6S25: the N2S10 encoder's mean bonus per step in the runs is
+# 0.0023 at 0.1, 30x under count's 0.068; test success, best by validation,
+# seeds 1-3: 0.1 0.5 +- 0.3 (rooms reached 2.5 of 6), 1.0 91.1 +- 2.4
+# (tools/run_ablation.py --env n6s25 --method infobot --rows authors --set
+# method.goal.bonus.kappa=1.0 --tag kappa1.0 --seeds 3).
 # Random network on N6S25: the paper's 0.001 is for the authors' unscaled
 # bonus; ours is rescaled to a mean of 1 (random_rescale, the count bonus's
 # b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
 # 0.1 as on N5S4.
 METHODS = {
     "irvic": ("IRVIC", {"n3s4": 0.2, "n5s4": 0.2, "n6s25": 0.03}),
-    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
+    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 1.0}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

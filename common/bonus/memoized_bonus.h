@@ -1,10 +1,11 @@
 #pragma once
 // A stateless frozen-model bonus (IR-VIC, DIAYN, random network: b is a
 // function of the single current observation) computed once per distinct
-// observation. A 3x3 egocentric view takes a few thousand values on a whole
-// MultiRoom task, so after the first episodes the frozen model barely runs:
-// that model was the actors' largest cost (N6S25 IR-VIC transfer ran at a
-// third of count's env steps/s).
+// observation. A 3x3 egocentric view takes few distinct values on a
+// MultiRoom task, so after the first episodes the frozen model barely runs;
+// it had been the actors' largest cost (N6S25 IR-VIC transfer jobs, two at a
+// time on 2 AMD EPYC cores: 801-1011 s before, 545-552 s with this, count's
+// 481-526 s).
 #include <cstdint>
 #include <memory>
 #include <vector>

@@ -69,11 +69,12 @@ struct Actor::State {
   bool stopping() const { return opt.stop && opt.stop->load(); }
   std::string tag() const { return "actor " + std::to_string(actor_id); }
 
-  void send(proto::Envelope& e) {
+  std::string encode(proto::Envelope& e) const {
     e.set_protocol_version(wire::kProtocolVersion);
     e.set_run_id(run_id);
-    client.send(wire::encode_envelope(e));
+    return wire::encode_envelope(e);
   }
+  void send(proto::Envelope& e) { client.send(encode(e)); }
 
   void send_hello() {
     proto::Envelope e = wire::make_envelope(run_id);
@@ -226,7 +227,7 @@ struct Actor::State {
         const std::string& reason = inbox.reject().reason();
         if (reason.rfind("fatal:", 0) == 0) {
           spdlog::error("{}: the learner refused this actor: {}", tag(), reason);
-          exit_code = 1;
+          exit_code = kExitRefused;
           return false;
         }
         // Until the hello is answered, further rejects are echoes of it.
@@ -251,9 +252,20 @@ struct Actor::State {
     r->set_actor_id(actor_id);
     r->set_actor_incarnation(incarnation);
     r->set_sequence(sequence++);
-    send(outbox);
+    const std::string bytes = encode(outbox);
+    if (bytes.size() > config.runtime().max_message_bytes()) {
+      refusal = "a rollout of " + std::to_string(bytes.size()) + " bytes (" + std::to_string(envs->num_envs()) +
+                " envs) exceeds the run's runtime.max_message_bytes = " +
+                std::to_string(config.runtime().max_message_bytes()) +
+                ": the learner would drop every one; raise the limit or run fewer envs per actor";
+      return;
+    }
+    client.send(bytes);
     --credits;
   }
+
+  // Set when the run cannot use this actor as configured.
+  std::string refusal;
 
   void heartbeat() {
     proto::Envelope e;
@@ -327,6 +339,10 @@ int Actor::run() {
       return 1;
     }
     if (s.welcomed && s.credits > 0 && s.param_version >= s.min_version) s.run_rollout();
+    if (!s.refusal.empty()) {
+      spdlog::error("{}: {}", s.tag(), s.refusal);
+      return kExitRefused;
+    }
   }
 }
 

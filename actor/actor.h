@@ -26,12 +26,18 @@ struct ActorOptions {
   bool shared_memory = true;
 };
 
+// The exit status of an actor that the run cannot use as configured (the
+// learner refused it for good, or its rollouts exceed the message limit):
+// starting it again would fail the same way, so launchers do not.
+inline constexpr int kExitRefused = 3;
+
 class Actor {
  public:
   explicit Actor(ActorOptions options);
   ~Actor();
-  // 0 when the learner said shut down or `stop` was set; 1 on a fatal error
-  // (rejected by the learner, or no learner within give_up_after_s).
+  // 0 when the learner said shut down or `stop` was set; kExitRefused when
+  // the run cannot use this actor; 1 on another fatal error (no learner within
+  // give_up_after_s, a failed handshake).
   int run();
 
  private:

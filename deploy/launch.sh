@@ -2,8 +2,11 @@
 # Starts a learner and N actor processes on this machine, all in one run dir:
 #   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--curve KEYDIR] [--set field=value]...
 # The run dir holds the config, the learner's log and metrics, checkpoints and
-# actors/actor-K.log. An actor that dies is restarted; Ctrl-C stops everything
-# (the learner checkpoints first). Exits with the learner's status; a failing
+# actors/actor-K.log. An actor that dies is restarted, unless the run cannot use
+# it (exit 3: refused by the learner, or rollouts over the message limit) or it
+# failed 5 times in a row within 10 s of starting; with no actor left the
+# learner is stopped and launch.sh exits 3. Ctrl-C stops everything (the
+# learner checkpoints first). Exits with the learner's status; a failing
 # learner's last log lines are printed. Starting on an existing run dir resumes it.
 # --curve KEYDIR: CURVE authentication (for a --url other hosts can reach); keys
 # are made on first use: KEYDIR/learner.{key,pub}, KEYDIR/local.{key,pub} for
@@ -90,24 +93,50 @@ fi
 endpoint="$(head -n 1 "$run_dir/endpoint")"
 echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${actor_auth[*]}"
 
-actor_pids=()
+actor_pids=() actor_started_s=() quick_failures=() actors_given_up=0 no_actors_left=0
 start_actor() {
   "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" >> "$run_dir/actors/actor-$1.log" 2>&1 &
   actor_pids[$1]=$!
+  actor_started_s[$1]=$SECONDS
 }
-for ((k = 0; k < actors; k++)); do start_actor "$k"; done
+give_up_actor() {  # actor number, why
+  echo "launch: actor $1 $2; not restarting it. Its log ends with:" >&2
+  tail -n 3 "$run_dir/actors/actor-$1.log" >&2
+  actor_pids[$1]=""
+  actors_given_up=$((actors_given_up + 1))
+  if [ "$actors_given_up" -ge "$actors" ] && [ "$no_actors_left" = 0 ]; then
+    no_actors_left=1
+    echo "launch: no actor is left; stopping the learner" >&2
+    kill -TERM "$learner" 2>/dev/null
+  fi
+}
+for ((k = 0; k < actors; k++)); do start_actor "$k"; quick_failures[k]=0; done
 
 while kill -0 "$learner" 2>/dev/null; do
   sleep 1
   [ "$interrupted" = 1 ] && continue
   for ((k = 0; k < actors; k++)); do
     pid="${actor_pids[$k]}"
+    [ -n "$pid" ] || continue
     if ! kill -0 "$pid" 2>/dev/null; then
       wait "$pid" 2>/dev/null; arc=$?
       kill -0 "$learner" 2>/dev/null || break
-      if [ "$arc" -ne 0 ]; then
-        echo "launch: actor $k died (exit $arc); restarting it" >&2
-        start_actor "$k"
+      if [ "$arc" -eq 3 ]; then  # actor::kExitRefused: a restart would fail the same way
+        give_up_actor "$k" "cannot be used by this run (exit 3)"
+      elif [ "$arc" -ne 0 ]; then
+        if [ $((SECONDS - actor_started_s[k])) -lt 10 ]; then
+          quick_failures[k]=$((quick_failures[k] + 1))
+        else
+          quick_failures[k]=0
+        fi
+        if [ "${quick_failures[k]}" -ge 5 ]; then
+          give_up_actor "$k" "failed 5 times in a row within 10 s of starting (last exit $arc)"
+        else
+          echo "launch: actor $k died (exit $arc); restarting it" >&2
+          start_actor "$k"
+        fi
+      else
+        actor_pids[k]=""
       fi
     fi
   done
@@ -120,5 +149,9 @@ if [ "$rc" -ne 0 ] && [ "$interrupted" = 0 ]; then
   exit "$rc"
 fi
 [ "$interrupted" = 1 ] && exit 130
+if [ "$no_actors_left" = 1 ]; then
+  echo "launch: stopped with no actor left (see the actors' logs above and in $run_dir/actors/)" >&2
+  exit 3
+fi
 echo "launch: done; metrics in $run_dir/metrics.csv"
 exit 0

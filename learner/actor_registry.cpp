@@ -1,6 +1,26 @@
 #include "learner/actor_registry.h"
 
+#include <algorithm>
+
 namespace irvic::learner {
+
+std::string printable_peer_string(const std::string& s, size_t max_bytes) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  const size_t n = std::min(s.size(), max_bytes);
+  for (size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (s.size() > max_bytes) out += "...";
+  return out;
+}
 
 ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const std::string& peer, int num_envs,
                                   const std::string& hostname, int64_t pid, double now_s, bool* replaced) {
@@ -29,7 +49,7 @@ ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const 
   r.incarnation = incarnation;
   r.peer = peer;
   r.num_envs = num_envs;
-  r.hostname = hostname;
+  r.hostname = printable_peer_string(hostname);
   r.pid = pid;
   if (r.joined_s == 0.0) r.joined_s = now_s;
   r.last_heard_s = now_s;

@@ -26,10 +26,17 @@ struct ActorRecord {
   RateWindow rate;
 };
 
+// A string a peer sent (its hostname), made safe for logs, stats and JSON:
+// printable ASCII kept, every other byte written as \xNN, at most max_bytes
+// of input read (then "..."). A peer cannot write fake log lines or break
+// irvic-stats --json with bytes that are not UTF-8.
+std::string printable_peer_string(const std::string& s, size_t max_bytes = 64);
+
 class ActorRegistry {
  public:
   // Admits a hello. A known id with another incarnation is replaced (its
-  // credits vanish with it); id < 0 gets the lowest free id.
+  // credits vanish with it); id < 0 gets the lowest free id. The hostname is
+  // stored as printable_peer_string makes it.
   ActorRecord& admit(int requested_id, uint64_t incarnation, const std::string& peer, int num_envs,
                      const std::string& hostname, int64_t pid, double now_s, bool* replaced);
   ActorRecord* by_peer(const std::string& peer);

@@ -211,8 +211,9 @@ struct Learner::State {
       return;
     }
     const int envs = h.num_envs() > 0 ? h.num_envs() : config.runtime().envs_per_actor();
-    if (envs > 4096) {
-      reject(msg.peer, "bad_hello", "fatal: too many envs in one actor");
+    if (envs > config::kMaxEnvsPerActor) {
+      reject(msg.peer, "bad_hello", "fatal: too many envs in one actor (" + std::to_string(envs) + " > " +
+                                        std::to_string(config::kMaxEnvsPerActor) + ")");
       return;
     }
     bool replaced = false;
@@ -261,7 +262,7 @@ struct Learner::State {
       q.view = wire::validate_rollout(r, batcher->specs(), config.a2c().rollout_steps(), a->num_envs);
     } catch (const wire::WireError& e) {
       ++rejected[e.reason()];
-      spdlog::warn("dropped a rollout from actor {}: {}", a->id, e.what());
+      spdlog::warn("dropped a rollout from actor {}: {}", a->id, printable_peer_string(e.what(), 512));
       return;
     }
     const int capacity = (config.runtime().max_policy_lag() + 2) * batch_envs() + 4096;
@@ -650,6 +651,22 @@ struct Learner::State {
     spdlog::info("transfer artifact v{}: {}", version, description);
   }
 
+  // A limit under one rollout of runtime.envs_per_actor envs would drop every
+  // rollout, and the run would wait for ever: refuse it at start.
+  void require_rollouts_fit(const std::vector<rollout::FieldSpec>& specs) {
+    const rollout::Rollout r(specs, config.a2c().rollout_steps(), config.runtime().envs_per_actor());
+    proto::Envelope e = wire::make_envelope(run_id);
+    wire::encode_rollout(r, e.mutable_rollout());
+    const size_t bytes = wire::encode_envelope(e).size() + 64;  // ids and sequence numbers
+    if (bytes > config.runtime().max_message_bytes()) {
+      throw std::runtime_error("runtime.max_message_bytes = " + std::to_string(config.runtime().max_message_bytes()) +
+                               " is under one rollout of runtime.envs_per_actor = " +
+                               std::to_string(config.runtime().envs_per_actor()) + " envs (" +
+                               std::to_string(bytes) + " bytes): every rollout would be dropped; raise it to at least " +
+                               std::to_string(bytes));
+    }
+  }
+
   void resume() {
     std::string path;
     const auto d = load_latest_checkpoint(opt.run_dir + "/checkpoints", &path);
@@ -725,13 +742,15 @@ std::string Learner::start() {
   fs::create_directories(s.opt.run_dir);
   s.run_id = read_or_create_run_id(s.opt.run_dir);
   s.incarnation = random_u64();
-  config::save_run_config(s.config, s.opt.run_dir + "/config.pbtxt");
   s.rng.seed_with(env::mix_seed(s.config.seed(), 7));
   s.method = methods::make_learner_method(s.config);
   auto specs = rollout::common_fields(config::env_spec(s.config).view_size);
   for (auto& f : s.method->extra_fields()) specs.push_back(f);
   s.batcher = std::make_unique<Batcher>(specs, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
+  s.require_rollouts_fit(specs);
   s.resume();
+  // Only after the resume check: a refused start must leave the run's config as it was.
+  config::save_run_config(s.config, s.opt.run_dir + "/config.pbtxt");
   s.start_shared_parameters();
   s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir);
   if (const uint64_t interval = s.config.evaluation().interval_env_steps(); interval > 0) {

@@ -57,7 +57,10 @@ add_executable(irvic_nn_tests
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
   learner/bad_input_test.cpp
+  learner/actor_registry_test.cpp
+  learner/learner_start_test.cpp
   actor/shared_memory_fallback_test.cpp
+  actor/actor_refusal_test.cpp
 )
 target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
 target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)

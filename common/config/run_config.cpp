@@ -233,7 +233,8 @@ void validate(const RunConfig& c) {
 
   const auto& r = c.runtime();
   require(!r.learner_url().empty(), "runtime.learner_url", "must not be empty");
-  require(r.envs_per_actor() > 0, "runtime.envs_per_actor", "must be positive");
+  require(r.envs_per_actor() > 0 && r.envs_per_actor() <= kMaxEnvsPerActor, "runtime.envs_per_actor",
+          "must be in [1, " + std::to_string(kMaxEnvsPerActor) + "] (the learner refuses bigger actors)");
   require(r.max_policy_lag() >= 0, "runtime.max_policy_lag", "must be >= 0");
   require(r.credits_per_actor() > 0, "runtime.credits_per_actor", "must be positive");
   require(r.total_env_steps() > 0, "runtime.total_env_steps", "must be positive");

@@ -12,6 +12,9 @@
 
 namespace irvic::config {
 
+// The most envs one actor may run: the learner refuses bigger hellos.
+inline constexpr int kMaxEnvsPerActor = 4096;
+
 using proto::RunConfig;
 
 class ConfigError : public std::runtime_error {

@@ -73,6 +73,7 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
   check("a2c.batch_envs=0", "a2c.batch_envs");
   check("a2c.entropy_loss_coef=-0.01", "a2c.entropy_loss_coef");
   check("runtime.max_policy_lag=-1", "runtime.max_policy_lag");
+  check("runtime.envs_per_actor=5000", "runtime.envs_per_actor");
   check("runtime.actor_timeout_s=0.5", "runtime.actor_timeout_s");
   check("env.name=MultiRoom-N2", "env");
   check("env.spawn=everywhere", "env");

@@ -251,6 +251,43 @@ TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsADeadOne) {
   EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
 }
 
+// Configs that pass parsing but could never train stop launch.sh at once with
+// the field to change, instead of restarting refused actors for ever or
+// waiting for rollouts that are all dropped.
+TEST_F(RuntimeTest, LaunchScriptStopsAtOnceOnAConfigThatCouldNeverTrain) {
+  for (const std::string field : {"runtime.envs_per_actor=5000", "runtime.max_message_bytes=1024"}) {
+    fs::remove_all(run_dir_);
+    fs::create_directories(run_dir_);
+    Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_,
+                    "--url", url_, "--set", field},
+                   run_dir_ + "/launch.log");
+    EXPECT_GT(launch.wait(60), 0) << field << " (-1: still running after 60 s)";
+    const std::string log = read_text(run_dir_ + "/launch.log");
+    EXPECT_NE(log.find(field.substr(0, field.find('='))), std::string::npos) << field << ": " << log;
+    EXPECT_EQ(log.find("restarting it"), std::string::npos) << field << ": " << log;
+  }
+}
+
+// An actor that fails the same way at once is not restarted for ever: here
+// the learner's allow list lacks the launcher's own actor key, so every actor
+// is refused at the handshake; launch.sh gives up on each after 5 quick
+// failures, stops the learner and exits 3.
+TEST_F(RuntimeTest, LaunchScriptGivesUpOnActorsThatFailAtOnceAndStops) {
+  const std::string keys = run_dir_ + "/keys";
+  fs::create_directories(keys + "/allowed");
+  for (const std::string name : {"learner", "local"}) {
+    Process keygen({kBin + "/irvic-keygen", keys + "/" + name}, run_dir_ + "/keygen.log");
+    ASSERT_EQ(keygen.wait(10), 0) << read_text(run_dir_ + "/keygen.log");
+  }
+  Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_, "--url",
+                  url_, "--curve", keys},
+                 run_dir_ + "/launch.log");
+  EXPECT_EQ(launch.wait(120), 3) << read_text(run_dir_ + "/launch.log");
+  const std::string log = read_text(run_dir_ + "/launch.log");
+  EXPECT_NE(log.find("failed 5 times in a row"), std::string::npos) << log;
+  EXPECT_NE(log.find("no actor is left"), std::string::npos) << log;
+}
+
 // Multi-host runs authenticate with CURVE: launch.sh --curve makes the keys,
 // its actors get in; an actor or irvic-stats with a key the learner does not
 // list, or with no key at all, is refused with a message saying why, and the

@@ -6,6 +6,7 @@ add_library(irvic_learner STATIC
   frozen_models.cpp
   learner.cpp
   metrics_log.cpp
+  run_dir_lock.cpp
 )
 target_link_libraries(irvic_learner PUBLIC irvic_nn irvic_net irvic_wire spdlog::spdlog irvic_system)
 

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,11 +29,16 @@ std::vector<fs::path> checkpoint_files(const std::string& dir) {
   return files;
 }
 
+// The cause in words ("No space left on device"), for errors a user must act on.
+std::string failure(const std::string& what, const std::string& path) {
+  return what + " " + path + " failed: " + std::strerror(errno);
+}
+
 void write_all(int fd, const std::string& bytes, const std::string& path) {
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0) throw std::runtime_error("writing checkpoint " + path + " failed");
+    if (n < 0) throw std::runtime_error(failure("writing checkpoint", path));
     done += static_cast<size_t>(n);
   }
 }
@@ -45,16 +52,20 @@ std::string write_checkpoint(const std::string& dir, const wire::CheckpointData&
   const std::string path = (fs::path(dir) / name).string();
   const std::string tmp = path + ".tmp";
   const std::string bytes = wire::encode_checkpoint(data);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create checkpoint " + tmp);
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(failure("creating checkpoint", tmp));
   try {
     write_all(fd, bytes, tmp);
-    if (::fsync(fd) != 0) throw std::runtime_error("fsync of checkpoint " + tmp + " failed");
+    if (::fsync(fd) != 0) throw std::runtime_error(failure("fsync of checkpoint", tmp));
+    const int closed = ::close(fd);
+    fd = -1;
+    if (closed != 0) throw std::runtime_error(failure("closing checkpoint", tmp));
   } catch (...) {
-    ::close(fd);
+    if (fd >= 0) ::close(fd);
+    std::error_code ignored;
+    fs::remove(tmp, ignored);  // no partial file; the checkpoints before it stay as they were
     throw;
   }
-  ::close(fd);
   fs::rename(tmp, path);
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {

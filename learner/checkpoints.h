@@ -8,7 +8,8 @@
 
 namespace irvic::learner {
 
-// Returns the path written.
+// Returns the path written. On failure (a full disk) throws with the cause and
+// leaves no partial file; the older checkpoints are kept.
 std::string write_checkpoint(const std::string& dir, const wire::CheckpointData& data, int keep);
 std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& dir, std::string* loaded_path);
 

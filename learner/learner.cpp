@@ -32,6 +32,7 @@
 #include "learner/frozen_models.h"
 #include "learner/metrics_log.h"
 #include "learner/rate_window.h"
+#include "learner/run_dir_lock.h"
 
 namespace irvic::learner {
 namespace fs = std::filesystem;
@@ -91,6 +92,7 @@ std::string duration(double s) {
 
 struct Learner::State {
   LearnerOptions opt;
+  std::unique_ptr<RunDirLock> lock;  // first taken, last released
   proto::RunConfig& config = opt.config;
   std::string run_id;
   uint64_t incarnation = 0;
@@ -637,6 +639,19 @@ struct Learner::State {
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
   }
 
+  // A failed periodic checkpoint (a full disk) does not stop training: the
+  // older checkpoints stay, the next interval tries again, and the final
+  // checkpoint's failure ends the run with the cause.
+  void periodic_checkpoint() {
+    try {
+      checkpoint();
+    } catch (const std::exception& e) {
+      last_checkpoint_s = now_s();
+      spdlog::error("{}; training goes on from v{}, the checkpoints before it are kept; free space under {}",
+                    e.what(), version, opt.run_dir);
+    }
+  }
+
   // The best parameters so far for transfer: <run dir>/artifact/{model.pb,artifact.json}.
   void write_artifact(const std::string& description) {
     const std::string dir = opt.run_dir + "/artifact";
@@ -740,6 +755,7 @@ Learner::~Learner() = default;
 std::string Learner::start() {
   State& s = *s_;
   fs::create_directories(s.opt.run_dir);
+  s.lock = std::make_unique<RunDirLock>(s.opt.run_dir);
   s.run_id = read_or_create_run_id(s.opt.run_dir);
   s.incarnation = random_u64();
   s.rng.seed_with(env::mix_seed(s.config.seed(), 7));
@@ -752,7 +768,11 @@ std::string Learner::start() {
   // Only after the resume check: a refused start must leave the run's config as it was.
   config::save_run_config(s.config, s.opt.run_dir + "/config.pbtxt");
   s.start_shared_parameters();
-  s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir);
+  s.metrics = std::make_unique<MetricsLog>(s.opt.run_dir, s.version);
+  if (const size_t cut = s.metrics->dropped_rows(); cut > 0) {
+    spdlog::warn("metrics.csv: cut {} rows after v{}, the work since that checkpoint that this resume redoes", cut,
+                 s.version);
+  }
   if (const uint64_t interval = s.config.evaluation().interval_env_steps(); interval > 0) {
     s.validator = std::make_unique<Evaluator>(s.config, env::LayoutSplit::Validation);
     s.tester = std::make_unique<Evaluator>(s.config, env::LayoutSplit::Test);
@@ -819,7 +839,7 @@ int Learner::run() {
       s.bytes_out_rate.sample(now, s.server->traffic().bytes_out);
       s.last_expire_s = now;
     }
-    if (now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.checkpoint();
+    if (now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.periodic_checkpoint();
     if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
   }
   if (s.opt.progress) s.progress_line();

@@ -1,10 +1,12 @@
 #include "learner/metrics_log.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace irvic::learner {
 namespace {
@@ -20,18 +22,91 @@ std::string number(double v) {
   return buf;
 }
 
+// The complete lines of a file (a last line without its newline is a write
+// cut short by a crash, and is left out).
+std::vector<std::string> complete_lines(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::vector<std::string> lines;
+  size_t start = 0;
+  for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', start)) {
+    lines.push_back(text.substr(start, nl - start));
+    start = nl + 1;
+  }
+  return lines;
+}
+
+// Rewrites path with `lines`, a subsequence of its complete lines (temp file,
+// rename), unless they are all it holds.
+void rewrite(const std::string& path, const std::vector<std::string>& lines) {
+  uintmax_t bytes = 0;
+  for (const auto& l : lines) bytes += l.size() + 1;
+  if (bytes == std::filesystem::file_size(path)) return;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    for (const auto& l : lines) out << l << "\n";
+    if (!out) throw std::runtime_error("cannot rewrite " + path + " for the resume");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+double number_in(const std::string& text, const std::string& path) {
+  try {
+    return std::stod(text);
+  } catch (const std::exception&) {
+    throw std::runtime_error(path + " holds a line that is not a metrics row ('" + text.substr(0, 40) +
+                             "'); move the file aside to resume");
+  }
+}
+
+double field(const std::string& csv_line, size_t column, const std::string& path) {
+  std::stringstream ss(csv_line);
+  std::string cell;
+  for (size_t c = 0; std::getline(ss, cell, ','); ++c) {
+    if (c == column) return number_in(cell, path);
+  }
+  return number_in("", path);
+}
+
+// The version of a metrics.jsonl line ({"version": N, ...}).
+double jsonl_version(const std::string& line, const std::string& path) {
+  const std::string key = "\"version\": ";
+  const size_t at = line.find(key);
+  return number_in(at == std::string::npos ? line : line.substr(at + key.size()), path);
+}
+
 }  // namespace
 
-MetricsLog::MetricsLog(const std::string& run_dir) {
+MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
   csv_path_ = run_dir + "/metrics.csv";
-  const bool existed = std::filesystem::exists(csv_path_);
-  if (existed) {
-    std::ifstream in(csv_path_);
-    std::string header;
-    std::getline(in, header);
-    std::stringstream ss(header);
-    std::string col;
-    while (std::getline(ss, col, ',')) columns_.push_back(col);
+  const double last = static_cast<double>(resumed_version);
+  if (std::filesystem::exists(csv_path_)) {
+    const std::vector<std::string> lines = complete_lines(csv_path_);
+    std::vector<std::string> kept;
+    if (!lines.empty()) {
+      std::stringstream ss(lines[0]);
+      std::string col;
+      while (std::getline(ss, col, ',')) columns_.push_back(col);
+      const auto at = std::find(columns_.begin(), columns_.end(), "version");
+      if (at == columns_.end()) throw std::runtime_error(csv_path_ + " has no version column; move it aside");
+      kept.push_back(lines[0]);
+      for (size_t i = 1; i < lines.size(); ++i) {
+        if (field(lines[i], static_cast<size_t>(at - columns_.begin()), csv_path_) <= last) kept.push_back(lines[i]);
+      }
+      dropped_rows_ = lines.size() - kept.size();
+    }
+    rewrite(csv_path_, kept);
+  }
+  const std::string jsonl_path = run_dir + "/metrics.jsonl";
+  if (std::filesystem::exists(jsonl_path)) {
+    std::vector<std::string> kept;
+    for (const auto& l : complete_lines(jsonl_path)) {
+      if (jsonl_version(l, jsonl_path) <= last) kept.push_back(l);
+    }
+    rewrite(jsonl_path, kept);
   }
   csv_.open(csv_path_, std::ios::app);
   jsonl_.open(run_dir + "/metrics.jsonl", std::ios::app);

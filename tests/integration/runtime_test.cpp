@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 
 #include "tests/integration/process.h"
 
@@ -233,6 +234,11 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   bool resumed_row = false;
   for (const auto& r : m.rows) resumed_row = resumed_row || r[m.column("version")] == static_cast<double>(saved + 1);
   EXPECT_TRUE(resumed_row);
+  // The rows the killed learner wrote after its checkpoint were cut on resume.
+  std::set<double> seen;
+  size_t repeated = 0;
+  for (const auto& r : m.rows) repeated += seen.insert(r[m.column("version")]).second ? 0 : 1;
+  EXPECT_EQ(repeated, 0u) << "every version once in metrics.csv across the kill";
 }
 
 TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsADeadOne) {

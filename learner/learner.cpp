@@ -464,6 +464,28 @@ struct Learner::State {
     }
   }
 
+  // A skipped update (non-finite loss or gradient) applied nothing; its
+  // rollouts count as dropped. Many in a row mean the run cannot go on: it
+  // stops with its last good checkpoint rather than train on nothing.
+  static constexpr int kMaxSkippedUpdatesInARow = 20;
+  void note_skipped_update(const methods::Metrics& m, size_t rollouts) {
+    const auto it = std::find_if(m.begin(), m.end(), [](const auto& kv) { return kv.first == methods::kUpdateSkipped; });
+    if (it == m.end() || it->second == 0.0) {
+      skipped_in_a_row = 0;
+      return;
+    }
+    dropped["non_finite_update"] += rollouts;
+    dropped_rollouts += rollouts;
+    spdlog::warn("update {} skipped: its loss or gradient is not finite ({} rollouts dropped)", updates + 1, rollouts);
+    if (++skipped_in_a_row >= kMaxSkippedUpdatesInARow) {
+      throw std::runtime_error(std::to_string(skipped_in_a_row) +
+                               " updates in a row had a non-finite loss or gradient; the run stops, its newest "
+                               "checkpoint holds the last good parameters (see the learner log for dropped "
+                               "rollouts and irvic-stats for rejected messages)");
+    }
+  }
+  int skipped_in_a_row = 0;
+
   bool try_update() {
     // Rollouts sampled too many versions ago are dropped, not trained on.
     while (!queue.empty() && version - queue.front().param_version >
@@ -495,6 +517,7 @@ struct Learner::State {
     const methods::Batch& batch = batcher->assemble(parts);
     const methods::Metrics m = method->update(batch);
     const double t_updated = now_s();
+    note_skipped_update(m, parts.size());
     for (size_t i = 0; i < parts.size(); ++i) {
       queued_envs -= queue.front().num_envs;
       queue.pop_front();
@@ -631,9 +654,20 @@ struct Learner::State {
     return d;
   }
 
+  // Non-finite parameters would replace a good checkpoint (or artifact) with
+  // one nothing can resume or transfer from.
+  wire::CheckpointData finite_checkpoint_data(const std::string& what) const {
+    wire::CheckpointData data = checkpoint_data();
+    if (!std::all_of(data.parameters.begin(), data.parameters.end(), [](float v) { return std::isfinite(v); })) {
+      throw std::runtime_error("not writing " + what + " v" + std::to_string(version) +
+                               ": its parameters are not finite; the ones before it are kept");
+    }
+    return data;
+  }
+
   void checkpoint() {
-    const std::string path =
-        write_checkpoint(opt.run_dir + "/checkpoints", checkpoint_data(), config.runtime().keep_checkpoints());
+    const wire::CheckpointData data = finite_checkpoint_data("checkpoint");
+    const std::string path = write_checkpoint(opt.run_dir + "/checkpoints", data, config.runtime().keep_checkpoints());
     metrics->flush();
     last_checkpoint_s = now_s();
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
@@ -655,7 +689,7 @@ struct Learner::State {
   // The best parameters so far for transfer: <run dir>/artifact/{model.pb,artifact.json}.
   void write_artifact(const std::string& description) {
     const std::string dir = opt.run_dir + "/artifact";
-    write_checkpoint(dir, checkpoint_data(), 1);
+    write_checkpoint(dir, finite_checkpoint_data("transfer artifact"), 1);
     const std::string json = dir + "/artifact.json";
     {
       std::ofstream f(json + ".tmp");

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <cmath>
+#include <limits>
 
 namespace irvic::methods {
 
@@ -90,11 +91,23 @@ torch::Tensor actor_critic_objective(const torch::Tensor& policy_loss, const tor
   return policy_loss + a2c.value_loss_coef() * value_loss - a2c.entropy_loss_coef() * entropy;
 }
 
+bool finite_step(const torch::Tensor& loss, const std::vector<float>& grad_norms) {
+  if (!std::isfinite(loss.item<double>())) return false;
+  for (float n : grad_norms) {
+    if (!std::isfinite(n)) return false;
+  }
+  return true;
+}
+
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
                  float max_norm) {
   params.zero_grad();
   loss.backward();
   const float grad_norm = params.clip_grad_norm(max_norm);
+  if (!finite_step(loss, {grad_norm})) {
+    params.zero_grad();
+    return std::numeric_limits<float>::quiet_NaN();
+  }
   optimizer.step();
   return grad_norm;
 }
@@ -107,7 +120,8 @@ Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& e
           {"grad_norm", grad_norm},
           {"importance_weight", loss.weights.mean().item<double>()},
           // |log pi - log mu|: 0 up to rounding when the rollout is on-policy.
-          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()}};
+          {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
+          {kUpdateSkipped, std::isfinite(grad_norm) ? 0.0 : 1.0}};
 }
 
 rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer) {

@@ -60,9 +60,14 @@ torch::Tensor actor_critic_objective(const torch::Tensor& policy_loss, const tor
                                      const torch::Tensor& entropy, const proto::A2CConfig& a2c);
 
 // One optimizer step on `loss`: gradients, their norm clipped to max_norm,
-// RMSprop. Returns the norm before clipping.
+// RMSprop. Returns the norm before clipping. A non-finite loss or gradient
+// norm skips the step (parameters and optimizer state stay as they were) and
+// returns a non-finite norm: see update_skipped_metric.
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
                  float max_norm);
+
+// Whether a step with this loss and these gradient norms may be applied.
+bool finite_step(const torch::Tensor& loss, const std::vector<float>& grad_norms);
 
 // The metrics every actor-critic method reports first, in this order.
 Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& entropy, float grad_norm,

@@ -13,9 +13,13 @@ models::GoalPolicyInput goal_input(const proto::RunConfig& config) {
                                                                          : models::GoalPolicyInput::ConvTrunk;
 }
 
+// A GRU state is a convex mix of tanh outputs: |h| <= 1. Bonuses are O(1)
+// (count 1/sqrt(n), models' rescaled to mean 1); 1e6 only bars the extreme.
 std::vector<rollout::FieldSpec> goal_fields(int hidden) {
-  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {hidden}, rollout::ValueCheck::Finite},
-          {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite},
+  return {{kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {hidden}, rollout::ValueCheck::Finite, 0,
+           -1.5f, 1.5f},
+          {kExplorationBonus, rollout::ElementType::F32, rollout::Axis::Steps, {}, rollout::ValueCheck::Finite, 0,
+           -1e6f, 1e6f},
           {kStartsEpisode, rollout::ElementType::U8, rollout::Axis::Envs, {}, rollout::ValueCheck::Flag}};
 }
 }  // namespace

@@ -13,8 +13,11 @@ namespace {
 namespace field = infobot_field;
 
 std::vector<rollout::FieldSpec> infobot_fields(const proto::InfoBotConfig& c) {
-  return {{field::kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {c.hidden()}, rollout::ValueCheck::Finite},
-          {field::kNoise, rollout::ElementType::F32, rollout::Axis::Steps, {c.z_dim()}, rollout::ValueCheck::Finite}};
+  // A GRU state (|h| <= 1) and standard normal noise.
+  return {{field::kInitialState, rollout::ElementType::F32, rollout::Axis::Envs, {c.hidden()},
+           rollout::ValueCheck::Finite, 0, -1.5f, 1.5f},
+          {field::kNoise, rollout::ElementType::F32, rollout::Axis::Steps, {c.z_dim()}, rollout::ValueCheck::Finite, 0,
+           -100.0f, 100.0f}};
 }
 
 

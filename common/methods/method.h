@@ -29,6 +29,9 @@ struct ParameterView {
 };
 
 using Metrics = std::vector<std::pair<std::string, double>>;
+// The metric by which a method tells the learner that an update was skipped
+// (1: a non-finite loss or gradient, nothing applied) or applied (0).
+inline constexpr const char* kUpdateSkipped = "update_skipped";
 
 class ActorPolicy {
  public:

@@ -22,7 +22,7 @@ std::vector<rollout::FieldSpec> option_fields(const proto::OptionConfig& c) {
   using rollout::ValueCheck;
   return {{of::kOption, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options()},
           {of::kNumOptions, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options() + 1},
-          {of::kNoise, ElementType::F32, Axis::Steps, {c.z_dim()}, ValueCheck::Finite}};
+          {of::kNoise, ElementType::F32, Axis::Steps, {c.z_dim()}, ValueCheck::Finite, 0, -100.0f, 100.0f}};  // N(0, 1)
 }
 
 OptionActorPolicy::OptionActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
@@ -211,6 +211,14 @@ Metrics OptionLearner::update(const Batch& batch) {
   (loss + inference_loss).backward();
   const std::vector<float> norms = params_.clip_grad_norm_per_network(a2c_.max_grad_norm());
   const float inference_norm = inference_params_.clip_grad_norm(a2c_.max_grad_norm());
+  std::vector<float> all_norms = norms;
+  all_norms.push_back(inference_norm);
+  if (!finite_step(loss + inference_loss, all_norms)) {
+    // Nothing of this batch is applied: not the steps, not the curriculum or beta schedule.
+    params_.zero_grad();
+    inference_params_.zero_grad();
+    return {{kUpdateSkipped, 1.0}};
+  }
   optimizer_.step();
   inference_optimizer_.step();
 
@@ -238,7 +246,8 @@ Metrics OptionLearner::update(const Batch& batch) {
             {"grad_norm_encoder", norms.at(0)},
             {"grad_norm_policy", norms.at(1)},
             {"grad_norm_inference", inference_norm},
-            {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()}};
+            {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
+            {kUpdateSkipped, 0.0}};
   for (int k = 0; k < max_k; ++k) {
     const auto& w = decoded_right_[static_cast<size_t>(k)];
     const double acc = (k < curriculum_.num_options() && !w.empty())

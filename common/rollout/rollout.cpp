@@ -23,9 +23,11 @@ std::vector<FieldSpec> common_fields(int view_size) {
       {field::kGoals, ElementType::I16, Axis::StepsPlusOne, {2}},
       {field::kEndPositions, ElementType::I16, Axis::Steps, {2}},
       {field::kActions, ElementType::U8, Axis::Steps, {}, ValueCheck::Action},
-      {field::kRewards, ElementType::F32, Axis::Steps, {}, ValueCheck::Finite},
+      // MiniGrid's reward: 1 - 0.9 * steps / max_steps on success, else 0.
+      {field::kRewards, ElementType::F32, Axis::Steps, {}, ValueCheck::Finite, 0, 0.0f, 1.0f},
       {field::kDones, ElementType::U8, Axis::Steps, {}, ValueCheck::Flag},
-      {field::kBehaviourLogp, ElementType::F32, Axis::Steps, {}, ValueCheck::Finite},
+      // A log-probability: at most 0 (up to rounding).
+      {field::kBehaviourLogp, ElementType::F32, Axis::Steps, {}, ValueCheck::Finite, 0, -1e4f, 1e-3f},
   };
 }
 

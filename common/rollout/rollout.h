@@ -3,6 +3,7 @@
 // method needs plus the method's own (declared as FieldSpecs). No torch, no
 // protobuf: the wire codec and the learner's batcher read these specs.
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,7 @@ enum class Axis : uint8_t {
 // bad input is dropped before it can index anything).
 enum class ValueCheck : uint8_t {
   None,
-  Finite,     // f32: no NaN or infinity
+  Finite,     // f32: no NaN or infinity, and within [min_value, max_value]
   Action,     // u8 < 7
   Flag,       // u8 0 or 1
   Direction,  // u8 < 4
@@ -37,6 +38,11 @@ struct FieldSpec {
   std::vector<int64_t> trailing;
   ValueCheck check = ValueCheck::None;
   int32_t index_bound = 0;  // ValueCheck::Index
+  // ValueCheck::Finite: the range a correct actor's values lie in. A finite
+  // but extreme value (a reward of 3e38) would make the update's loss
+  // non-finite, so it is dropped on arrival like a NaN.
+  float min_value = -std::numeric_limits<float>::max();
+  float max_value = std::numeric_limits<float>::max();
 };
 
 // Field names shared by every method.

@@ -24,9 +24,8 @@ const void* typed(const proto::Tensor& t, const std::string& name, const std::ve
 }
 
 void check_values(const rollout::FieldSpec& spec, const void* data, size_t count) {
-  auto fail = [&](size_t i) {
-    throw WireError(spec.check == ValueCheck::Finite ? "non_finite" : "bad_value",
-                    "tensor '" + spec.name + "' has an invalid value at element " + std::to_string(i));
+  auto fail = [&](size_t i, const char* reason = "bad_value") {
+    throw WireError(reason, "tensor '" + spec.name + "' has an invalid value at element " + std::to_string(i));
   };
   const auto* u8 = static_cast<const uint8_t*>(data);
   switch (spec.check) {
@@ -34,7 +33,8 @@ void check_values(const rollout::FieldSpec& spec, const void* data, size_t count
     case ValueCheck::Finite: {
       const auto* f = static_cast<const float*>(data);
       for (size_t i = 0; i < count; ++i) {
-        if (!std::isfinite(f[i])) fail(i);
+        if (!std::isfinite(f[i])) fail(i, "non_finite");
+        if (f[i] < spec.min_value || f[i] > spec.max_value) fail(i, "out_of_range");
       }
       return;
     }

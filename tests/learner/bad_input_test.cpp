@@ -131,6 +131,15 @@ TEST_F(LearnerUnderAttack, EveryBadMessageIsCountedByReasonAndNothingIsApplied) 
   const float not_a_number = NAN;
   tensor(nan, "rewards").mutable_data()->replace(0, 4, reinterpret_cast<const char*>(&not_a_number), 4);
   client_.send(wire::encode_envelope(nan));
+  // Finite but outside what a correct actor sends: a reward of 3e38 would make the loss infinite.
+  proto::Envelope huge = rollout_envelope(run_id, id, 42);
+  const float extreme = 3e38f;
+  tensor(huge, "rewards").mutable_data()->replace(0, 4, reinterpret_cast<const char*>(&extreme), 4);
+  client_.send(wire::encode_envelope(huge));
+  proto::Envelope positive_logp = rollout_envelope(run_id, id, 42);
+  const float five = 5.0f;
+  tensor(positive_logp, "behaviour_logp").mutable_data()->replace(0, 4, reinterpret_cast<const char*>(&five), 4);
+  client_.send(wire::encode_envelope(positive_logp));
   proto::Envelope shape = rollout_envelope(run_id, id, 42);
   tensor(shape, "h0").set_shape(1, 64);
   client_.send(wire::encode_envelope(shape));
@@ -148,6 +157,7 @@ TEST_F(LearnerUnderAttack, EveryBadMessageIsCountedByReasonAndNothingIsApplied) 
                              "unknown_actor", "non_finite", "bad_shape", "bad_value", "future_version"}) {
     EXPECT_EQ(counter(s.rejected(), reason), reason == std::string("undecodable") ? 2u : 1u) << reason;
   }
+  EXPECT_EQ(counter(s.rejected(), "out_of_range"), 2u);
   EXPECT_EQ(s.version(), 0u) << "nothing may have been trained on";
   EXPECT_EQ(s.queue_depth(), 1u) << "only the good rollout is queued";
   ASSERT_EQ(s.actors_size(), 1);

@@ -74,3 +74,23 @@ TEST(A2CTest, ALossMaskDropsMaskedStepsFromBothTermsAndKeepsTheMeanOverAllSteps)
   EXPECT_NEAR(one.policy_loss.item<float>(), -(adv[1][0] * logp[1][0]).item<float>() / 4, 1e-6);
   EXPECT_NEAR(one.value_loss.item<float>(), adv[1][0].pow(2).item<float>() / 4, 1e-6);
 }
+
+// One bad batch must not destroy a run: a non-finite loss leaves the
+// parameters and RMSprop's state as they were, a finite one is applied.
+TEST(A2CTest, ApplyLossSkipsAStepWhoseLossIsNotFinite) {
+  torch::nn::Linear net(3, 2);
+  irvic::models::FlatParameters params(*net);
+  irvic::models::FlatRmsProp optimizer(params, 1e-2, 0.99, 1e-5);
+  const auto x = torch::ones({4, 3});
+  const auto before = params.values().clone();
+  const auto square_before = optimizer.square_avg().clone();
+
+  const float skipped = apply_loss(net(x).sum() * std::numeric_limits<float>::infinity(), params, optimizer, 0.5f);
+  EXPECT_FALSE(std::isfinite(skipped));
+  EXPECT_TRUE(torch::equal(params.values(), before)) << "the parameters were changed by a non-finite step";
+  EXPECT_TRUE(torch::equal(optimizer.square_avg(), square_before));
+
+  const float applied = apply_loss(net(x).sum(), params, optimizer, 0.5f);
+  EXPECT_TRUE(std::isfinite(applied));
+  EXPECT_FALSE(torch::equal(params.values(), before));
+}

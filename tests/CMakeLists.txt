@@ -34,7 +34,7 @@ else()
   message(WARNING "MiniGrid fixtures not found at ${IRVIC_FIXTURES_DIR}: the fixture checks are not registered")
 endif()
 
-add_executable(irvic_net_tests net/curve_test.cpp net/shared_parameters_test.cpp)
+add_executable(irvic_net_tests net/curve_test.cpp net/shared_parameters_test.cpp net/bind_test.cpp)
 target_link_libraries(irvic_net_tests PRIVATE irvic_net GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
 

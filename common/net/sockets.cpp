@@ -80,7 +80,14 @@ std::string ControlServer::bind(const std::string& url) {
   if (parse_scheme(url) == Scheme::Inproc && impl_->authenticator) {
     throw std::invalid_argument("CURVE secures tcp:// and ipc://; " + url + " is inproc (no handshake to secure)");
   }
-  impl_->socket.bind(url);
+  try {
+    impl_->socket.bind(url);
+  } catch (const zmq::error_t& e) {
+    throw std::runtime_error("cannot bind " + url + ": " + e.what() +
+                             (e.num() == EADDRINUSE ? " (another process listens there: stop it, or pick another "
+                                                      "port or tcp://HOST:* for a free one)"
+                                                    : ""));
+  }
   impl_->bound = true;
   return impl_->socket.get(zmq::sockopt::last_endpoint);
 }

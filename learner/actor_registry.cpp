@@ -54,8 +54,43 @@ ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const 
   if (r.joined_s == 0.0) r.joined_s = now_s;
   r.last_heard_s = now_s;
   r.credits = 0;
+  r.credit_granted_s.clear();
+  r.reclaimed_unanswered = 0;
   actors_[id] = std::move(r);
   return actors_[id];
+}
+
+void ActorRegistry::granted(ActorRecord& a, double now_s) {
+  ++a.credits;
+  a.credit_granted_s.push_back(now_s);
+}
+
+void ActorRegistry::answered(ActorRecord& a, double now_s) {
+  // The oldest outstanding credit is the one answered; a reclaimed one was older.
+  if (a.reclaimed_unanswered > 0) {
+    --a.reclaimed_unanswered;
+    return;
+  }
+  if (a.credits == 0) return;
+  --a.credits;
+  const double took_s = now_s - a.credit_granted_s.front();
+  a.credit_granted_s.pop_front();
+  a.rollout_s = a.rollout_s == 0.0 ? took_s : 0.8 * a.rollout_s + 0.2 * took_s;
+}
+
+std::vector<std::pair<int, double>> ActorRegistry::reclaim_overdue(double now_s, double min_deadline_s,
+                                                                   double first_deadline_s) {
+  std::vector<std::pair<int, double>> reclaimed;
+  for (auto& [id, a] : actors_) {
+    const double deadline_s = a.rollout_s > 0.0 ? std::max(min_deadline_s, 10.0 * a.rollout_s) : first_deadline_s;
+    while (!a.credit_granted_s.empty() && now_s - a.credit_granted_s.front() > deadline_s) {
+      reclaimed.emplace_back(id, now_s - a.credit_granted_s.front());
+      a.credit_granted_s.pop_front();
+      --a.credits;
+      ++a.reclaimed_unanswered;
+    }
+  }
+  return reclaimed;
 }
 
 ActorRecord* ActorRegistry::by_peer(const std::string& peer) {

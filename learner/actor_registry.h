@@ -1,8 +1,10 @@
 #pragma once
 // The actors a learner knows: identity, incarnation, credits, liveness, rates.
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "learner/rate_window.h"
@@ -19,6 +21,9 @@ struct ActorRecord {
   double joined_s = 0.0;
   double last_heard_s = 0.0;
   uint32_t credits = 0;  // granted, rollout not yet received
+  std::deque<double> credit_granted_s;  // when each of those credits was granted, oldest first
+  double rollout_s = 0.0;  // running mean of grant-to-arrival time (0: no rollout yet)
+  uint32_t reclaimed_unanswered = 0;  // reclaimed credits whose (late) rollout may still come
   uint64_t sent_version = 0;  // newest parameter version sent to it
   bool reads_shared_parameters = false;  // it opened this learner's shared-memory segment
   uint64_t env_steps = 0;  // in the rollouts the learner accepted from it
@@ -41,6 +46,14 @@ class ActorRegistry {
                      const std::string& hostname, int64_t pid, double now_s, bool* replaced);
   ActorRecord* by_peer(const std::string& peer);
   ActorRecord* find(int id);
+  // Credits, in the order the actor answers them (one rollout per credit).
+  void granted(ActorRecord& a, double now_s);
+  void answered(ActorRecord& a, double now_s);
+  // Liveness: takes back credits held past their deadline, 10x the actor's
+  // own grant-to-arrival time (at least min_deadline_s; first_deadline_s
+  // before its first rollout), so that one stuck or hostile actor cannot hold
+  // the run. Returns (actor id, seconds held) per reclaimed credit.
+  std::vector<std::pair<int, double>> reclaim_overdue(double now_s, double min_deadline_s, double first_deadline_s);
   // Removes actors silent for more than timeout_s; returns their ids.
   std::vector<int> expire(double now_s, double timeout_s);
   void remove(int id);

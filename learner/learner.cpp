@@ -90,6 +90,13 @@ std::string duration(double s) {
 
 }  // namespace
 
+// A credit is reclaimed after 10x its actor's usual rollout time, never
+// sooner than this, and only once the learner itself has waited this long
+// with nothing to do (its own evaluations and updates delay rollouts too).
+constexpr double kMinCreditDeadline_s = 5.0;
+// Before an actor's first rollout (its envs are still being built): the deadline.
+constexpr double kFirstCreditDeadline_s = 10.0;
+
 struct Learner::State {
   LearnerOptions opt;
   std::unique_ptr<RunDirLock> lock;  // first taken, last released
@@ -117,6 +124,7 @@ struct Learner::State {
   double last_progress_s = 0.0;
   double last_expire_s = 0.0;
   double last_update_end_s = 0.0;
+  double last_busy_end_s = 0.0;  // the end of the last update (and its evaluation)
   std::optional<proto::FrozenModel> frozen_model;  // served with every welcome
   // A parameter message serialized once per version.
   struct VersionedMessage {
@@ -250,7 +258,7 @@ struct Learner::State {
       return;
     }
     a->last_heard_s = now_s();
-    if (a->credits > 0) --a->credits;
+    actors.answered(*a, a->last_heard_s);
     if (header.param_version() > version) {
       reject("", "future_version", "");
       return;
@@ -436,18 +444,19 @@ struct Learner::State {
     for (const auto& [id, a] : actors.all()) pipeline += static_cast<int>(a.credits) * a.num_envs;
     const uint32_t per_actor = static_cast<uint32_t>(config.runtime().credits_per_actor());
     while (pipeline < target && !actors.all().empty()) {
-      // Round-robin over actors with room for another credit.
+      // Round-robin over actors with room for another credit (an actor that
+      // owes the rollout of a reclaimed credit gets none until it answers).
       ActorRecord* pick = nullptr;
       auto it = actors.all().lower_bound(next_credit_actor);
       for (size_t n = 0; n < actors.all().size(); ++n, ++it) {
         if (it == actors.all().end()) it = actors.all().begin();
-        if (it->second.credits < per_actor) {
+        if (it->second.credits < per_actor && it->second.reclaimed_unanswered == 0) {
           pick = &it->second;
           break;
         }
       }
       if (!pick) break;
-      ++pick->credits;
+      actors.granted(*pick, now_s());
       next_credit_actor = pick->id + 1;
       pipeline += pick->num_envs;
       // Each version reaches each actor once, just before the credit that uses it.
@@ -839,7 +848,7 @@ int Learner::run() {
   State& s = *s_;
   if (!s.server) start();
   s.started_s = now_s();
-  s.last_checkpoint_s = s.last_progress_s = s.last_expire_s = s.started_s;
+  s.last_checkpoint_s = s.last_progress_s = s.last_expire_s = s.last_busy_end_s = s.started_s;
   s.step_rate.sample(s.started_s, s.env_steps);
   s.update_rate.sample(s.started_s, s.updates);
   const auto& rt = s.config.runtime();
@@ -860,7 +869,10 @@ int Learner::run() {
       s.handle(msg);
       for (int i = 0; i < 512 && s.server->receive(0, msg); ++i) s.handle(msg);
     }
-    if (s.try_update()) s.maybe_validate();
+    if (s.try_update()) {
+      s.maybe_validate();
+      s.last_busy_end_s = now_s();
+    }
     s.grant_credits();
 
     const double now = now_s();
@@ -868,6 +880,12 @@ int Learner::run() {
       for (int id : s.actors.expire(now, rt.actor_timeout_s())) {
         spdlog::warn("actor {} timed out after {:.0f} s of silence; its credits go to others", id,
                      rt.actor_timeout_s());
+      }
+      if (now - s.last_busy_end_s > kMinCreditDeadline_s) {
+        for (const auto& [id, held_s] : s.actors.reclaim_overdue(now, kMinCreditDeadline_s, kFirstCreditDeadline_s)) {
+          spdlog::warn("actor {} held a credit for {:.1f} s without its rollout; the credit goes to others", id,
+                       held_s);
+        }
       }
       s.bytes_in_rate.sample(now, s.server->traffic().bytes_in);
       s.bytes_out_rate.sample(now, s.server->traffic().bytes_out);

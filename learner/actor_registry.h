@@ -20,6 +20,7 @@ struct ActorRecord {
   int64_t pid = 0;
   double joined_s = 0.0;
   double last_heard_s = 0.0;
+  double welcomed_s = -1e300;  // when it was last sent a welcome
   uint32_t credits = 0;  // granted, rollout not yet received
   std::deque<double> credit_granted_s;  // when each of those credits was granted, oldest first
   double rollout_s = 0.0;  // running mean of grant-to-arrival time (0: no rollout yet)

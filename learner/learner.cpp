@@ -96,6 +96,8 @@ std::string duration(double s) {
 constexpr double kMinCreditDeadline_s = 5.0;
 // Before an actor's first rollout (its envs are still being built): the deadline.
 constexpr double kFirstCreditDeadline_s = 10.0;
+// Actors one learner admits: bounds the registry and the per-peer socket queues.
+constexpr size_t kMaxActors = 1024;
 
 struct Learner::State {
   LearnerOptions opt;
@@ -226,6 +228,20 @@ struct Learner::State {
                                         std::to_string(config::kMaxEnvsPerActor) + ")");
       return;
     }
+    // A hello repeated within a second by the same incarnation on the same
+    // socket (an actor re-sends until welcomed) gets no second welcome: each
+    // welcome carries the parameters, and a flood of them would pile up in
+    // the socket's queue to that peer.
+    if (const ActorRecord* known = actors.by_peer(msg.peer);
+        known && known->incarnation == h.actor_incarnation() && now_s() - known->welcomed_s < 1.0) {
+      ++rejected["repeated_hello"];
+      return;
+    }
+    if (!actors.by_peer(msg.peer) && actors.size() >= kMaxActors) {
+      reject(msg.peer, "too_many_actors",
+             "fatal: this learner has its maximum of " + std::to_string(kMaxActors) + " actors");
+      return;
+    }
     bool replaced = false;
     ActorRecord& a =
         actors.admit(h.actor_id(), h.actor_incarnation(), msg.peer, envs, h.hostname(), h.pid(), now_s(), &replaced);
@@ -244,6 +260,7 @@ struct Learner::State {
       sp->set_floats(shared->floats());
     }
     send(msg.peer, e);
+    a.welcomed_s = now_s();
     a.sent_version = version;
     a.reads_shared_parameters = false;  // until its heartbeat says it opened the segment
     spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,

@@ -163,3 +163,27 @@ TEST_F(LearnerUnderAttack, EveryBadMessageIsCountedByReasonAndNothingIsApplied) 
   ASSERT_EQ(s.actors_size(), 1);
   EXPECT_EQ(s.actors(0).rollouts(), 1u);
 }
+
+// Each welcome carries the parameters: a peer repeating its hello must not
+// make the learner queue one per hello.
+TEST_F(LearnerUnderAttack, AHelloFloodFromOneSocketGetsOneWelcomeASecond) {
+  proto::Envelope hello = wire::make_envelope("");
+  hello.mutable_hello()->set_actor_incarnation(5);
+  hello.mutable_hello()->set_num_envs(4);
+  for (int i = 0; i < 70; ++i) client_.send(wire::encode_envelope(hello));
+  int welcomes = 0;
+  net::Received msg;
+  proto::Envelope e;
+  for (int i = 0; i < 20; ++i) {
+    while (client_.receive(20, msg)) {
+      if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok &&
+          e.payload_case() == proto::Envelope::kWelcome) {
+        ++welcomes;
+      }
+    }
+  }
+  EXPECT_EQ(welcomes, 1);
+  const proto::StatsReply s = stats();
+  EXPECT_EQ(counter(s.rejected(), "repeated_hello"), 69u);
+  EXPECT_EQ(s.actors_size(), 1);
+}

@@ -712,7 +712,7 @@ struct Learner::State {
     }
   }
 
-  // The best parameters so far for transfer: <run dir>/artifact/{model.pb,artifact.json}.
+  // The best parameters so far for transfer: <run dir>/artifact/{ckpt-<version>.pb,artifact.json}.
   void write_artifact(const std::string& description) {
     const std::string dir = opt.run_dir + "/artifact";
     write_checkpoint(dir, finite_checkpoint_data("transfer artifact"), 1);

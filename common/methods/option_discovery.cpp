@@ -21,7 +21,7 @@ std::vector<rollout::FieldSpec> option_fields(const proto::OptionConfig& c) {
   using rollout::ElementType;
   using rollout::ValueCheck;
   return {{of::kOption, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options()},
-          {of::kNumOptions, ElementType::I32, Axis::Envs, {}, ValueCheck::Index, c.max_options() + 1},
+          {of::kNumOptions, ElementType::I32, Axis::Envs, {}, ValueCheck::Count, c.max_options() + 1},
           {of::kNoise, ElementType::F32, Axis::Steps, {c.z_dim()}, ValueCheck::Finite, 0, -100.0f, 100.0f}};  // N(0, 1)
 }
 

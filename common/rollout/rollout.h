@@ -29,6 +29,7 @@ enum class ValueCheck : uint8_t {
   Direction,  // u8 < 4
   ViewCells,  // u8 triples (type < 11, colour < 6, state < 3)
   Index,      // i32 in [0, index_bound)
+  Count,      // i32 in [1, index_bound): a number of things that cannot be 0
 };
 
 struct FieldSpec {

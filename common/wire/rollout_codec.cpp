@@ -58,10 +58,12 @@ void check_values(const rollout::FieldSpec& spec, const void* data, size_t count
         if (u8[i] >= 11 || u8[i + 1] >= 6 || u8[i + 2] >= 3) fail(i);
       }
       return;
-    case ValueCheck::Index: {
+    case ValueCheck::Index:
+    case ValueCheck::Count: {
+      const int32_t low = spec.check == ValueCheck::Count ? 1 : 0;
       const auto* v = static_cast<const int32_t*>(data);
       for (size_t i = 0; i < count; ++i) {
-        if (v[i] < 0 || v[i] >= spec.index_bound) fail(i);
+        if (v[i] < low || v[i] >= spec.index_bound) fail(i);
       }
       return;
     }

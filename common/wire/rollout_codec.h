@@ -18,7 +18,7 @@ struct RolloutView {
 };
 
 // Throws WireError (reason: missing_tensor, bad_dtype, bad_shape, non_finite,
-// bad_value) unless every spec'd field is present with shape
+// out_of_range, bad_value) unless every spec'd field is present with shape
 // [T or T+1 or -][M][trailing], M <= max_envs, and valid values.
 RolloutView validate_rollout(const proto::Rollout& rollout, const std::vector<rollout::FieldSpec>& specs,
                              int expected_steps, int max_envs);

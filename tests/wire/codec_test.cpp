@@ -15,6 +15,7 @@ namespace {
 std::vector<rollout::FieldSpec> specs() {
   auto s = rollout::common_fields(3);
   s.push_back({"h0", rollout::ElementType::F32, rollout::Axis::Envs, {4}, rollout::ValueCheck::Finite});
+  s.push_back({"options_sampled", rollout::ElementType::I32, rollout::Axis::Envs, {}, rollout::ValueCheck::Count, 5});
   return s;
 }
 
@@ -28,6 +29,7 @@ rollout::Rollout sample_rollout() {
     *p = 0.5f;
   std::memset(r.field(rollout::field::kBehaviourLogp).bytes.data(), 0, r.field(rollout::field::kBehaviourLogp).bytes.size());
   std::memset(r.field("h0").bytes.data(), 0, r.field("h0").bytes.size());
+  for (int e = 0; e < 3; ++e) r.field("options_sampled").as<int32_t>()[e] = 2;
   r.param_version = 7;
   r.episodes.push_back({1.5f, 12, true});
   return r;
@@ -137,6 +139,16 @@ TEST(RolloutCodecTest, EveryKindOfBadRolloutIsRejectedWithItsReason) {
   r = good;
   (*tensor(r, rollout::field::kDones).mutable_data())[0] = 2;
   EXPECT_EQ(reason_of(r), "bad_value");
+
+  r = good;
+  const int32_t zero = 0;
+  tensor(r, "options_sampled").mutable_data()->replace(0, 4, reinterpret_cast<const char*>(&zero), 4);
+  EXPECT_EQ(reason_of(r), "bad_value") << "a count of 0 options";
+
+  r = good;
+  const float extreme = 3e38f;  // finite, but no MiniGrid reward
+  tensor(r, rollout::field::kRewards).mutable_data()->replace(0, 4, reinterpret_cast<const char*>(&extreme), 4);
+  EXPECT_EQ(reason_of(r), "out_of_range");
 
   r = good;
   tensor(r, rollout::field::kPositions).set_shape(0, 5);

@@ -197,12 +197,14 @@ struct Actor::State {
 
   // Returns false when the actor must stop (shutdown or fatal reject).
   bool handle(const net::Received& msg, int& exit_code) {
-    last_heard_s = now_s();
     const auto status = wire::decode_envelope(msg.data, msg.size, welcomed ? run_id : "", &inbox);
     if (status != wire::DecodeStatus::Ok) {
       spdlog::warn("{}: dropped a message from the learner ({})", tag(), wire::decode_status_name(status));
       return true;
     }
+    // Only the learner of this run counts as heard: messages it drops (another
+    // run's learner on the endpoint) must not keep it from reconnecting.
+    last_heard_s = now_s();
     switch (inbox.payload_case()) {
       case proto::Envelope::kWelcome:
         on_welcome(inbox.welcome());

@@ -23,8 +23,12 @@ constexpr const char* kRunId = "fallback-test";
 
 class ScriptedLearner {
  public:
-  ScriptedLearner() : server_(1 << 24) {
-    config_ = config::parse_run_config("env { name: 'MultiRoom-N2-S4-V3' } runtime { envs_per_actor: 4 heartbeat_interval_s: 0.1 }", "test");
+  // runtime_extra: more fields of the runtime block the actors are welcomed with.
+  explicit ScriptedLearner(const std::string& runtime_extra = "") : server_(1 << 24) {
+    config_ = config::parse_run_config(
+        "env { name: 'MultiRoom-N2-S4-V3' } runtime { envs_per_actor: 4 heartbeat_interval_s: 0.1 " + runtime_extra +
+            " }",
+        "test");
     method_ = methods::make_learner_method(config_);
     url_ = server_.bind("inproc://fallback-test");
     shared_ = std::make_unique<net::SharedParameterWriter>(net::shared_parameters_name(kRunId, ::getpid()), 99,
@@ -48,6 +52,20 @@ class ScriptedLearner {
     return e;
   }
 
+  // Whether a message of `kind` arrives within timeout_ms (others are skipped).
+  bool poll_for(proto::Envelope::PayloadCase kind, int timeout_ms) {
+    net::Received msg;
+    proto::Envelope e;
+    for (int waited = 0; waited < timeout_ms; waited += 10) {
+      if (!server_.receive(10, msg)) continue;
+      peer_ = msg.peer;
+      if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok && e.payload_case() == kind) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   void welcome() {
     proto::Envelope e = wire::make_envelope(kRunId);
     auto* w = e.mutable_welcome();
@@ -65,6 +83,13 @@ class ScriptedLearner {
   void notice(uint64_t version) {
     proto::Envelope e = wire::make_envelope(kRunId);
     wire::encode_parameter_notice(e.mutable_parameters(), version, method_->model_signature(), {});
+    server_.send(peer_, wire::encode_envelope(e));
+  }
+
+  // A message from another run (its run id), which the actor must drop.
+  void foreign_heartbeat() {
+    proto::Envelope e = wire::make_envelope("another-run");
+    e.mutable_heartbeat();
     server_.send(peer_, wire::encode_envelope(e));
   }
 
@@ -111,6 +136,28 @@ TEST(ActorSharedMemoryTest, ReadsNoticesFromTheSegmentAndFallsBackToTheSocketWhe
   EXPECT_FALSE(after.heartbeat().has_shared_parameters_token());
   EXPECT_EQ(after.heartbeat().param_version(), 0u) << "the welcome's parameters, over the socket";
 
+  stop = true;
+  t.join();
+}
+
+TEST(ActorLiveness, MessagesOfAnotherRunDoNotKeepAnActorFromReconnecting) {
+  ScriptedLearner learner("actor_timeout_s: 1");
+  std::atomic<bool> stop{false};
+  actor::ActorOptions opt;
+  opt.learner_url = learner.url();
+  opt.stop = &stop;
+  std::thread t([&] { actor::Actor(opt).run(); });
+  learner.next(proto::Envelope::kHello);
+  learner.welcome();
+  learner.next(proto::Envelope::kHeartbeat);
+  // From here on only another run's messages arrive: after 1 s of silence
+  // from its own learner the actor reconnects and says hello again.
+  bool said_hello = false;
+  for (int i = 0; i < 40 && !said_hello; ++i) {
+    learner.foreign_heartbeat();
+    said_hello = learner.poll_for(proto::Envelope::kHello, 100);
+  }
+  EXPECT_TRUE(said_hello) << "the actor never reconnected";
   stop = true;
   t.join();
 }

@@ -231,7 +231,7 @@ def main():
                    help="extra override for every job (with --tag: a variant row)")
     p.add_argument("--tag", default="", help="name of the variant that --set makes: rows run as ROW+TAG")
     p.add_argument("--encoder", default=None,
-                   help="the pretraining run (runs/options/NAME) that serves the bonus, instead of the method's "
+                   help="the pretraining run (runs/options/NAME or results/encoders/NAME) that serves the bonus, instead of the method's "
                         "default (needs --tag)")
     a = p.parse_args()
     described = rows()

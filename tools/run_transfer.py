@@ -103,7 +103,25 @@ PAPER = {
 # runs/), committed, so that a later session or machine skips the job and the
 # tables still count it when runs/ is gone.
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
-ARCHIVED_FILES = ("evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt")
+ARCHIVED_FILES = ("evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt", "cpu")
+
+
+def cpu_model():
+    """This machine's CPU model (lscpu's "Model name"): floats, and so a seed's result, differ between CPUs."""
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return "unknown"
+
+
+def job_cpu(d):
+    """The CPU a finished job ran on, or "not recorded" for jobs that predate the record."""
+    path = os.path.join(d, "cpu")
+    if not os.path.exists(path):
+        return "not recorded"
+    with open(path) as f:
+        return f.read().strip()
 
 
 def archive_dir(d):
@@ -153,6 +171,36 @@ def pretrain(names):
         print(f"pretraining first: {' '.join(missing)}", flush=True)
         subprocess.run([os.path.join(ROOT, "tools/run_option_results.sh"), "runs/options", *missing], check=True,
                        cwd=ROOT)
+    for name in names:
+        archive_encoder(name)
+
+
+# The frozen models behind the transfer bonuses are kept under results/encoders/
+# (the run's config.pbtxt and artifact/, well under 1 MiB each), committed:
+# every later seed, session and machine then transfers from the same encoder
+# instead of one pretrained again, whose K and bonus differ by CPU.
+ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
+
+
+def encoder_run(name):
+    """The finished pretraining run dir serving as encoder NAME (runs/options, else its archive), or None."""
+    for base in (os.path.join(ROOT, "runs/options"), ENCODER_ARCHIVE):
+        if os.path.exists(os.path.join(base, name, "artifact", "artifact.json")):
+            return os.path.join(base, name)
+    return None
+
+
+def archive_encoder(name):
+    """Copies runs/options/NAME's config and artifact to results/encoders/NAME unless already there."""
+    src, dst = os.path.join(ROOT, "runs/options", name), os.path.join(ENCODER_ARCHIVE, name)
+    if os.path.exists(os.path.join(dst, "artifact", "artifact.json")) or not os.path.exists(
+            os.path.join(src, "artifact", "artifact.json")):
+        return
+    os.makedirs(dst, exist_ok=True)
+    shutil.copyfile(os.path.join(src, "config.pbtxt"), os.path.join(dst, "config.pbtxt"))
+    shutil.copytree(os.path.join(src, "artifact"), os.path.join(dst, "artifact"))
+    with open(os.path.join(dst, "cpu"), "w") as f:
+        f.write(cpu_model() + "\n")
 
 
 def sweep_encoder(beta):
@@ -165,7 +213,7 @@ def sweep_dir(root, beta, seed):
 
 
 def pretraining_missing(names):
-    return [n for n in names if not os.path.exists(os.path.join(ROOT, "runs/options", n, "artifact", "artifact.json"))]
+    return [n for n in names if encoder_run(n) is None]
 
 
 def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
@@ -182,8 +230,14 @@ def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
     sets += overrides
     encoder = encoder or PRETRAINED.get(method, {}).get(env)
     if encoder:
-        sets.append(f"method.goal.bonus.pretrained_run={os.path.join(ROOT, 'runs/options', encoder)}")
+        run = encoder_run(encoder)
+        if run is None:
+            raise RuntimeError(f"encoder {encoder} is not pretrained: run tools/run_option_results.sh runs/options "
+                               f"{encoder} (tools/run_transfer.py does it first for the table's methods)")
+        sets.append(f"method.goal.bonus.pretrained_run={run}")
     os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "cpu"), "w") as f:
+        f.write(cpu_model() + "\n")
     cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, config), "--actors", "2", "--run-dir", d,
            "--url", "tcp://127.0.0.1:*"]
     for s in sets:
@@ -255,7 +309,7 @@ def collect(root, envs, methods, seeds):
                              "final_test_rooms_reached": final_test_rooms_reached(d, e),
                              "running_best_validation_success": max(validation) if validation else math.nan,
                              "validations_after_solving": after, "dips_after_solving": dips,
-                             "learner_elapsed_s": e["elapsed_s"], "wall_s": wall})
+                             "learner_elapsed_s": e["elapsed_s"], "wall_s": wall, "cpu": job_cpu(d)})
     return rows
 
 
@@ -291,7 +345,7 @@ def write_tables(rows, envs, methods, results, command):
         fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
                   "best_validation_version", "best_validation_test_success", "best_validation_test_return",
                   "final_test_rooms_reached", "running_best_validation_success", "validations_after_solving",
-                  "dips_after_solving", "learner_elapsed_s", "wall_s"]
+                  "dips_after_solving", "learner_elapsed_s", "wall_s", "cpu"]
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
@@ -342,6 +396,12 @@ def write_tables(rows, envs, methods, results, command):
         lines.append(f"{len(rows)} jobs; wall time per job {min(walls):.0f}-{max(walls):.0f} s, "
                      f"{sum(walls) / 60:.1f} min in all (2-core machine, learner + 2 actor processes per job).")
         lines.append("")
+    cpus = {}
+    for r in rows:
+        cpus[r["cpu"]] = cpus.get(r["cpu"], 0) + 1
+    lines.append("CPUs the jobs ran on (a seed's result differs between CPUs): " +
+                 ", ".join(f"{c} ({n} jobs)" for c, n in sorted(cpus.items())) + ".")
+    lines.append("")
     with open(os.path.join(results, "table1.md"), "w") as f:
         f.write("\n".join(lines))
     print(f"wrote {results}/table1.csv and {results}/table1.md")

@@ -176,7 +176,7 @@ def pretrain(names):
 
 
 # The frozen models behind the transfer bonuses are kept under results/encoders/
-# (the run's config.pbtxt and artifact/, well under 1 MiB each), committed:
+# (the run's config.pbtxt and artifact/: 2.8 MB for hidden 128, less for 64), committed:
 # every later seed, session and machine then transfers from the same encoder
 # instead of one pretrained again, whose K and bonus differ by CPU.
 ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")

@@ -232,12 +232,12 @@ struct Learner::State {
     // socket (an actor re-sends until welcomed) gets no second welcome: each
     // welcome carries the parameters, and a flood of them would pile up in
     // the socket's queue to that peer.
-    if (const ActorRecord* known = actors.by_peer(msg.peer);
-        known && known->incarnation == h.actor_incarnation() && now_s() - known->welcomed_s < 1.0) {
+    const ActorRecord* known = actors.by_peer(msg.peer);
+    if (known && known->incarnation == h.actor_incarnation() && now_s() - known->welcomed_s < 1.0) {
       ++rejected["repeated_hello"];
       return;
     }
-    if (!actors.by_peer(msg.peer) && actors.size() >= kMaxActors) {
+    if (!known && actors.size() >= kMaxActors) {
       reject(msg.peer, "too_many_actors",
              "fatal: this learner has its maximum of " + std::to_string(kMaxActors) + " actors");
       return;

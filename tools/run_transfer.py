@@ -72,14 +72,19 @@ PRETRAINED = {
 # 0.0023 at 0.1, 30x under count's 0.068; test success, best by validation,
 # seeds 1-3: 0.1 0.5 +- 0.3 (rooms reached 2.5 of 6), 1.0 91.1 +- 2.4
 # (tools/run_ablation.py --env n6s25 --method infobot --rows authors --set
-# method.goal.bonus.kappa=1.0 --tag kappa1.0 --seeds 3).
+# method.goal.bonus.kappa=1.0 --tag kappa1.0 --seeds 3). That encoder was lost;
+# the one pretrained again on 2026-12-17 (Intel, results/encoders/) gives
+# 0.34 per step at 1.0 over the first 20 updates (near-random behaviour), ~15x
+# the lost one's 0.023 (0.0023 at 0.1), and at 1.0 the policy farms it in the
+# start room (0.0 test success, seeds 4-5, ablation row
+# authors+kappa1.0-encoder-intel). 0.07 gives the lost encoder's mean back.
 # Random network on N6S25: the paper's 0.001 is for the authors' unscaled
 # bonus; ours is rescaled to a mean of 1 (random_rescale, the count bonus's
 # b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
 # 0.1 as on N5S4.
 METHODS = {
     "irvic": ("IRVIC", {"n3s4": 0.2, "n5s4": 0.2, "n6s25": 0.03}),
-    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 1.0}),
+    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.07}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

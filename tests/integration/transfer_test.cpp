@@ -36,7 +36,7 @@ TEST(TransferTest, CountBonusLearnsMultiRoomN5S4AndTheFinalParametersKeepIt) {
   EXPECT_GE(e["final"]["test"]["success_rate"].get<double>(), 0.75) << "the final parameters collapsed: " << e.dump();
   EXPECT_EQ(e["final"]["test"]["episodes"].get<int>(), 256);
   const std::string csv = read_text(run_dir + "/evaluation.csv");
-  EXPECT_NE(csv.find("500160,1563,validation,current,256"), std::string::npos) << "20 validations, the last at the end";
+  EXPECT_NE(csv.find("500000,6250,validation,current,256"), std::string::npos) << "20 validations, the last at the end";
   const auto& final_test = e["final"]["test"];
   const double rooms = final_test["rooms_reached"].get<double>();
   EXPECT_GE(rooms, 1.0 + 4.0 * final_test["success_rate"].get<double>()) << "every success ends in room 5 of 5";

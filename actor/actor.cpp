@@ -13,6 +13,7 @@
 #include "common/methods/method.h"
 #include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
+#include "common/system/clock.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"
 #include "common/wire/parameters_codec.h"
@@ -21,9 +22,7 @@
 namespace irvic::actor {
 namespace {
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return system::monotonic_s(); }
 
 std::string hostname() {
   char buf[256] = {0};

@@ -1,14 +1,25 @@
-add_library(irvic_learner STATIC
+# The learner's torch-free parts: actors, credits and the rollout queue
+# (unit-tested without a model or a socket).
+add_library(irvic_learner_pipeline STATIC
   actor_registry.cpp
+  rollout_queue.cpp
+)
+target_link_libraries(irvic_learner_pipeline PUBLIC irvic_wire irvic_config)
+
+add_library(irvic_learner STATIC
+  actor_service.cpp
   batcher.cpp
   checkpoints.cpp
+  evaluation_schedule.cpp
   evaluator.cpp
   frozen_models.cpp
   learner.cpp
   metrics_log.cpp
   run_dir_lock.cpp
+  run_directory.cpp
 )
-target_link_libraries(irvic_learner PUBLIC irvic_nn irvic_net irvic_wire spdlog::spdlog irvic_system)
+target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_nn irvic_net irvic_wire spdlog::spdlog
+  irvic_system)
 
 add_executable(irvic-learner main.cpp)
 target_link_libraries(irvic-learner PRIVATE irvic_learner irvic_actor CLI11::CLI11)

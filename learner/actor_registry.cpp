@@ -60,6 +60,30 @@ ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const 
   return actors_[id];
 }
 
+std::vector<ActorRecord*> ActorRegistry::grant_credits(int queued_envs, int target_envs, uint32_t per_actor,
+                                                       double now_s) {
+  std::vector<ActorRecord*> grants;
+  int pipeline = queued_envs;
+  for (const auto& [id, a] : actors_) pipeline += static_cast<int>(a.credits) * a.num_envs;
+  while (pipeline < target_envs && !actors_.empty()) {
+    ActorRecord* pick = nullptr;
+    auto it = actors_.lower_bound(next_credit_actor_);
+    for (size_t n = 0; n < actors_.size(); ++n, ++it) {
+      if (it == actors_.end()) it = actors_.begin();
+      if (it->second.credits < per_actor && it->second.reclaimed_unanswered == 0) {
+        pick = &it->second;
+        break;
+      }
+    }
+    if (!pick) break;
+    granted(*pick, now_s);
+    next_credit_actor_ = pick->id + 1;
+    pipeline += pick->num_envs;
+    grants.push_back(pick);
+  }
+  return grants;
+}
+
 void ActorRegistry::granted(ActorRecord& a, double now_s) {
   ++a.credits;
   a.credit_granted_s.push_back(now_s);

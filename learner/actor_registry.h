@@ -47,6 +47,11 @@ class ActorRegistry {
                      const std::string& hostname, int64_t pid, double now_s, bool* replaced);
   ActorRecord* by_peer(const std::string& peer);
   ActorRecord* find(int id);
+  // Grants rollout credits round-robin over the actors with room (fewer than
+  // per_actor outstanding, owing no rollout of a reclaimed credit) until
+  // queued_envs plus the envs of all outstanding credits reach target_envs.
+  // Returns the actors granted one, in grant order (one entry per credit).
+  std::vector<ActorRecord*> grant_credits(int queued_envs, int target_envs, uint32_t per_actor, double now_s);
   // Credits, in the order the actor answers them (one rollout per credit).
   void granted(ActorRecord& a, double now_s);
   void answered(ActorRecord& a, double now_s);
@@ -65,6 +70,7 @@ class ActorRegistry {
 
  private:
   std::map<int, ActorRecord> actors_;
+  int next_credit_actor_ = 0;  // where the round-robin goes on
 };
 
 }  // namespace irvic::learner

@@ -6,19 +6,9 @@
 
 #include "common/env/encoding.h"
 #include "common/methods/method.h"
-#include "common/wire/rollout_codec.h"
-#include "irvic/wire.pb.h"
+#include "learner/rollout_queue.h"
 
 namespace irvic::learner {
-
-struct QueuedRollout {
-  int actor_id = -1;
-  uint64_t param_version = 0;
-  uint64_t sequence = 0;
-  int num_envs = 0;
-  std::unique_ptr<proto::Envelope> message;  // owns the bytes `view` points into
-  wire::RolloutView view;
-};
 
 class Batcher {
  public:

@@ -41,8 +41,11 @@ gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
 add_executable(irvic_runtime_tests
   config/run_config_test.cpp
   wire/codec_test.cpp
+  learner/actor_registry_test.cpp
+  learner/rollout_queue_test.cpp
 )
-target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire GTest::gtest GTest::gtest_main)
+target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire irvic_learner_pipeline GTest::gtest
+  GTest::gtest_main)
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_nn_tests
@@ -57,7 +60,6 @@ add_executable(irvic_nn_tests
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
   learner/bad_input_test.cpp
-  learner/actor_registry_test.cpp
   learner/learner_start_test.cpp
   learner/run_dir_files_test.cpp
   learner/liveness_test.cpp

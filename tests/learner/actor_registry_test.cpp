@@ -68,3 +68,47 @@ TEST(ActorRegistry, BeforeItsFirstRolloutAnActorHasTheFirstDeadline) {
   EXPECT_TRUE(registry.reclaim_overdue(9.0, 5.0, 10.0).empty()) << "a first rollout may take long (env setup)";
   EXPECT_EQ(registry.reclaim_overdue(10.5, 5.0, 10.0).size(), 1u);
 }
+
+namespace {
+
+learner::ActorRecord& join(learner::ActorRegistry& registry, const std::string& peer, int envs) {
+  bool replaced = false;
+  return registry.admit(-1, 1, peer, envs, "host", 1, 0.0, &replaced);
+}
+
+std::vector<int> ids(const std::vector<learner::ActorRecord*>& grants) {
+  std::vector<int> out;
+  for (const auto* a : grants) out.push_back(a->id);
+  return out;
+}
+
+}  // namespace
+
+TEST(ActorRegistry, GrantsCreditsRoundRobinUntilTheTargetEnvsAreInFlight) {
+  learner::ActorRegistry registry;
+  join(registry, "a", 8);
+  join(registry, "b", 8);
+  join(registry, "c", 8);
+  // 16 envs per update, lag 1: 32 envs queued or promised.
+  EXPECT_EQ(ids(registry.grant_credits(0, 32, 2, 0.0)), (std::vector<int>{0, 1, 2, 0}));
+  EXPECT_TRUE(registry.grant_credits(0, 32, 2, 0.0).empty()) << "the target is met";
+  registry.answered(*registry.find(1), 0.1);
+  // Actor 1's rollout is now queued (8 envs): the pipeline is full again.
+  EXPECT_TRUE(registry.grant_credits(8, 32, 2, 0.1).empty());
+  // Once it is trained on, the next credit goes on round the ring from actor 1.
+  EXPECT_EQ(ids(registry.grant_credits(0, 32, 2, 0.2)), (std::vector<int>{1}));
+}
+
+TEST(ActorRegistry, GrantsNoMoreThanCreditsPerActorAndNoneToAnActorOwingARollout) {
+  learner::ActorRegistry registry;
+  learner::ActorRecord& a = join(registry, "a", 4);
+  learner::ActorRecord& b = join(registry, "b", 4);
+  EXPECT_EQ(ids(registry.grant_credits(0, 100, 2, 0.0)), (std::vector<int>{0, 1, 0, 1}));
+  EXPECT_TRUE(registry.grant_credits(0, 100, 2, 0.0).empty()) << "each holds credits_per_actor";
+  EXPECT_EQ(registry.reclaim_overdue(20.0, 5.0, 10.0).size(), 4u);
+  EXPECT_TRUE(registry.grant_credits(0, 100, 2, 20.0).empty()) << "both owe the rollouts of reclaimed credits";
+  registry.answered(a, 21.0);
+  registry.answered(a, 21.0);
+  EXPECT_EQ(ids(registry.grant_credits(0, 100, 2, 21.0)), (std::vector<int>{0, 0}));
+  EXPECT_EQ(b.credits, 0u);
+}

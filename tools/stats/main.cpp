@@ -48,6 +48,8 @@ nlohmann::json to_json(const proto::StatsReply& s) {
   j["updates_per_s_10s"] = s.updates_per_s_10s();
   j["policy_lag"] = {{"min", s.policy_lag_min()}, {"avg", s.policy_lag_avg()}, {"max", s.policy_lag_max()}};
   j["queue_depth"] = s.queue_depth();
+  j["queue_envs"] = s.queue_envs();
+  j["queue_capacity_envs"] = s.queue_capacity_envs();
   j["bytes_in_per_s"] = s.bytes_in_per_s();
   j["bytes_out_per_s"] = s.bytes_out_per_s();
   for (const auto& c : s.dropped()) j["dropped"][c.name()] = c.value();
@@ -77,9 +79,10 @@ void print_table(const proto::StatsReply& s) {
   std::printf("run %s | version %llu | %s / %s env steps | %.0f s\n", s.run_name().c_str(),
               static_cast<unsigned long long>(s.version()), human(s.env_steps()).c_str(),
               human(s.total_env_steps()).c_str(), s.elapsed_s());
-  std::printf("env steps/s %s (10 s), %s (60 s) | updates/s %.1f | policy lag min %.0f avg %.2f max %.0f | queue %u\n",
+  std::printf("env steps/s %s (10 s), %s (60 s) | updates/s %.1f | policy lag min %.0f avg %.2f max %.0f | queue %u rollouts, %u / %u envs\n",
               human(s.steps_per_s_10s()).c_str(), human(s.steps_per_s_60s()).c_str(), s.updates_per_s_10s(),
-              s.policy_lag_min(), s.policy_lag_avg(), s.policy_lag_max(), s.queue_depth());
+              s.policy_lag_min(), s.policy_lag_avg(), s.policy_lag_max(), s.queue_depth(), s.queue_envs(),
+              s.queue_capacity_envs());
   std::printf("bytes/s in %s, out %s | %s %.3f\n", human(s.bytes_in_per_s()).c_str(),
               human(s.bytes_out_per_s()).c_str(), s.method_metric_name().c_str(), s.method_metric());
   std::printf("dropped: %s | rejected: %s\n", counters(s.dropped()).c_str(), counters(s.rejected()).c_str());

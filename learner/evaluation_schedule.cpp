@@ -1,0 +1,123 @@
+#include "learner/evaluation_schedule.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "common/env/random.h"
+
+namespace irvic::learner {
+namespace fs = std::filesystem;
+
+std::unique_ptr<EvaluationSchedule> EvaluationSchedule::make(const proto::RunConfig& config, std::string run_dir,
+                                                             std::function<double()> elapsed_s) {
+  if (config.evaluation().interval_env_steps() == 0) return nullptr;
+  return std::unique_ptr<EvaluationSchedule>(new EvaluationSchedule(config, std::move(run_dir), std::move(elapsed_s)));
+}
+
+EvaluationSchedule::EvaluationSchedule(const proto::RunConfig& config, std::string run_dir,
+                                       std::function<double()> elapsed_s)
+    : config_(config),
+      run_dir_(std::move(run_dir)),
+      elapsed_s_(std::move(elapsed_s)),
+      validator_(config, env::LayoutSplit::Validation),
+      tester_(config, env::LayoutSplit::Test) {}
+
+void EvaluationSchedule::start_at(uint64_t env_steps) {
+  const uint64_t interval = config_.evaluation().interval_env_steps();
+  next_validation_steps_ = (env_steps / interval + 1) * interval;
+}
+
+void EvaluationSchedule::append(const std::string& split, const std::string& parameters, uint64_t version,
+                                uint64_t env_steps, const EvaluationResult& r) const {
+  const std::string path = run_dir_ + "/evaluation.csv";
+  const bool fresh = !fs::exists(path);
+  std::ofstream f(path, std::ios::app);
+  if (fresh) {
+    f << "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s,"
+         "rooms_reached\n";
+  }
+  f << env_steps << ',' << version << ',' << split << ',' << parameters << ',' << r.episodes << ',' << r.success_rate
+    << ',' << r.average_return << ',' << r.episode_length << ',' << elapsed_s_() << ',' << r.rooms_reached << '\n';
+}
+
+void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, uint64_t env_steps) {
+  if (env_steps < next_validation_steps_) return;
+  start_at(env_steps);
+  const EvaluationResult r = validator_.run(current, env::mix_seed(config_.seed(), env_steps));
+  append("validation", "current", current.version, env_steps, r);
+  spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
+               env_steps, current.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
+  if (!best_.have || r.average_return > best_.validation.average_return) {
+    best_.have = true;
+    best_.version = current.version;
+    best_.env_steps = env_steps;
+    best_.validation = r;
+    best_.parameters.assign(current.flat, current.flat + current.size);
+  }
+}
+
+void EvaluationSchedule::final_test(const methods::ParameterView& current, uint64_t env_steps) {
+  const uint64_t seed = final_test_seed(config_);
+  const EvaluationResult final_r = tester_.run(current, seed);
+  append("test", "final", current.version, env_steps, final_r);
+  auto result_json = [](const EvaluationResult& r) {
+    std::ostringstream o;
+    o << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << r.success_rate
+      << ", \"average_return\": " << r.average_return << ", \"episode_length\": " << r.episode_length
+      << ", \"rooms_reached\": " << r.rooms_reached << "}";
+    return o.str();
+  };
+  std::ostringstream json;
+  json << "{\"run\": \"" << config_.name() << "\", \"env_steps\": " << env_steps << ", \"elapsed_s\": " << elapsed_s_()
+       << ", \"final\": {\"version\": " << current.version << ", \"test\": " << result_json(final_r) << "}";
+  if (best_.have) {
+    methods::ParameterView best = current;
+    best.version = best_.version;
+    best.flat = best_.parameters.data();
+    const EvaluationResult best_r = tester_.run(best, seed);
+    append("test", "best_validation", best_.version, best_.env_steps, best_r);
+    json << ", \"best\": {\"version\": " << best_.version << ", \"env_steps\": " << best_.env_steps
+         << ", \"validation\": " << result_json(best_.validation) << ", \"test\": " << result_json(best_r) << "}";
+  }
+  json << "}\n";
+  const std::string path = run_dir_ + "/evaluation.json";
+  std::ofstream(path + ".tmp") << json.str();
+  fs::rename(path + ".tmp", path);
+  spdlog::info("test: final success {:.3f}, return {:.3f}; written to {}", final_r.success_rate,
+               final_r.average_return, path);
+}
+
+void EvaluationSchedule::append_checkpoint_state(std::vector<rollout::NamedArray>* state) const {
+  if (!best_.have) return;
+  std::vector<float> b;
+  rollout::append_count(best_.version, b);
+  rollout::append_count(best_.env_steps, b);
+  b.push_back(static_cast<float>(best_.validation.episodes));
+  b.push_back(static_cast<float>(best_.validation.success_rate));
+  b.push_back(static_cast<float>(best_.validation.average_return));
+  b.push_back(static_cast<float>(best_.validation.episode_length));
+  b.push_back(static_cast<float>(best_.validation.rooms_reached));
+  state->push_back({"evaluation.best", {static_cast<int64_t>(b.size())}, b});
+  state->push_back({"evaluation.best_parameters", {static_cast<int64_t>(best_.parameters.size())}, best_.parameters});
+}
+
+void EvaluationSchedule::restore(const std::vector<rollout::NamedArray>& state, int64_t parameter_count) {
+  for (const auto& a : state) {
+    // 8 values before rooms_reached was recorded, 9 since.
+    if (a.name == "evaluation.best" && (a.values.size() == 8 || a.values.size() == 9)) {
+      const auto& b = a.values;
+      best_.have = true;
+      best_.version = rollout::read_count(&b[0]);
+      best_.env_steps = rollout::read_count(&b[2]);
+      best_.validation = {static_cast<int>(b[4]), b[5], b[6], b[7], b.size() == 9 ? b[8] : 0.0};
+    } else if (a.name == "evaluation.best_parameters") {
+      best_.parameters = a.values;
+    }
+  }
+  if (best_.have && static_cast<int64_t>(best_.parameters.size()) != parameter_count) best_ = {};
+}
+
+}  // namespace irvic::learner

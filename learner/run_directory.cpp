@@ -1,0 +1,81 @@
+#include "learner/run_directory.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+
+#include "common/config/run_config.h"
+#include "learner/checkpoints.h"
+
+namespace irvic::learner {
+namespace fs = std::filesystem;
+namespace {
+
+std::string read_or_create_run_id(const std::string& run_dir) {
+  const std::string path = run_dir + "/run_id";
+  std::ifstream in(path);
+  std::string id;
+  if (in && std::getline(in, id) && !id.empty()) return id;
+  std::random_device rd;
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%08x%08x", rd(), rd());
+  id = buf;
+  std::ofstream(path) << id << "\n";
+  return id;
+}
+
+// Non-finite parameters would replace a good checkpoint (or artifact) with
+// one nothing can resume or transfer from.
+void require_finite(const wire::CheckpointData& data, const std::string& what) {
+  if (!std::all_of(data.parameters.begin(), data.parameters.end(), [](float v) { return std::isfinite(v); })) {
+    throw std::runtime_error("not writing " + what + " v" + std::to_string(data.version) +
+                             ": its parameters are not finite; the ones before it are kept");
+  }
+}
+
+}  // namespace
+
+RunDirectory::RunDirectory(std::string path) : path_(std::move(path)) {
+  fs::create_directories(path_);
+  lock_ = std::make_unique<RunDirLock>(path_);
+  run_id_ = read_or_create_run_id(path_);
+}
+
+std::optional<wire::CheckpointData> RunDirectory::latest_checkpoint(std::string* loaded_path) const {
+  return load_latest_checkpoint(path_ + "/checkpoints", loaded_path);
+}
+
+std::string RunDirectory::write_checkpoint(const wire::CheckpointData& data, int keep) const {
+  require_finite(data, "checkpoint");
+  return learner::write_checkpoint(path_ + "/checkpoints", data, keep);
+}
+
+void RunDirectory::write_artifact(const wire::CheckpointData& data, const std::string& description) const {
+  require_finite(data, "transfer artifact");
+  const std::string dir = path_ + "/artifact";
+  learner::write_checkpoint(dir, data, 1);
+  const std::string json = dir + "/artifact.json";
+  {
+    std::ofstream f(json + ".tmp");
+    f << "{\"version\": " << data.version << ", \"env_steps\": " << data.env_steps << ", \"method\": " << description
+      << "}\n";
+  }
+  fs::rename(json + ".tmp", json);
+  spdlog::info("transfer artifact v{}: {}", data.version, description);
+}
+
+void RunDirectory::save_config(const proto::RunConfig& config) const {
+  config::save_run_config(config, path_ + "/config.pbtxt");
+}
+
+void RunDirectory::write_endpoint(const std::string& endpoint) const {
+  std::ofstream(path_ + "/endpoint") << endpoint << "\n";
+}
+
+}  // namespace irvic::learner

@@ -1,0 +1,43 @@
+#pragma once
+// A learner's run directory, and the only code that writes it besides the
+// metrics and evaluation logs: the lock (one learner per run), the run id
+// actors must name, config.pbtxt, the endpoint file, checkpoints/ and the
+// transfer artifact/. Parameters that are not finite are never written over
+// good ones.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common/wire/checkpoint_codec.h"
+#include "irvic/config.pb.h"
+#include "learner/run_dir_lock.h"
+
+namespace irvic::learner {
+
+class RunDirectory {
+ public:
+  // Creates the directory, takes its lock (throws if another learner holds
+  // it) and reads its run id, or makes one for a new run.
+  explicit RunDirectory(std::string path);
+
+  const std::string& path() const { return path_; }
+  const std::string& run_id() const { return run_id_; }
+
+  // The newest readable checkpoint, if any; its path in *loaded_path.
+  std::optional<wire::CheckpointData> latest_checkpoint(std::string* loaded_path) const;
+  // checkpoints/ckpt-<version>.pb, the newest `keep` kept; returns its path.
+  std::string write_checkpoint(const wire::CheckpointData& data, int keep) const;
+  // The best parameters so far for transfer: artifact/{ckpt-<version>.pb,artifact.json},
+  // `description` a JSON value saying why they are the best.
+  void write_artifact(const wire::CheckpointData& data, const std::string& description) const;
+  void save_config(const proto::RunConfig& config) const;
+  // Where the learner listens, for launch scripts and irvic-stats.
+  void write_endpoint(const std::string& endpoint) const;
+
+ private:
+  std::string path_;
+  std::unique_ptr<RunDirLock> lock_;
+  std::string run_id_;
+};
+
+}  // namespace irvic::learner

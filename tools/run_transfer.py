@@ -53,7 +53,13 @@ PRETRAINED = {
 # 4), except where our frozen model's bonus has another scale than the
 # authors'. There kappa was picked as the paper did (best sample complexity on
 # the transfer task), on the N5S4 validation layouts, best validation
-# success per seed, and kept for N3S4. In the authors' setup, with the N2S6
+# success per seed, and kept for N3S4. IR-VIC on N5S4 with our D4 (the
+# config), the N2S6 encoder pretrained 2026-12-17 on the Intel machine (K 7,
+# 1.58 nats; results/encoders/), seeds 1-3 (tools/run_ablation.py --env n5s4
+# --method irvic --rows authors-minus-D4 --seeds 3 --set
+# method.goal.bonus.kappa=K --tag kappaK-encoder-intel):
+#   IR-VIC   0.03: 0.99 / 1.00 / 1.00   0.1: 0.23 / 0.27 / 0.88   0.2: 0.32 / 0.23 / 0.27
+# Before, in the authors' setup (64 envs), with the N2S6
 # encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
 # --env n5s4 --method irvic --rows authors --seeds 5 --set
 # method.goal.bonus.kappa=K --tag kappaK, results/ablation/n5s4-irvic.md):
@@ -83,7 +89,7 @@ PRETRAINED = {
 # b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
 # 0.1 as on N5S4.
 METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.2, "n5s4": 0.2, "n6s25": 0.03}),
+    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.03}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.07}),
     "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

@@ -335,6 +335,7 @@ std::string Learner::start() {
                  s.version);
   }
   if (s.evaluation) s.evaluation->start_at(s.env_steps);
+  if (s.env_steps < s.config.runtime().total_env_steps()) s.run_dir->clear_done();
 
   s.control_endpoint = s.actors->bind(s.config.runtime().learner_url());
   s.run_dir->write_endpoint(s.control_endpoint);
@@ -378,6 +379,13 @@ int Learner::run() {
   }
   if (s.opt.progress) s.progress_line();
   s.checkpoint();
+  if (s.env_steps >= rt.total_env_steps()) {
+    char json[256];
+    std::snprintf(json, sizeof(json), "{\"version\": %llu, \"env_steps\": %llu, \"elapsed_s\": %.1f}\n",
+                  static_cast<unsigned long long>(s.version), static_cast<unsigned long long>(s.env_steps),
+                  s.elapsed());
+    s.run_dir->write_done(json);
+  }
   s.actors->shutdown_actors(reason);
   spdlog::info("run {} ends: {} ({} env steps, version {})", s.config.name(), reason, s.env_steps, s.version);
   return 0;

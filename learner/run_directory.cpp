@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -76,6 +78,21 @@ void RunDirectory::save_config(const proto::RunConfig& config) const {
 
 void RunDirectory::write_endpoint(const std::string& endpoint) const {
   std::ofstream(path_ + "/endpoint") << endpoint << "\n";
+}
+
+void RunDirectory::write_done(const std::string& json) const {
+  const std::string path = path_ + "/done.json";
+  {
+    std::ofstream f(path + ".tmp");
+    f << json;
+    if (!f.flush()) throw std::runtime_error("cannot write " + path + ".tmp: " + std::strerror(errno));
+  }
+  fs::rename(path + ".tmp", path);
+}
+
+void RunDirectory::clear_done() const {
+  std::error_code ec;
+  fs::remove(path_ + "/done.json", ec);
 }
 
 }  // namespace irvic::learner

@@ -1,9 +1,9 @@
 #pragma once
 // A learner's run directory, and the only code that writes it besides the
 // metrics and evaluation logs: the lock (one learner per run), the run id
-// actors must name, config.pbtxt, the endpoint file, checkpoints/ and the
-// transfer artifact/. Parameters that are not finite are never written over
-// good ones.
+// actors must name, config.pbtxt, the endpoint file, checkpoints/, the
+// transfer artifact/ and done.json, the one marker of a finished run.
+// Parameters that are not finite are never written over good ones.
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +33,13 @@ class RunDirectory {
   void save_config(const proto::RunConfig& config) const;
   // Where the learner listens, for launch scripts and irvic-stats.
   void write_endpoint(const std::string& endpoint) const;
+
+  // done.json: the run reached its step budget, written last (after the
+  // final checkpoint and test), so every tool and runner tells a finished
+  // run by this file alone. `json` is its content.
+  void write_done(const std::string& json) const;
+  // A resumed run whose budget was raised is not finished any more.
+  void clear_done() const;
 
  private:
   std::string path_;

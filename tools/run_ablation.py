@@ -12,7 +12,7 @@ jobs (tools/run_transfer.py's run_job: deploy/launch.sh, learner + 2 actor proce
 
 Finished jobs are archived under results/jobs/ (tools/run_transfer.py). Every row spells out all ten settings (ours or the authors'), so a row means the same
 whatever the committed config's defaults are. --set with --tag T runs a variant of each
-row as row "ROW+T" (its overrides are kept in the row's sets.txt). Finished jobs (evaluation.json present) are
+row as row "ROW+T" (its overrides are kept in the row's sets.txt). Finished jobs (done.json present) are
 not run again; an interrupted one resumes. Writes <results>/<env>-<method>.md and .csv: per
 row, test success of the best-by-validation and of the final parameters, the running best
 of validation success (the authors' protocol, transfer_gap.md D7), rooms reached, wall time.

@@ -45,7 +45,8 @@ for entry in "${runs[@]}"; do
   IFS='|' read -r name config extra <<< "$entry"
   if [ ${#only[@]} -gt 0 ] && [[ ! " ${only[*]} " =~ " $name " ]]; then continue; fi
   dir="$out/$name"
-  if grep -q "the step budget is reached" "$dir/learner.log" 2>/dev/null; then
+  # done.json marks a finished run (runs from before it: the log's last words).
+  if [ -f "$dir/done.json" ] || grep -q "the step budget is reached" "$dir/learner.log" 2>/dev/null; then
     echo "== $name: done before, skipped"
   else
     echo "== $name: training ($config $extra)"

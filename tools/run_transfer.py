@@ -11,9 +11,9 @@ and learning curves from the runs' held-out evaluations.
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
 configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A
-finished job's results (evaluation.json and .csv, wall_s, config.pbtxt) are
+finished job's results (done.json, evaluation.json and .csv, wall_s, config.pbtxt) are
 copied to results/jobs/ (mirroring runs/), which is committed: a job whose
-evaluation.json is in its run dir or there is not run again, so the table can
+done.json is in its run dir or there is not run again, so the table can
 be filled over several sessions or machines; an interrupted one resumes from
 its checkpoint. Missing pretraining artifacts (IR-VIC, DIAYN)
 are made first with tools/run_option_results.sh. `--scale` multiplies the step
@@ -114,7 +114,13 @@ PAPER = {
 # runs/), committed, so that a later session or machine skips the job and the
 # tables still count it when runs/ is gone.
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
-ARCHIVED_FILES = ("evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt", "cpu")
+ARCHIVED_FILES = ("done.json", "evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt", "cpu")
+
+
+def finished(d):
+    """Whether run dir d reached its step budget: the learner's done.json (jobs
+    archived before it existed: their evaluation.json, written at the end too)."""
+    return os.path.exists(os.path.join(d, "done.json")) or os.path.exists(os.path.join(d, "evaluation.json"))
 
 
 def cpu_model():
@@ -144,15 +150,14 @@ def archive_dir(d):
 def archive_if_missing(d):
     """Archives a finished run dir's results unless they already are."""
     a = archive_dir(d)
-    if a and os.path.exists(os.path.join(d, "evaluation.json")) and not os.path.exists(
-            os.path.join(a, "evaluation.json")):
+    if a and finished(d) and not finished(a):
         archive(d)
 
 
 def result_dir(d):
-    """The directory holding a finished job's evaluation.json (the run dir, else its archive), or None."""
+    """The directory holding a finished job's results (the run dir, else its archive), or None."""
     for c in (d, archive_dir(d)):
-        if c and os.path.exists(os.path.join(c, "evaluation.json")):
+        if c and finished(c):
             return c
     return None
 
@@ -193,22 +198,33 @@ def pretrain(names):
 ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
 
 
+def pretraining_finished(d):
+    """A pretraining run that reached its budget: done.json (runs from before it: the log's last words)."""
+    if os.path.exists(os.path.join(d, "done.json")):
+        return True
+    log = os.path.join(d, "learner.log")
+    return os.path.exists(log) and "the step budget is reached" in open(log, errors="replace").read()
+
+
 def encoder_run(name):
     """The finished pretraining run dir serving as encoder NAME (runs/options, else its archive), or None."""
-    for base in (os.path.join(ROOT, "runs/options"), ENCODER_ARCHIVE):
-        if os.path.exists(os.path.join(base, name, "artifact", "artifact.json")):
-            return os.path.join(base, name)
+    run, kept = os.path.join(ROOT, "runs/options", name), os.path.join(ENCODER_ARCHIVE, name)
+    if pretraining_finished(run) and os.path.exists(os.path.join(run, "artifact", "artifact.json")):
+        return run
+    if os.path.exists(os.path.join(kept, "artifact", "artifact.json")):  # archived only when finished
+        return kept
     return None
 
 
 def archive_encoder(name):
     """Copies runs/options/NAME's config and artifact to results/encoders/NAME unless already there."""
     src, dst = os.path.join(ROOT, "runs/options", name), os.path.join(ENCODER_ARCHIVE, name)
-    if os.path.exists(os.path.join(dst, "artifact", "artifact.json")) or not os.path.exists(
-            os.path.join(src, "artifact", "artifact.json")):
+    if os.path.exists(os.path.join(dst, "artifact", "artifact.json")) or not pretraining_finished(src):
         return
     os.makedirs(dst, exist_ok=True)
     shutil.copyfile(os.path.join(src, "config.pbtxt"), os.path.join(dst, "config.pbtxt"))
+    if os.path.exists(os.path.join(src, "done.json")):
+        shutil.copyfile(os.path.join(src, "done.json"), os.path.join(dst, "done.json"))
     shutil.copytree(os.path.join(src, "artifact"), os.path.join(dst, "artifact"))
     with open(os.path.join(dst, "cpu"), "w") as f:
         f.write(cpu_model() + "\n")
@@ -257,7 +273,7 @@ def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
     with open(os.path.join(d, "launch.log"), "a") as log:
         rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
     wall = time.time() - start
-    if rc != 0 or not os.path.exists(os.path.join(d, "evaluation.json")):
+    if rc != 0 or not finished(d):
         raise RuntimeError(f"{d} failed (exit {rc}); see {d}/launch.log and {d}/learner.log")
     with open(os.path.join(d, "wall_s"), "w") as f:
         f.write(f"{wall:.1f}\n")

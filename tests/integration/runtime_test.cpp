@@ -189,6 +189,7 @@ TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
   const std::string log = read_text(run_dir_ + "/learner.log");
   EXPECT_NE(log.find("actor 1 timed out"), std::string::npos) << log;
   EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(run_dir_ + "/done.json")) << "a finished run is marked done";
 }
 
 TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes) {
@@ -219,6 +220,8 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   const std::string log = read_text(run_dir_ + "/learner-restarted.log");
   EXPECT_NE(log.find("version " + std::to_string(saved) + ","), std::string::npos) << log;
   EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
+  EXPECT_NE(read_text(run_dir_ + "/done.json").find("\"env_steps\": 25"), std::string::npos)
+      << "done.json after the resumed run's budget";
   EXPECT_NE(log.find("removed 1 shared-memory segment(s) left by earlier learners"), std::string::npos)
       << "the killed learner's segment is cleaned up: " << log;
   EXPECT_EQ(a0->wait(20), 0) << "the actors survived the learner restart and were told to exit";

@@ -123,3 +123,14 @@ TEST(MetricsLog, AResumeCutsTheRowsAfterItsCheckpointAndAPartialLine) {
             "{\"version\": 1, \"loss\": 0.5}\n{\"version\": 2, \"loss\": 0.25}\n{\"version\": 3, \"loss\": 0.75}\n");
   fs::remove_all(dir);
 }
+
+// done.json is the one marker of a finished run: a run started again short
+// of its budget (say, with total_env_steps raised) is not finished any more.
+TEST(RunDirDone, ALearnerStartedShortOfItsBudgetRemovesTheDoneMarker) {
+  const std::string dir = fresh_dir("run_dir_done");
+  std::ofstream(dir + "/done.json") << "{\"version\": 3, \"env_steps\": 960, \"elapsed_s\": 1.0}\n";
+  learner::Learner l(options(dir, "inproc://done-marker"));
+  l.start();
+  EXPECT_FALSE(fs::exists(dir + "/done.json"));
+  fs::remove_all(dir);
+}

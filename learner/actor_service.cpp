@@ -179,9 +179,10 @@ void ActorService::on_hello(const net::Received& msg, const proto::Hello& h) {
     ++rejected_["repeated_hello"];
     return;
   }
-  if (!known && actors_.size() >= kMaxActors) {
+  if (!known && actors_.size() >= static_cast<size_t>(config_.runtime().max_actors())) {
     reject(msg.peer, "too_many_actors",
-           "fatal: this learner has its maximum of " + std::to_string(kMaxActors) + " actors");
+           "fatal: this learner has its maximum of " + std::to_string(config_.runtime().max_actors()) +
+               " actors (runtime.max_actors)");
     return;
   }
   bool replaced = false;

@@ -33,8 +33,6 @@ namespace irvic::learner {
 constexpr double kMinCreditDeadline_s = 5.0;
 // Before an actor's first rollout (its envs are still being built): the deadline.
 constexpr double kFirstCreditDeadline_s = 10.0;
-// Actors one learner admits: bounds the registry and the per-peer socket queues.
-constexpr size_t kMaxActors = 1024;
 
 struct ActorServiceOptions {
   const proto::RunConfig* config = nullptr;  // sent in every welcome

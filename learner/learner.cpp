@@ -82,6 +82,7 @@ struct Learner::State {
   double elapsed_before_s = 0.0;  // from earlier runs of this run dir
   double started_s = 0.0;
   double last_checkpoint_s = 0.0;
+  uint64_t last_checkpoint_updates = 0;
   double last_progress_s = 0.0;
   double last_housekeeping_s = 0.0;
   double last_update_end_s = 0.0;
@@ -236,6 +237,7 @@ struct Learner::State {
     const std::string path = run_dir->write_checkpoint(checkpoint_data(), config.runtime().keep_checkpoints());
     metrics->flush();
     last_checkpoint_s = now_s();
+    last_checkpoint_updates = updates;
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
   }
 
@@ -247,6 +249,7 @@ struct Learner::State {
       checkpoint();
     } catch (const std::exception& e) {
       last_checkpoint_s = now_s();
+      last_checkpoint_updates = updates;
       spdlog::error("{}; training goes on from v{}, the checkpoints before it are kept; free space under {}",
                     e.what(), version, run_dir->path());
     }
@@ -265,6 +268,7 @@ struct Learner::State {
     version = d->version;
     env_steps = d->env_steps;
     updates = d->updates;
+    last_checkpoint_updates = updates;
     actors->restore_counters(d->episodes, d->dropped_rollouts);
     actors->set_version(version);
     elapsed_before_s = d->elapsed_s;
@@ -374,7 +378,9 @@ int Learner::run() {
       s.actors->housekeeping(now, now - s.last_busy_end_s);
       s.last_housekeeping_s = now;
     }
-    if (now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.periodic_checkpoint();
+    const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
+                             s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
+    if (updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.periodic_checkpoint();
     if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
   }
   if (s.opt.progress) s.progress_line();

@@ -339,3 +339,24 @@ TEST_F(RuntimeTest, LaunchScriptWithCurveAdmitsItsActorsAndRefusesOthersWithARea
   ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
   EXPECT_GE(last_version(run_dir_), 900u) << "the run reached its budget";
 }
+
+// runtime.checkpoint_interval_updates: a checkpoint every N updates besides
+// the timed ones, so a kill redoes at most N updates.
+TEST_F(RuntimeTest, ACheckpointIntervalInUpdatesWritesOneEveryNUpdates) {
+  const std::string dir = run_dir_ + "/every-40";
+  Process l({kBin + "/irvic-learner", "--config", kConfig, "--run-dir", dir, "--set",
+             "runtime.learner_url=inproc://every-40", "--embedded-actors", "2", "--set", "runtime.min_actors=2",
+             "--set", "runtime.total_env_steps=60000", "--set", "runtime.checkpoint_interval_updates=40", "--set",
+             "runtime.checkpoint_interval_s=3600", "--set", "runtime.keep_checkpoints=1000", "--quiet"},
+            run_dir_ + "/every-40.log");
+  ASSERT_EQ(l.wait(240), 0) << read_text(run_dir_ + "/every-40.log");
+  std::vector<uint64_t> versions;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints")) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, std::regex(R"(ckpt-(\d+)\.pb)"))) versions.push_back(std::stoull(m[1]));
+  }
+  std::sort(versions.begin(), versions.end());
+  ASSERT_GE(versions.size(), 3u);
+  for (size_t i = 0; i + 1 < versions.size(); ++i) EXPECT_EQ(versions[i], 40 * (i + 1)) << "checkpoint " << i;
+}

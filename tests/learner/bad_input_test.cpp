@@ -22,7 +22,8 @@ class LearnerUnderAttack : public ::testing::Test {
     run_dir_ = (std::filesystem::temp_directory_path() / ("irvic_bad_input_" + std::to_string(::getpid()))).string();
     std::filesystem::remove_all(run_dir_);
     auto cfg = config::parse_run_config(
-        "env { name: 'MultiRoom-N2-S4-V3' } runtime { learner_url: 'inproc://bad-input' max_message_bytes: 65536 }",
+        "env { name: 'MultiRoom-N2-S4-V3' } runtime { learner_url: 'inproc://bad-input' max_message_bytes: 65536 "
+        "max_actors: 2 }",
         "test");
     learner::LearnerOptions opt;
     opt.config = cfg;
@@ -186,4 +187,26 @@ TEST_F(LearnerUnderAttack, AHelloFloodFromOneSocketGetsOneWelcomeASecond) {
   const proto::StatsReply s = stats();
   EXPECT_EQ(counter(s.rejected(), "repeated_hello"), 69u);
   EXPECT_EQ(s.actors_size(), 1);
+}
+
+// runtime.max_actors bounds the registry: a new peer beyond it is refused for
+// good (a fatal reject ends the actor), the actors already in keep their place.
+TEST_F(LearnerUnderAttack, ANewActorBeyondMaxActorsIsRefusedWithAFatalReject) {
+  net::ControlClient second, third;
+  second.connect(endpoint_);
+  third.connect(endpoint_);
+  std::vector<net::ControlClient*> clients = {&client_, &second, &third};
+  for (size_t i = 0; i < clients.size(); ++i) {
+    proto::Envelope hello = wire::make_envelope("");
+    hello.mutable_hello()->set_actor_incarnation(100 + i);
+    hello.mutable_hello()->set_num_envs(4);
+    clients[i]->send(wire::encode_envelope(hello));
+    if (i < 2) receive(proto::Envelope::kWelcome, *clients[i]);
+  }
+  const proto::Envelope reject = receive(proto::Envelope::kReject, third);
+  EXPECT_EQ(reject.reject().reason().rfind("fatal: ", 0), 0u) << reject.reject().reason();
+  EXPECT_NE(reject.reject().reason().find("runtime.max_actors"), std::string::npos) << reject.reject().reason();
+  const proto::StatsReply s = stats();
+  EXPECT_EQ(counter(s.rejected(), "too_many_actors"), 1u);
+  EXPECT_EQ(s.actors_size(), 2);
 }

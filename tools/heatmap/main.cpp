@@ -27,6 +27,7 @@
 #include "common/config/run_config.h"
 #include "common/env/encoding.h"
 #include "common/env/env.h"
+#include "common/methods/a2c.h"
 #include "common/methods/option_schedules.h"
 #include "common/models/flat_parameters.h"
 #include "common/models/option_nets.h"
@@ -256,16 +257,7 @@ int main(int argc, char** argv) {
               sums[omega[b]].at(cell) += inf[b];
               visits[omega[b]].at(cell) += 1.0;
             }
-            const double u = rng.uniform01();
-            double cum = 0.0;
-            int a = env::kNumActions - 1;
-            for (int i = 0; i < env::kNumActions; ++i) {
-              cum += std::exp(lp[b * env::kNumActions + i]);
-              if (u < cum) {
-                a = i;
-                break;
-              }
-            }
+            const int a = methods::sample_categorical(lp + b * env::kNumActions, env::kNumActions, rng.uniform01());
             envs[b].step(static_cast<env::Action>(a));
           }
           if (diayn) {

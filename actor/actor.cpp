@@ -9,6 +9,7 @@
 
 #include "actor/rollout_recorder.h"
 #include "common/config/run_config.h"
+#include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
 #include "common/methods/method.h"
 #include "common/net/shared_parameters.h"
@@ -166,13 +167,13 @@ struct Actor::State {
       vo.spec = config::env_spec(config);
       vo.num_envs = m;
       vo.layouts = config::layout_choice(config);
-      vo.seed = env::mix_seed(config.seed(), 1000 + static_cast<uint64_t>(actor_id));
+      vo.seed = env::seed_streams::actor_envs(config.seed(), actor_id);
       envs = std::make_unique<env::VectorEnv>(vo);
       envs->reset_all();
       // Decoded once: the frozen model never changes during a run.
       std::unique_ptr<bonus::FrozenModel> frozen;
       if (w.has_frozen_model()) frozen = std::make_unique<bonus::FrozenModel>(wire::decode_frozen_model(w.frozen_model()));
-      policy = methods::make_actor_policy(config, m, env::mix_seed(config.seed(), 2000 + static_cast<uint64_t>(actor_id)),
+      policy = methods::make_actor_policy(config, m, env::seed_streams::actor_policy(config.seed(), actor_id),
                                           frozen.get());
       auto specs = rollout::common_fields(vo.spec.view_size);
       for (auto& f : policy->extra_fields()) specs.push_back(f);

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/env/random.h"
+#include "common/env/seed_streams.h"
 
 namespace irvic::learner {
 namespace fs = std::filesystem;
@@ -46,7 +46,7 @@ void EvaluationSchedule::append(const std::string& split, const std::string& par
 void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, uint64_t env_steps) {
   if (env_steps < next_validation_steps_) return;
   start_at(env_steps);
-  const EvaluationResult r = validator_.run(current, env::mix_seed(config_.seed(), env_steps));
+  const EvaluationResult r = validator_.run(current, env::seed_streams::validation_actions(config_.seed(), env_steps));
   append("validation", "current", current.version, env_steps, r);
   spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
                env_steps, current.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);

@@ -4,19 +4,20 @@
 #include <vector>
 
 #include "common/config/run_config.h"
+#include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
 
 namespace irvic::learner {
 
-uint64_t final_test_seed(const proto::RunConfig& config) { return env::mix_seed(config.seed(), 1u << 30); }
+uint64_t final_test_seed(const proto::RunConfig& config) { return env::seed_streams::final_test_actions(config.seed()); }
 
 Evaluator::Evaluator(const proto::RunConfig& config, env::LayoutSplit split)
     : Evaluator(config, config::evaluation_layout_choice(config, split)) {
-  env_seed_ = env::mix_seed(config_.seed(), 9000 + static_cast<uint64_t>(split));
+  env_seed_ = env::seed_streams::evaluation_envs(config_.seed(), static_cast<int>(split));
 }
 
 Evaluator::Evaluator(const proto::RunConfig& config, const env::LayoutChoice& layouts)
-    : config_(config), layouts_(layouts), env_seed_(env::mix_seed(config.seed(), 9100)) {
+    : config_(config), layouts_(layouts), env_seed_(env::seed_streams::listed_evaluation_envs(config.seed())) {
   // The task itself: no random cut-off (a training device, transfer_gap.md D10).
   config_.mutable_env()->set_random_cutoff_prob(0.0f);
   // The policy acts without the bonus: it needs neither the frozen model nor counts.

@@ -7,6 +7,7 @@
 
 #include "common/bonus/state_bonus.h"
 #include "common/config/run_config.h"
+#include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
 #include "common/methods/option_schedules.h"
 #include "learner/checkpoints.h"
@@ -31,10 +32,10 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
         vo.spec = config::env_spec(config);
         vo.num_envs = 256;
         vo.layouts = config::layout_choice(config);
-        vo.seed = env::mix_seed(config.seed(), 31);
+        vo.seed = env::seed_streams::random_network_rescale_envs(config.seed());
         env::VectorEnv envs(vo);
         envs.reset_all();
-        env::Rng rng(env::mix_seed(config.seed(), 32));
+        env::Rng rng(env::seed_streams::random_network_rescale_actions(config.seed()));
         std::vector<int32_t> actions(256);
         std::vector<float> observations;
         for (int t = 0; t < 20; ++t) {

@@ -9,6 +9,7 @@
 
 #include "common/config/run_config.h"
 #include "common/env/random.h"
+#include "common/env/seed_streams.h"
 #include "common/methods/method.h"
 #include "common/system/clock.h"
 #include "common/wire/frozen_model_codec.h"
@@ -303,7 +304,7 @@ Learner::~Learner() = default;
 std::string Learner::start() {
   State& s = *s_;
   s.run_dir = std::make_unique<RunDirectory>(s.opt.run_dir);
-  s.rng.seed_with(env::mix_seed(s.config.seed(), 7));
+  s.rng.seed_with(env::seed_streams::learner(s.config.seed()));
   s.episode_window = EpisodeWindow(s.config.runtime().episode_window());
   s.method = methods::make_learner_method(s.config);
   auto fields = rollout::common_fields(config::env_spec(s.config).view_size);

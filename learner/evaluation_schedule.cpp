@@ -90,34 +90,28 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
                final_r.average_return, path);
 }
 
-void EvaluationSchedule::append_checkpoint_state(std::vector<rollout::NamedArray>* state) const {
-  if (!best_.have) return;
-  std::vector<float> b;
-  rollout::append_count(best_.version, b);
-  rollout::append_count(best_.env_steps, b);
-  b.push_back(static_cast<float>(best_.validation.episodes));
-  b.push_back(static_cast<float>(best_.validation.success_rate));
-  b.push_back(static_cast<float>(best_.validation.average_return));
-  b.push_back(static_cast<float>(best_.validation.episode_length));
-  b.push_back(static_cast<float>(best_.validation.rooms_reached));
-  state->push_back({"evaluation.best", {static_cast<int64_t>(b.size())}, b});
-  state->push_back({"evaluation.best_parameters", {static_cast<int64_t>(best_.parameters.size())}, best_.parameters});
+std::optional<wire::BestByValidation> EvaluationSchedule::checkpoint_state() const {
+  if (!best_.have) return std::nullopt;
+  wire::BestByValidation b;
+  b.version = best_.version;
+  b.env_steps = best_.env_steps;
+  b.episodes = best_.validation.episodes;
+  b.success_rate = best_.validation.success_rate;
+  b.average_return = best_.validation.average_return;
+  b.episode_length = best_.validation.episode_length;
+  b.rooms_reached = best_.validation.rooms_reached;
+  b.parameters = best_.parameters;
+  return b;
 }
 
-void EvaluationSchedule::restore(const std::vector<rollout::NamedArray>& state, int64_t parameter_count) {
-  for (const auto& a : state) {
-    // 8 values before rooms_reached was recorded, 9 since.
-    if (a.name == "evaluation.best" && (a.values.size() == 8 || a.values.size() == 9)) {
-      const auto& b = a.values;
-      best_.have = true;
-      best_.version = rollout::read_count(&b[0]);
-      best_.env_steps = rollout::read_count(&b[2]);
-      best_.validation = {static_cast<int>(b[4]), b[5], b[6], b[7], b.size() == 9 ? b[8] : 0.0};
-    } else if (a.name == "evaluation.best_parameters") {
-      best_.parameters = a.values;
-    }
-  }
-  if (best_.have && static_cast<int64_t>(best_.parameters.size()) != parameter_count) best_ = {};
+void EvaluationSchedule::restore(const std::optional<wire::BestByValidation>& best, int64_t parameter_count) {
+  if (!best || static_cast<int64_t>(best->parameters.size()) != parameter_count) return;
+  best_.have = true;
+  best_.version = best->version;
+  best_.env_steps = best->env_steps;
+  best_.validation = {best->episodes, best->success_rate, best->average_return, best->episode_length,
+                      best->rooms_reached};
+  best_.parameters = best->parameters;
 }
 
 }  // namespace irvic::learner

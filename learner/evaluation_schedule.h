@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/methods/method.h"
+#include "common/wire/checkpoint_codec.h"
 #include "learner/evaluator.h"
 
 namespace irvic::learner {
@@ -30,9 +32,10 @@ class EvaluationSchedule {
   // The final parameters (`current`) and the best on the test layouts.
   void final_test(const methods::ParameterView& current, uint64_t env_steps);
 
-  // The best so far, for the checkpoint, and back from one.
-  void append_checkpoint_state(std::vector<rollout::NamedArray>* state) const;
-  void restore(const std::vector<rollout::NamedArray>& state, int64_t parameter_count);
+  // The best so far, for the checkpoint, and back from one (ignored when its
+  // parameters are not the model's size).
+  std::optional<wire::BestByValidation> checkpoint_state() const;
+  void restore(const std::optional<wire::BestByValidation>& best, int64_t parameter_count);
 
  private:
   EvaluationSchedule(const proto::RunConfig& config, std::string run_dir, std::function<double()> elapsed_s);

@@ -227,7 +227,7 @@ struct Learner::State {
     d.model_signature = method->model_signature();
     d.parameters.assign(method->parameters(), method->parameters() + method->parameter_count());
     d.method_state = method->checkpoint_state();
-    if (evaluation) evaluation->append_checkpoint_state(&d.method_state);
+    if (evaluation) d.best_by_validation = evaluation->checkpoint_state();
     d.config_text = config::to_text(config);
     const auto st = rng.state();
     for (int i = 0; i < 4; ++i) d.rng_state[i] = st.s[i];
@@ -265,7 +265,7 @@ struct Learner::State {
                                " holds a different model than this config builds; use a new run dir");
     }
     method->restore(d->parameters, d->method_state);
-    if (evaluation) evaluation->restore(d->method_state, method->parameter_count());
+    if (evaluation) evaluation->restore(d->best_by_validation, method->parameter_count());
     version = d->version;
     env_steps = d->env_steps;
     updates = d->updates;

@@ -1,9 +1,40 @@
 #include "common/wire/checkpoint_codec.h"
 
+#include <algorithm>
+
 #include "common/wire/tensor_codec.h"
 #include "irvic/checkpoint.pb.h"
 
 namespace irvic::wire {
+namespace {
+
+// Before best_by_validation: "evaluation.best" = [version (2 floats),
+// env steps (2 floats), episodes, success, return, length(, rooms reached)]
+// and "evaluation.best_parameters" in method_state.
+void read_legacy_best(CheckpointData& d) {
+  auto& state = d.method_state;
+  const auto summary = std::find_if(state.begin(), state.end(), [](const auto& a) { return a.name == "evaluation.best"; });
+  const auto params =
+      std::find_if(state.begin(), state.end(), [](const auto& a) { return a.name == "evaluation.best_parameters"; });
+  if (summary != state.end() && params != state.end() && (summary->values.size() == 8 || summary->values.size() == 9)) {
+    const auto& v = summary->values;
+    BestByValidation b;
+    b.version = rollout::read_count(&v[0]);
+    b.env_steps = rollout::read_count(&v[2]);
+    b.episodes = static_cast<int>(v[4]);
+    b.success_rate = v[5];
+    b.average_return = v[6];
+    b.episode_length = v[7];
+    b.rooms_reached = v.size() == 9 ? v[8] : 0.0;
+    b.parameters = params->values;
+    d.best_by_validation = std::move(b);
+  }
+  state.erase(std::remove_if(state.begin(), state.end(),
+                             [](const auto& a) { return a.name == "evaluation.best" || a.name == "evaluation.best_parameters"; }),
+              state.end());
+}
+
+}  // namespace
 
 std::string encode_checkpoint(const CheckpointData& d) {
   proto::Checkpoint c;
@@ -23,6 +54,18 @@ std::string encode_checkpoint(const CheckpointData& d) {
   }
   c.set_config_text(d.config_text);
   for (uint64_t w : d.rng_state) c.add_rng_state(w);
+  if (d.best_by_validation) {
+    const BestByValidation& b = *d.best_by_validation;
+    auto* p = c.mutable_best_by_validation();
+    p->set_version(b.version);
+    p->set_env_steps(b.env_steps);
+    p->set_episodes(b.episodes);
+    p->set_success_rate(b.success_rate);
+    p->set_average_return(b.average_return);
+    p->set_episode_length(b.episode_length);
+    p->set_rooms_reached(b.rooms_reached);
+    encode_tensor(p->mutable_parameters(), {static_cast<int64_t>(b.parameters.size())}, b.parameters.data());
+  }
   std::string out;
   c.SerializeToString(&out);
   return out;
@@ -51,6 +94,22 @@ CheckpointData decode_checkpoint(const std::string& bytes) {
   }
   d.config_text = c.config_text();
   for (int i = 0; i < 4; ++i) d.rng_state[i] = c.rng_state(i);
+  if (c.has_best_by_validation()) {
+    const auto& p = c.best_by_validation();
+    BestByValidation b;
+    b.version = p.version();
+    b.env_steps = p.env_steps();
+    b.episodes = p.episodes();
+    b.success_rate = p.success_rate();
+    b.average_return = p.average_return();
+    b.episode_length = p.episode_length();
+    b.rooms_reached = p.rooms_reached();
+    const auto v = decode_tensor<float>(p.parameters(), "best_by_validation.parameters", {-1});
+    b.parameters.assign(v.data, v.data + v.numel());
+    d.best_by_validation = std::move(b);
+  } else {
+    read_legacy_best(d);
+  }
   return d;
 }
 

@@ -2,12 +2,25 @@
 // Learner checkpoints as bytes (proto/irvic/checkpoint.proto).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/rollout/named_array.h"
 
 namespace irvic::wire {
+
+// Held-out evaluation's best parameters by validation, and that validation.
+struct BestByValidation {
+  uint64_t version = 0;
+  uint64_t env_steps = 0;
+  int episodes = 0;
+  double success_rate = 0.0;
+  double average_return = 0.0;
+  double episode_length = 0.0;
+  double rooms_reached = 0.0;
+  std::vector<float> parameters;
+};
 
 struct CheckpointData {
   std::string run_id;
@@ -22,10 +35,13 @@ struct CheckpointData {
   std::vector<rollout::NamedArray> method_state;
   std::string config_text;
   std::array<uint64_t, 4> rng_state{};
+  std::optional<BestByValidation> best_by_validation;
 };
 
 std::string encode_checkpoint(const CheckpointData& data);
-// Throws WireError for bytes that are not a complete checkpoint.
+// Throws WireError for bytes that are not a complete checkpoint. A checkpoint
+// from before best_by_validation had a field has it read from its
+// method_state arrays (and removed from there).
 CheckpointData decode_checkpoint(const std::string& bytes);
 
 }  // namespace irvic::wire

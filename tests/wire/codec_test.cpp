@@ -234,5 +234,57 @@ TEST(CheckpointCodecTest, RoundTripKeepsEverything) {
   ASSERT_EQ(back.method_state.size(), 1u);
   EXPECT_EQ(back.method_state[0].values, d.method_state[0].values);
   EXPECT_EQ(back.rng_state, d.rng_state);
+  EXPECT_FALSE(back.best_by_validation.has_value());
   EXPECT_THROW(wire::decode_checkpoint("garbage\xff"), wire::WireError);
+}
+
+TEST(CheckpointCodecTest, KeepsTheBestByValidationWithItsCountsAsIntegers) {
+  wire::CheckpointData d;
+  d.version = 5;
+  d.parameters = {1, 2};
+  d.rng_state = {1, 2, 3, 4};
+  wire::BestByValidation b;
+  b.version = (uint64_t{1} << 40) + 3;  // beyond a float's 24 bits
+  b.env_steps = 10000001;
+  b.episodes = 256;
+  b.success_rate = 0.90234375;
+  b.average_return = 0.3145612345678;
+  b.episode_length = 90.08984375;
+  b.rooms_reached = 5.93359375;
+  b.parameters = {0.5f, -0.5f};
+  d.best_by_validation = b;
+  const auto back = wire::decode_checkpoint(wire::encode_checkpoint(d));
+  ASSERT_TRUE(back.best_by_validation.has_value());
+  EXPECT_EQ(back.best_by_validation->version, b.version);
+  EXPECT_EQ(back.best_by_validation->env_steps, b.env_steps);
+  EXPECT_EQ(back.best_by_validation->episodes, 256);
+  EXPECT_EQ(back.best_by_validation->average_return, b.average_return);
+  EXPECT_EQ(back.best_by_validation->rooms_reached, b.rooms_reached);
+  EXPECT_EQ(back.best_by_validation->parameters, b.parameters);
+}
+
+// Checkpoints written before best_by_validation was a field kept it in
+// method_state; they resume with the same best.
+TEST(CheckpointCodecTest, ReadsTheBestByValidationOfAnOlderCheckpointFromItsMethodState) {
+  wire::CheckpointData d;
+  d.version = 5;
+  d.parameters = {1, 2};
+  d.rng_state = {1, 2, 3, 4};
+  std::vector<float> summary;
+  rollout::append_count(1563, summary);
+  rollout::append_count(500160, summary);
+  for (float v : {256.0f, 0.75f, 0.25f, 80.5f, 4.5f}) summary.push_back(v);
+  d.method_state = {{"curriculum", {1}, {4.0f}},
+                    {"evaluation.best", {9}, summary},
+                    {"evaluation.best_parameters", {2}, {0.5f, -0.5f}}};
+  const auto back = wire::decode_checkpoint(wire::encode_checkpoint(d));
+  ASSERT_TRUE(back.best_by_validation.has_value());
+  EXPECT_EQ(back.best_by_validation->version, 1563u);
+  EXPECT_EQ(back.best_by_validation->env_steps, 500160u);
+  EXPECT_EQ(back.best_by_validation->episodes, 256);
+  EXPECT_EQ(back.best_by_validation->success_rate, 0.75);
+  EXPECT_EQ(back.best_by_validation->rooms_reached, 4.5);
+  EXPECT_EQ(back.best_by_validation->parameters, (std::vector<float>{0.5f, -0.5f}));
+  ASSERT_EQ(back.method_state.size(), 1u) << "the method's own state only";
+  EXPECT_EQ(back.method_state[0].name, "curriculum");
 }

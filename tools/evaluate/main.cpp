@@ -111,11 +111,9 @@ int main(int argc, char** argv) {
     method->restore(ckpt->parameters, ckpt->method_state);
     std::vector<float> parameters = ckpt->parameters;
     if (which == "best") {
-      const rollout::NamedArray* best = nullptr;
-      for (const auto& a : ckpt->method_state)
-        if (a.name == "evaluation.best_parameters") best = &a;
-      if (!best) throw std::runtime_error(path + " has no best-by-validation parameters (no validation ran yet)");
-      parameters = best->values;
+      if (!ckpt->best_by_validation)
+        throw std::runtime_error(path + " has no best-by-validation parameters (no validation ran yet)");
+      parameters = ckpt->best_by_validation->parameters;
     }
     methods::ParameterView view;
     view.version = ckpt->version;

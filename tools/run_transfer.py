@@ -59,6 +59,14 @@ PRETRAINED = {
 # --method irvic --rows authors-minus-D4 --seeds 3 --set
 # method.goal.bonus.kappa=K --tag kappaK-encoder-intel):
 #   IR-VIC   0.03: 0.99 / 1.00 / 1.00   0.1: 0.23 / 0.27 / 0.88   0.2: 0.32 / 0.23 / 0.27
+# DIAYN on N5S4 with our D4 and the N2S6 DIAYN encoder pretrained 2026-12-17
+# (K 11; mean bonus 0.015 per step at 0.1, the lost one's 0.017-0.028): 0.1
+# (the Table 1 cell) 72.9 +- 13.8 test success over seeds 1-10, three seeds
+# never leaving a near-uniform policy (entropy 1.4 at the end); 0.3 90.0 +-
+# 10.0 (nine at 1.00; tools/run_ablation.py --env n5s4 --method diayn --rows
+# authors-minus-D4 --seeds 10 --set method.goal.bonus.kappa=0.3 --tag
+# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. To do:
+# DIAYN at 0.3 here and both cells run again.
 # Before, in the authors' setup (64 envs), with the N2S6
 # encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
 # --env n5s4 --method irvic --rows authors --seeds 5 --set

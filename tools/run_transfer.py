@@ -45,7 +45,7 @@ ENVS = {
 # Which pretraining run serves each env (tools/run_option_results.sh names).
 PRETRAINED = {
     "irvic": {"n3s4": "multiroom-n2s6-irvic-b1e-2", "n5s4": "multiroom-n2s6-irvic-b1e-2",
-              "n6s25": "multiroom-n2s10-irvic-b1e-2"},
+              "n6s25": "multiroom-n2s10-irvic-b1e-2-h128-orth"},
     "diayn": {"n3s4": "multiroom-n2s6-diayn", "n5s4": "multiroom-n2s6-diayn", "n6s25": "multiroom-n2s10-diayn"},
     "infobot": {"n3s4": "infobot-multiroom-n2s6", "n5s4": "infobot-multiroom-n2s6", "n6s25": "infobot-multiroom-n2s10"},
 }
@@ -65,8 +65,9 @@ PRETRAINED = {
 # never leaving a near-uniform policy (entropy 1.4 at the end); 0.3 90.0 +-
 # 10.0 (nine at 1.00; tools/run_ablation.py --env n5s4 --method diayn --rows
 # authors-minus-D4 --seeds 10 --set method.goal.bonus.kappa=0.3 --tag
-# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. To do:
-# DIAYN at 0.3 here and both cells run again.
+# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. So 0.3;
+# the 0.1 cells are ablation row authors-minus-D4+kappa0.1-encoder-intel, and
+# the N5S4 cell's jobs are that row's kappa-0.3 jobs (the same config).
 # Before, in the authors' setup (64 envs), with the N2S6
 # encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
 # --env n5s4 --method irvic --rows authors --seeds 5 --set
@@ -78,8 +79,14 @@ PRETRAINED = {
 # 1.00 in seeds 1-3 and 0.1 0.14 / 0.45 / 0.40). Seeds 1-3, earlier setup:
 #   random   0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
 #   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
-# IR-VIC on N6S25 (N2S10 encoder), authors' setup, seeds 1-3 at 1e7: 0.03
-# 88.9 +- 3.2 test success, 0.1 54.0 +- 27.4 (results/ablation/n6s25-irvic.md).
+# IR-VIC on N6S25: the encoder at the authors' sizes (hidden 128, z 128,
+# orthogonal GRU, 48M N2S10 steps, Intel, results/encoders/; chosen by
+# empowerment, 1.99 nats against hidden 64's 1.76) with 0.016, which gives
+# the mean bonus of hidden 64 at 0.03 (its bonus is 1.8x larger); seeds 1-2
+# are ablation row authors+h128-48M-kappa0.016's jobs (the same config).
+# Hidden 64 (16M steps, AMD, lost), authors' setup, at 1e7: 0.03 91.2 +- 1.5
+# over seeds 1-8 (ablation row authors), 0.1 54.0 +- 27.4 over seeds 1-3
+# (results/ablation/n6s25-irvic.md).
 # Earlier setup, seed 1, 3e7 steps (no method learned N6S25 in the paper's
 # 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
 # InfoBot on N6S25: the N2S10 encoder's mean bonus per step in the runs is
@@ -97,9 +104,9 @@ PRETRAINED = {
 # b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
 # 0.1 as on N5S4.
 METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.03}),
+    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.016}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.07}),
-    "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
+    "diayn": ("DIAYN", {"n3s4": 0.3, "n5s4": 0.3, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

@@ -65,9 +65,13 @@ PRETRAINED = {
 # never leaving a near-uniform policy (entropy 1.4 at the end); 0.3 90.0 +-
 # 10.0 (nine at 1.00; tools/run_ablation.py --env n5s4 --method diayn --rows
 # authors-minus-D4 --seeds 10 --set method.goal.bonus.kappa=0.3 --tag
-# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. So 0.3;
-# the 0.1 cells are ablation row authors-minus-D4+kappa0.1-encoder-intel, and
-# the N5S4 cell's jobs are that row's kappa-0.3 jobs (the same config).
+# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. So 0.3
+# on N5S4 (the cell's jobs are that row's, the same config; the 0.1 cell is
+# row authors-minus-D4+kappa0.1-encoder-intel). Not kept for N3S4, where it
+# is worse (the paper's kappas differ per env too, InfoBot's): N3S4 seeds
+# 1-10, running best of validation success / test success of the
+# best-by-validation parameters, 0.1 0.918 / 0.920, 0.3 0.595 / 0.583 (row
+# authors-minus-D4+kappa0.3-encoder-intel of results/ablation/n3s4-diayn.md).
 # Before, in the authors' setup (64 envs), with the N2S6
 # encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
 # --env n5s4 --method irvic --rows authors --seeds 5 --set
@@ -106,7 +110,7 @@ PRETRAINED = {
 METHODS = {
     "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.016}),
     "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.07}),
-    "diayn": ("DIAYN", {"n3s4": 0.3, "n5s4": 0.3, "n6s25": 0.1}),
+    "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.3, "n6s25": 0.1}),
     "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
     "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),

@@ -1,5 +1,5 @@
-add_library(irvic_actor STATIC actor.cpp rollout_recorder.cpp)
-target_link_libraries(irvic_actor PUBLIC irvic_nn irvic_net irvic_wire spdlog::spdlog irvic_system)
+add_library(irvic_actor STATIC actor.cpp)
+target_link_libraries(irvic_actor PUBLIC irvic_sampling irvic_net irvic_wire spdlog::spdlog irvic_system)
 
 add_executable(irvic-actor main.cpp)
 target_link_libraries(irvic-actor PRIVATE irvic_actor CLI11::CLI11)

@@ -7,13 +7,12 @@
 #include <random>
 #include <thread>
 
-#include "actor/rollout_recorder.h"
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
-#include "common/env/vector_env.h"
 #include "common/methods/method.h"
 #include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
+#include "common/sampling/sampler.h"
 #include "common/system/clock.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"
@@ -45,10 +44,7 @@ struct Actor::State {
   std::string run_id;
   int actor_id = -1;
   proto::RunConfig config;
-  std::unique_ptr<env::VectorEnv> envs;
-  std::unique_ptr<methods::ActorPolicy> policy;
-  std::unique_ptr<rollout::Rollout> rollout;
-  std::unique_ptr<RolloutRecorder> recorder;
+  std::unique_ptr<sampling::Sampler> sampler;
   bool welcomed = false;
   uint64_t param_version = 0;
   uint32_t credits = 0;
@@ -97,7 +93,7 @@ struct Actor::State {
   // Returns false when a shared-memory version could not be read.
   bool load_parameters(const proto::Parameters& p) {
     const wire::DecodedParameters d = wire::decode_parameters(p);
-    if (d.signature != policy->model_signature()) {
+    if (d.signature != sampler->policy().model_signature()) {
       throw std::runtime_error("the learner's model (" + d.signature.substr(0, 60) +
                                "...) does not match this actor's; are both built from the same source?");
     }
@@ -107,7 +103,7 @@ struct Actor::State {
     if (!d.in_shared_memory) {
       view.flat = d.flat.data;
       view.size = d.flat.numel();
-      policy->set_parameters(view);
+      sampler->policy().set_parameters(view);
       param_version = d.version;
       return true;
     }
@@ -119,7 +115,7 @@ struct Actor::State {
     view.flat = read->values;
     view.size = static_cast<int64_t>(shared->floats());
     wire::require_finite({view.flat, {view.size}}, "parameters");
-    policy->set_parameters(view);
+    sampler->policy().set_parameters(view);
     if (!shared->end_read(*read)) return false;
     param_version = d.version;
     return true;
@@ -162,23 +158,17 @@ struct Actor::State {
     if (!same_run) {
       config = w.config();
       config::validate(config);
-      const int m = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
-      env::VectorEnvOptions vo;
-      vo.spec = config::env_spec(config);
-      vo.num_envs = m;
-      vo.layouts = config::layout_choice(config);
-      vo.seed = env::seed_streams::actor_envs(config.seed(), actor_id);
-      envs = std::make_unique<env::VectorEnv>(vo);
-      envs->reset_all();
+      sampling::SamplerOptions so;
+      so.num_envs = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
+      so.layouts = config::layout_choice(config);
+      so.env_seed = env::seed_streams::actor_envs(config.seed(), actor_id);
+      so.policy_seed = env::seed_streams::actor_policy(config.seed(), actor_id);
+      so.rollout_steps = config.a2c().rollout_steps();
       // Decoded once: the frozen model never changes during a run.
       std::unique_ptr<bonus::FrozenModel> frozen;
       if (w.has_frozen_model()) frozen = std::make_unique<bonus::FrozenModel>(wire::decode_frozen_model(w.frozen_model()));
-      policy = methods::make_actor_policy(config, m, env::seed_streams::actor_policy(config.seed(), actor_id),
-                                          frozen.get());
-      auto specs = rollout::common_fields(vo.spec.view_size);
-      for (auto& f : policy->extra_fields()) specs.push_back(f);
-      rollout = std::make_unique<rollout::Rollout>(specs, config.a2c().rollout_steps(), m);
-      recorder = std::make_unique<RolloutRecorder>(*envs, *rollout);
+      so.frozen_model = frozen.get();
+      sampler = std::make_unique<sampling::Sampler>(config, so);
     }
     welcomed_before = true;
     // The learner's state is authoritative: after a restart it may be at an
@@ -188,8 +178,8 @@ struct Actor::State {
     if (!load_parameters(w.parameters())) throw wire::WireError("bad_parameters", "a welcome must carry its parameters");
     welcomed = true;
     credits = 0;
-    spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, envs->num_envs(),
-                 envs->spec().name(), param_version);
+    spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, sampler->envs().num_envs(),
+                 sampler->envs().spec().name(), param_version);
     open_shared_parameters(w);
     // Tells the learner at once whether this actor reads the segment.
     heartbeat();
@@ -246,17 +236,17 @@ struct Actor::State {
   }
 
   void run_rollout() {
-    collect_rollout(*envs, *policy, *recorder, *rollout, param_version);
-    env_steps += static_cast<uint64_t>(rollout->num_steps()) * rollout->num_envs();
+    const rollout::Rollout& rollout = sampler->collect(param_version);
+    env_steps += static_cast<uint64_t>(rollout.num_steps()) * rollout.num_envs();
     outbox.Clear();
     auto* r = outbox.mutable_rollout();
-    wire::encode_rollout(*rollout, r);
+    wire::encode_rollout(rollout, r);
     r->set_actor_id(actor_id);
     r->set_actor_incarnation(incarnation);
     r->set_sequence(sequence++);
     const std::string bytes = encode(outbox);
     if (bytes.size() > config.runtime().max_message_bytes()) {
-      refusal = "a rollout of " + std::to_string(bytes.size()) + " bytes (" + std::to_string(envs->num_envs()) +
+      refusal = "a rollout of " + std::to_string(bytes.size()) + " bytes (" + std::to_string(sampler->envs().num_envs()) +
                 " envs) exceeds the run's runtime.max_message_bytes = " +
                 std::to_string(config.runtime().max_message_bytes()) +
                 ": the learner would drop every one; raise the limit or run fewer envs per actor";

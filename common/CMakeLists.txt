@@ -38,7 +38,7 @@ add_library(irvic_net STATIC net/context.cpp net/curve_keys.cpp net/handshake_mo
 target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(irvic_net PRIVATE cppzmq)
 
-add_library(irvic_config STATIC config/run_config.cpp)
+add_library(irvic_config STATIC config/experiment.cpp config/run_config.cpp)
 target_link_libraries(irvic_config PUBLIC irvic_env irvic_proto)
 
 add_library(irvic_wire STATIC
@@ -71,6 +71,7 @@ add_library(irvic_nn STATIC
   models/gru.cpp
   models/init.cpp
   models/observation.cpp
+  models/option_measures.cpp
   models/option_nets.cpp
   models/threads.cpp
   methods/a2c.cpp
@@ -82,3 +83,7 @@ add_library(irvic_nn STATIC
 )
 target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout irvic_bonus "${TORCH_LIBRARIES}")
 target_precompile_headers(irvic_nn PRIVATE <torch/torch.h>)
+
+# Envs + actor policy + rollout: how every process samples (torch only through irvic_nn).
+add_library(irvic_sampling STATIC sampling/rollout_recorder.cpp sampling/sampler.cpp)
+target_link_libraries(irvic_sampling PUBLIC irvic_nn irvic_env irvic_rollout irvic_config)

@@ -18,7 +18,7 @@ add_library(irvic_learner STATIC
   run_dir_lock.cpp
   run_directory.cpp
 )
-target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_nn irvic_net irvic_wire spdlog::spdlog
+target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_sampling irvic_net irvic_wire spdlog::spdlog
   irvic_system)
 
 add_executable(irvic-learner main.cpp)

@@ -5,7 +5,7 @@
 
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
-#include "common/env/vector_env.h"
+#include "common/sampling/sampler.h"
 
 namespace irvic::learner {
 
@@ -26,22 +26,17 @@ Evaluator::Evaluator(const proto::RunConfig& config, const env::LayoutChoice& la
 
 EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64_t seed) const {
   const int n = config_.evaluation().episodes();
-  env::VectorEnvOptions vo;
-  vo.spec = config::env_spec(config_);
-  vo.num_envs = n;
-  vo.layouts = layouts_;
-  vo.seed = env_seed_;
-  env::VectorEnv envs(vo);
-  envs.reset_all();
-  auto policy = methods::make_actor_policy(config_, n, seed);
-  policy->set_parameters(parameters);
-  auto specs = rollout::common_fields(vo.spec.view_size);
-  for (auto& f : policy->extra_fields()) specs.push_back(f);
-  rollout::Rollout scratch(specs, 1, n);  // every step is written as step 0
-  policy->begin_rollout(envs, scratch);
+  sampling::SamplerOptions so;
+  so.num_envs = n;
+  so.layouts = layouts_;
+  so.env_seed = env_seed_;
+  so.policy_seed = seed;
+  sampling::Sampler sampler(config_, so);
+  sampler.policy().set_parameters(parameters);
+  sampler.begin();
+  const env::VectorEnv& envs = sampler.envs();
 
   std::vector<uint8_t> finished(static_cast<size_t>(n), 0);
-  std::vector<int32_t> actions(static_cast<size_t>(n), 0);
   // Rooms are copied at the start: a finished env is reset onto another layout.
   std::vector<std::vector<env::Room>> rooms(static_cast<size_t>(n));
   std::vector<int> furthest_room(static_cast<size_t>(n), -1);
@@ -53,9 +48,7 @@ EvaluationResult Evaluator::run(const methods::ParameterView& parameters, uint64
   r.episodes = n;
   int remaining = n;
   while (remaining > 0) {
-    policy->act(envs.observations(), 0, actions.data(), scratch);
-    envs.step(actions.data());
-    policy->after_step(envs, 0, scratch);
+    sampler.step();
     for (int i = 0; i < n; ++i) {
       if (finished[i]) continue;
       const env::Vec2 end{envs.step_end_positions()[2 * i], envs.step_end_positions()[2 * i + 1]};

@@ -9,6 +9,7 @@
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
+#include "common/sampling/sampler.h"
 #include "common/methods/option_schedules.h"
 #include "learner/checkpoints.h"
 
@@ -28,12 +29,8 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       model = bonus::make_random_option_encoder(b, view_size);
       if (b.random_rescale()) {
         // States of the transfer env: 20 uniformly random steps in 256 training layouts.
-        env::VectorEnvOptions vo;
-        vo.spec = config::env_spec(config);
-        vo.num_envs = 256;
-        vo.layouts = config::layout_choice(config);
-        vo.seed = env::seed_streams::random_network_rescale_envs(config.seed());
-        env::VectorEnv envs(vo);
+        env::VectorEnv envs(sampling::vector_env_options(config, 256, config::layout_choice(config),
+                                                         env::seed_streams::random_network_rescale_envs(config.seed())));
         envs.reset_all();
         env::Rng rng(env::seed_streams::random_network_rescale_actions(config.seed()));
         std::vector<int32_t> actions(256);

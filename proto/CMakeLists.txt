@@ -1,5 +1,5 @@
 # Wire messages, the run-config schema and checkpoints.
-add_library(irvic_proto STATIC irvic/config.proto irvic/wire.proto irvic/checkpoint.proto)
+add_library(irvic_proto STATIC irvic/config.proto irvic/wire.proto irvic/checkpoint.proto irvic/experiment.proto)
 protobuf_generate(TARGET irvic_proto LANGUAGE cpp
   IMPORT_DIRS "${CMAKE_CURRENT_SOURCE_DIR}"
   PROTOC_OUT_DIR "${CMAKE_CURRENT_BINARY_DIR}")

@@ -11,8 +11,9 @@ add_executable(irvic_env_tests
   env/random_test.cpp
   env/vector_env_test.cpp
   env/view_test.cpp
+  tools/cell_map_test.cpp
 )
-target_link_libraries(irvic_env_tests PRIVATE irvic_env GTest::gtest GTest::gtest_main)
+target_link_libraries(irvic_env_tests PRIVATE irvic_env irvic_heatmap_cells GTest::gtest GTest::gtest_main)
 
 add_executable(irvic_bonus_tests bonus/exploration_bonus_test.cpp bonus/memoized_bonus_test.cpp)
 target_link_libraries(irvic_bonus_tests PRIVATE irvic_bonus GTest::gtest GTest::gtest_main)
@@ -39,6 +40,7 @@ target_link_libraries(irvic_net_tests PRIVATE irvic_net GTest::gtest GTest::gtes
 gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_runtime_tests
+  config/experiment_test.cpp
   config/run_config_test.cpp
   wire/codec_test.cpp
   learner/actor_registry_test.cpp
@@ -46,6 +48,7 @@ add_executable(irvic_runtime_tests
 )
 target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire irvic_learner_pipeline GTest::gtest
   GTest::gtest_main)
+target_compile_definitions(irvic_runtime_tests PRIVATE IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_nn_tests
@@ -54,6 +57,7 @@ add_executable(irvic_nn_tests
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp
   methods/option_schedules_test.cpp
+  models/option_measures_test.cpp
   models/option_nets_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
@@ -65,6 +69,7 @@ add_executable(irvic_nn_tests
   learner/liveness_test.cpp
   actor/shared_memory_fallback_test.cpp
   actor/actor_refusal_test.cpp
+  sampling/sampler_test.cpp
 )
 target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
 target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)
@@ -80,3 +85,16 @@ target_compile_definitions(irvic_integration_tests PRIVATE
 add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats irvic-heatmap irvic-evaluate
   irvic-keygen)
 gtest_discover_tests(irvic_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)
+
+# The experiment runners take the committed manifest through irvic-experiment:
+# it is sound, and the transfer runner's report comes out of the archived jobs
+# (results/jobs/; nothing is run).
+add_test(NAME runners.experiment_manifest_is_sound
+  COMMAND irvic-experiment --manifest "${PROJECT_SOURCE_DIR}/configs/experiments/paper.pbtxt"
+    --root "${PROJECT_SOURCE_DIR}" --check)
+set_tests_properties(runners.experiment_manifest_is_sound PROPERTIES PASS_REGULAR_EXPRESSION ": sound \\(")
+add_test(NAME runners.transfer_report_from_the_archived_jobs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_transfer.py" --report-only
+    --results "${CMAKE_CURRENT_BINARY_DIR}/transfer_report")
+set_tests_properties(runners.transfer_report_from_the_archived_jobs PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*table1.md")

@@ -16,12 +16,21 @@ target_link_libraries(irvic-stats PRIVATE irvic_net irvic_wire nlohmann_json::nl
 add_executable(irvic-bench-runtime bench/bench_runtime.cpp)
 target_link_libraries(irvic-bench-runtime PRIVATE irvic_learner irvic_actor CLI11::CLI11)
 
+# The heatmap tool's cell maps and doorway statistics (no torch), and its measurements.
+add_library(irvic_heatmap_cells STATIC heatmap/cell_map.cpp)
+target_link_libraries(irvic_heatmap_cells PUBLIC irvic_env nlohmann_json::nlohmann_json)
+add_library(irvic_heatmap_lib STATIC heatmap/map_geometry.cpp heatmap/option_episodes.cpp heatmap/option_model.cpp)
+target_link_libraries(irvic_heatmap_lib PUBLIC irvic_heatmap_cells irvic_learner)
+target_precompile_headers(irvic_heatmap_lib PRIVATE <torch/torch.h>)
+
 add_executable(irvic-heatmap heatmap/main.cpp)
-target_link_libraries(irvic-heatmap PRIVATE irvic_learner nlohmann_json::nlohmann_json CLI11::CLI11)
-target_precompile_headers(irvic-heatmap PRIVATE <torch/torch.h>)
+target_link_libraries(irvic-heatmap PRIVATE irvic_heatmap_lib CLI11::CLI11)
 
 add_executable(irvic-evaluate evaluate/main.cpp)
 target_link_libraries(irvic-evaluate PRIVATE irvic_learner irvic_actor CLI11::CLI11)
+
+add_executable(irvic-experiment experiment/main.cpp)
+target_link_libraries(irvic-experiment PRIVATE irvic_config nlohmann_json::nlohmann_json CLI11::CLI11)
 
 add_executable(irvic-keygen keygen/main.cpp)
 target_link_libraries(irvic-keygen PRIVATE irvic_net CLI11::CLI11)

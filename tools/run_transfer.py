@@ -10,7 +10,9 @@ and learning curves from the runs' held-out evaluations.
     tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-3,1e-2 --seeds 3   # N6S25 success vs beta
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
-configs/transfer/multiroom_<env>.pbtxt with the method's bonus and kappa. A
+its env's config with the method's bonus, kappa and encoder, as the experiment
+manifest configs/experiments/paper.pbtxt says (checked and read through
+build/bin/irvic-experiment). A
 finished job's results (done.json, evaluation.json and .csv, wall_s, config.pbtxt) are
 copied to results/jobs/ (mirroring runs/), which is committed: a job whose
 done.json is in its run dir or there is not run again, so the table can
@@ -21,7 +23,7 @@ budgets and validation intervals (quick checks; such runs go to their own
 root). `--set FIELD=VALUE` overrides a config field in every job. Writes
 <results>/table1.csv, table1.md and curves/<env>.png; the beta sweep pretrains
 an N2S10 encoder per beta (tools/run_option_results.sh
-multiroom-n2s10-irvic-b<BETA>) and writes beta_sweep.csv and beta_sweep.png.
+multiroom-n2s10-irvic-h128-b<BETA>) and writes beta_sweep.csv and beta_sweep.png.
 """
 import argparse
 import concurrent.futures
@@ -36,97 +38,40 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+# The experiments are data: configs/experiments/paper.pbtxt holds the envs
+# (config, step budget, validation interval), each method's bonus, kappa and
+# encoder per env (with the evidence that picked them), the paper's figures
+# and the beta sweep. irvic-experiment checks it and prints it as JSON.
+EXPERIMENT = os.path.join(ROOT, "configs", "experiments", "paper.pbtxt")
+
+
+def load_experiment(path=EXPERIMENT):
+    """The manifest at path, checked by irvic-experiment ($IRVIC_BIN, default build/bin)."""
+    tool = os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), "irvic-experiment")
+    if not os.path.exists(tool):
+        sys.exit(f"{tool} is missing: build first (deploy/build.sh)")
+    r = subprocess.run([tool, "--manifest", path, "--root", ROOT, "--json"], capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(r.stderr.strip() or f"{tool} failed on {path}")
+    return json.loads(r.stdout)
+
+
+_EXPERIMENT = load_experiment()
 # env -> (config, step budget, validation interval)
-ENVS = {
-    "n3s4": ("configs/transfer/multiroom_n3s4.pbtxt", 500_000, 25_000),
-    "n5s4": ("configs/transfer/multiroom_n5s4.pbtxt", 500_000, 25_000),
-    "n6s25": ("configs/transfer/multiroom_n6s25.pbtxt", 10_000_000, 500_000),
-}
-# Which pretraining run serves each env (tools/run_option_results.sh names).
-PRETRAINED = {
-    "irvic": {"n3s4": "multiroom-n2s6-irvic-b1e-2", "n5s4": "multiroom-n2s6-irvic-b1e-2",
-              "n6s25": "multiroom-n2s10-irvic-b1e-2-h128-orth"},
-    "diayn": {"n3s4": "multiroom-n2s6-diayn", "n5s4": "multiroom-n2s6-diayn", "n6s25": "multiroom-n2s10-diayn"},
-    "infobot": {"n3s4": "infobot-multiroom-n2s6", "n5s4": "infobot-multiroom-n2s6", "n6s25": "infobot-multiroom-n2s10"},
-}
-# method -> (bonus kind, kappa per env): the paper's table (algorithm.md section
-# 4), except where our frozen model's bonus has another scale than the
-# authors'. There kappa was picked as the paper did (best sample complexity on
-# the transfer task), on the N5S4 validation layouts, best validation
-# success per seed, and kept for N3S4. IR-VIC on N5S4 with our D4 (the
-# config), the N2S6 encoder pretrained 2026-12-17 on the Intel machine (K 7,
-# 1.58 nats; results/encoders/), seeds 1-3 (tools/run_ablation.py --env n5s4
-# --method irvic --rows authors-minus-D4 --seeds 3 --set
-# method.goal.bonus.kappa=K --tag kappaK-encoder-intel):
-#   IR-VIC   0.03: 0.99 / 1.00 / 1.00   0.1: 0.23 / 0.27 / 0.88   0.2: 0.32 / 0.23 / 0.27
-# DIAYN on N5S4 with our D4 and the N2S6 DIAYN encoder pretrained 2026-12-17
-# (K 11; mean bonus 0.015 per step at 0.1, the lost one's 0.017-0.028): 0.1
-# (the Table 1 cell) 72.9 +- 13.8 test success over seeds 1-10, three seeds
-# never leaving a near-uniform policy (entropy 1.4 at the end); 0.3 90.0 +-
-# 10.0 (nine at 1.00; tools/run_ablation.py --env n5s4 --method diayn --rows
-# authors-minus-D4 --seeds 10 --set method.goal.bonus.kappa=0.3 --tag
-# kappa0.3-encoder-intel); 0.2 on seeds 5 / 6 / 9: 1.00 / 0.00 / 1.00. So 0.3
-# on N5S4 (the cell's jobs are that row's, the same config; the 0.1 cell is
-# row authors-minus-D4+kappa0.1-encoder-intel). Not kept for N3S4, where it
-# is worse (the paper's kappas differ per env too, InfoBot's): N3S4 seeds
-# 1-10, running best of validation success / test success of the
-# best-by-validation parameters, 0.1 0.918 / 0.920, 0.3 0.595 / 0.583 (row
-# authors-minus-D4+kappa0.3-encoder-intel of results/ablation/n3s4-diayn.md).
-# Before, in the authors' setup (64 envs), with the N2S6
-# encoder retrained on 2026-12-15 (K 4, 1.09 nats; tools/run_ablation.py
-# --env n5s4 --method irvic --rows authors --seeds 5 --set
-# method.goal.bonus.kappa=K --tag kappaK, results/ablation/n5s4-irvic.md):
-#   IR-VIC   0.01: 0.00 / 0.00 / 0.00   0.03: 0.00 / 0.82 / 0.01
-#            0.1: 0.98 / 0.99 / 0.73 / 0.77 / 0.24   0.15: 1.00 / 1.00 / 0.15 / 1.00 / 0.41
-#            0.2: 0.99 / 0.99 / 0.95 / 0.99 / 0.44   0.3: 1.00 / 0.81 / 0.05
-# (in the earlier setup, with the earlier machine's K 11 encoder, 0.03 gave
-# 1.00 in seeds 1-3 and 0.1 0.14 / 0.45 / 0.40). Seeds 1-3, earlier setup:
-#   random   0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
-#   InfoBot  0.01 (paper): 0.00 / 0.00 / 0.00   0.1: 1.00 / 1.00 / 1.00
-# IR-VIC on N6S25: the encoder at the authors' sizes (hidden 128, z 128,
-# orthogonal GRU, 48M N2S10 steps, Intel, results/encoders/; chosen by
-# empowerment, 1.99 nats against hidden 64's 1.76) with 0.016, which gives
-# the mean bonus of hidden 64 at 0.03 (its bonus is 1.8x larger); seeds 1-2
-# are ablation row authors+h128-48M-kappa0.016's jobs (the same config).
-# Hidden 64 (16M steps, AMD, lost), authors' setup, at 1e7: 0.03 91.2 +- 1.5
-# over seeds 1-8 (ablation row authors), 0.1 54.0 +- 27.4 over seeds 1-3
-# (results/ablation/n6s25-irvic.md).
-# Earlier setup, seed 1, 3e7 steps (no method learned N6S25 in the paper's
-# 1e7 here): 0.01 (paper) 0.00 (1.9 of 6 rooms reached), 0.03 0.94.
-# InfoBot on N6S25: the N2S10 encoder's mean bonus per step in the runs is
-# 0.0023 at 0.1, 30x under count's 0.068; test success, best by validation,
-# seeds 1-3: 0.1 0.5 +- 0.3 (rooms reached 2.5 of 6), 1.0 91.1 +- 2.4
-# (tools/run_ablation.py --env n6s25 --method infobot --rows authors --set
-# method.goal.bonus.kappa=1.0 --tag kappa1.0 --seeds 3). That encoder was lost;
-# the one pretrained again on 2026-12-17 (Intel, results/encoders/) gives
-# 0.34 per step at 1.0 over the first 20 updates (near-random behaviour), ~15x
-# the lost one's 0.023 (0.0023 at 0.1), and at 1.0 the policy farms it in the
-# start room (0.0 test success, seeds 4-5, ablation row
-# authors+kappa1.0-encoder-intel). 0.07 gives the lost encoder's mean back.
-# Random network on N6S25: the paper's 0.001 is for the authors' unscaled
-# bonus; ours is rescaled to a mean of 1 (random_rescale, the count bonus's
-# b), so 0.001 would be 100x weaker than count's 0.1 (transfer_gap.md D11):
-# 0.1 as on N5S4.
-METHODS = {
-    "irvic": ("IRVIC", {"n3s4": 0.03, "n5s4": 0.03, "n6s25": 0.016}),
-    "infobot": ("INFOBOT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.07}),
-    "diayn": ("DIAYN", {"n3s4": 0.1, "n5s4": 0.3, "n6s25": 0.1}),
-    "count": ("COUNT", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
-    "random": ("RANDOM_NETWORK", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
-    "heuristic": ("HEURISTIC", {"n3s4": 0.1, "n5s4": 0.1, "n6s25": 0.1}),
-    "none": ("NONE", {"n3s4": 0.0, "n5s4": 0.0, "n6s25": 0.0}),
-}
-LABELS = {"irvic": "IR-VIC (beta = 1e-2)", "diayn": "DIAYN", "count": "count-based", "random": "random network",
-          "heuristic": "heuristic", "none": "none", "infobot": "InfoBot"}
-# The paper's Table 1 (success %, mean over 10 seeds).
-PAPER = {
-    "infobot": {"n3s4": 99.9, "n5s4": 79.1, "n6s25": 90.9},
-    "count": {"n3s4": 99.7, "n5s4": 99.7, "n6s25": 86.8},
-    "diayn": {"n3s4": 99.7, "n5s4": 95.4, "n6s25": 0.1},
-    "random": {"n3s4": 99.9, "n5s4": 98.8, "n6s25": 79.5},
-    "heuristic": {"n6s25": 85.9},
-    "irvic": {"n3s4": 99.3, "n5s4": 99.4, "n6s25": 92.9},
-}
+ENVS = {e["key"]: (e["config"], e["total_env_steps"], e["validation_interval_env_steps"])
+        for e in _EXPERIMENT["transfer_env"]}
+# method -> env -> the pretraining run that serves its bonus (tools/run_option_results.sh names)
+PRETRAINED = {m["key"]: {o["env"]: o["encoder"] for o in m["env"]}
+              for m in _EXPERIMENT["transfer_method"] if all("encoder" in o for o in m["env"])}
+# method -> (bonus kind, kappa per env)
+METHODS = {m["key"]: (m["bonus"], {o["env"]: o["kappa"] for o in m["env"]}) for m in _EXPERIMENT["transfer_method"]}
+LABELS = {m["key"]: m["label"] for m in _EXPERIMENT["transfer_method"]}
+# The paper's Table 1 (success %, mean over 10 seeds), where it has a figure.
+PAPER = {m["key"]: {o["env"]: o["paper_success_percent"] for o in m["env"] if "paper_success_percent" in o}
+         for m in _EXPERIMENT["transfer_method"]}
+PAPER = {m: cells for m, cells in PAPER.items() if cells}
+SEEDS = _EXPERIMENT["seeds"]
+BETA_SWEEP = _EXPERIMENT.get("beta_sweep")
 
 
 # A finished job's small outputs are also kept under results/jobs/ (mirroring
@@ -250,12 +195,12 @@ def archive_encoder(name):
 
 
 def sweep_encoder(beta):
-    """The N2S10 pretraining run behind one point of the beta sweep (b0 is VIC)."""
-    return f"multiroom-n2s10-irvic-b{beta}"
+    """The pretraining run behind one point of the beta sweep (b0 is VIC)."""
+    return f"{BETA_SWEEP['name_prefix']}{beta}"
 
 
 def sweep_dir(root, beta, seed):
-    return os.path.join(root, "n6s25-beta-sweep", f"b{beta}", f"seed-{seed}")
+    return os.path.join(root, f"{BETA_SWEEP['transfer_env']}-beta-sweep", f"b{beta}", f"seed-{seed}")
 
 
 def pretraining_missing(names):
@@ -559,9 +504,9 @@ def run_all(jobs, a):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--envs", default="n3s4,n5s4,n6s25")
-    p.add_argument("--methods", default="irvic,infobot,count,diayn,random,heuristic,none")
-    p.add_argument("--seeds", type=int, default=10, help="seeds 1..N (the paper reports 10)")
+    p.add_argument("--envs", default=",".join(ENVS))
+    p.add_argument("--methods", default=",".join(METHODS))
+    p.add_argument("--seeds", type=int, default=SEEDS, help=f"seeds 1..N (default: the manifest's {SEEDS})")
     p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
     p.add_argument("--jobs", type=int, default=2,
                    help="jobs at once (each is a learner and 2 actors); on 2 cores two N6S25 jobs at once took "
@@ -594,6 +539,8 @@ def main():
     command = "tools/run_transfer.py " + " ".join(sys.argv[1:])
 
     if a.beta_sweep is not None:
+        if BETA_SWEEP is None:
+            sys.exit(f"run_transfer.py: {EXPERIMENT} has no beta_sweep")
         betas = [b for b in a.beta_sweep.split(",") if b]
         for b in betas:
             try:
@@ -602,7 +549,8 @@ def main():
                 sys.exit(f"run_transfer.py: --beta-sweep takes numbers, got {b!r}")
         if not a.report_only:
             pretrain([sweep_encoder(b) for b in betas])
-            run_all([(root, "n6s25", "irvic", s, a.scale, a.set, sweep_encoder(b), sweep_dir(root, b, s))
+            run_all([(root, BETA_SWEEP["transfer_env"], BETA_SWEEP["method"], s, a.scale, a.set, sweep_encoder(b),
+                      sweep_dir(root, b, s))
                      for b in betas for s in seeds], a)
         write_beta_sweep(root, betas, seeds, results, command)
         return

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/config/run_config.h"
+#include "common/models/option_measures.h"
 
 namespace irvic::bonus {
 

@@ -8,13 +8,9 @@
 #include "common/bonus/infobot_bonus.h"
 #include "common/bonus/memoized_bonus.h"
 #include "common/config/run_config.h"
+#include "common/models/option_measures.h"
 
 namespace irvic::bonus {
-
-torch::Tensor mean_kl_to_mixture(const torch::Tensor& log_pi) {
-  const auto log_mixture = torch::logsumexp(log_pi, 1, true) - std::log(static_cast<double>(log_pi.size(1)));
-  return (log_pi.exp() * (log_pi - log_mixture)).sum(-1).mean(1);
-}
 
 OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
     : layout_(layout) {
@@ -74,7 +70,7 @@ void DiaynBonus::compute(const float* obs, int n, float* out) {
   const auto f = features.unsqueeze(1).expand({n, num_options_, features.size(1)}).reshape({n * num_options_, -1});
   const auto log_pi =
       torch::log_softmax(agent_->policy->logits(f, z.reshape({n * num_options_, -1})), -1).view({n, num_options_, -1});
-  const auto kl = (scale_ * mean_kl_to_mixture(log_pi)).contiguous();
+  const auto kl = (scale_ * models::kl_to_option_mixture(log_pi).mean(1)).contiguous();
   std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
 }
 

@@ -13,10 +13,6 @@
 
 namespace irvic::bonus {
 
-// log_pi [n, K, A] (each option's action log-probabilities) -> [n]: the mean
-// over options of KL(pi(. | omega) || mean over omega of pi(. | omega)).
-torch::Tensor mean_kl_to_mixture(const torch::Tensor& log_pi);
-
 class OptionModelBonus : public StateBonusModel {
  protected:
   OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout);

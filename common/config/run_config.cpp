@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/config/text_format.h"
+
 namespace irvic::config {
 namespace {
 
@@ -30,13 +32,6 @@ class CollectErrors final : public pb::io::ErrorCollector {
   std::string first_;
 };
 
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw ConfigError(path + ": cannot open the config file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 // Fills every optional sub-message so that defaults show up in to_text().
 void materialize(pb::Message& m) {
@@ -85,20 +80,32 @@ void require_unit(double v, const std::string& field, bool open_low) {
 
 }  // namespace
 
-RunConfig parse_run_config(const std::string& text, const std::string& source) {
-  RunConfig config;
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream f(path);
+  if (!f) throw ConfigError(path + ": cannot open the " + what);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void parse_text_format(const std::string& text, const std::string& source, pb::Message& message) {
   pb::TextFormat::Parser parser;
   CollectErrors errors(source);
   parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, &config)) {
-    throw ConfigError(errors.first().empty() ? source + ": cannot parse the config" : errors.first());
+  if (!parser.ParseFromString(text, &message)) {
+    throw ConfigError(errors.first().empty() ? source + ": cannot parse it" : errors.first());
   }
+}
+
+RunConfig parse_run_config(const std::string& text, const std::string& source) {
+  RunConfig config;
+  parse_text_format(text, source, config);
   if (!config.has_method()) config.mutable_method()->mutable_goal();
   materialize(config);
   return config;
 }
 
-RunConfig load_run_config(const std::string& path) { return parse_run_config(read_file(path), path); }
+RunConfig load_run_config(const std::string& path) { return parse_run_config(read_text_file(path, "config file"), path); }
 
 void apply_override(RunConfig& config, const std::string& assignment) {
   const auto eq = assignment.find('=');

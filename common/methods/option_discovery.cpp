@@ -7,6 +7,7 @@
 
 #include "common/config/run_config.h"
 #include "common/methods/a2c.h"
+#include "common/models/option_measures.h"
 
 namespace irvic::methods {
 namespace {

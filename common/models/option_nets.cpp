@@ -5,11 +5,6 @@
 
 namespace irvic::models {
 
-torch::Tensor kl_to_standard_normal(const Gaussian& g) {
-  const auto var = g.sigma.pow(2);
-  return 0.5 * (g.mu.pow(2) + var - 1.0 - var.log()).sum(-1);
-}
-
 OptionEncoderImpl::OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,
                                      GruInit gru_init)
     : layout_(layout), hidden_(hidden) {

@@ -19,9 +19,6 @@ struct Gaussian {
   torch::Tensor sigma;
 };
 
-// KL(N(mu, sigma^2) || N(0, I)), summed over the last dimension.
-torch::Tensor kl_to_standard_normal(const Gaussian& g);
-
 class OptionEncoderImpl : public torch::nn::Module {
  public:
   OptionEncoderImpl(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options,

@@ -63,16 +63,6 @@ TEST(OptionInformationBonus, IsTheKlOfTheEncodersGaussianToTheStandardNormal) {
   for (float v : b) EXPECT_NEAR(v, expected, 1e-5);
 }
 
-TEST(DiaynBonus, MeanKlToTheMixtureMatchesHandComputedValues) {
-  // One state, two options: pi_1 = (0.5, 0.5), pi_2 = (0.9, 0.1); mixture (0.7, 0.3).
-  const auto log_pi = torch::tensor({0.5f, 0.5f, 0.9f, 0.1f}).log().view({1, 2, 2});
-  const double kl1 = 0.5 * std::log(0.5 / 0.7) + 0.5 * std::log(0.5 / 0.3);
-  const double kl2 = 0.9 * std::log(0.9 / 0.7) + 0.1 * std::log(0.1 / 0.3);
-  EXPECT_NEAR(bonus::mean_kl_to_mixture(log_pi).item<double>(), 0.5 * (kl1 + kl2), 1e-6);
-  const auto same = torch::tensor({0.2f, 0.8f, 0.2f, 0.8f}).log().view({1, 2, 2});
-  EXPECT_NEAR(bonus::mean_kl_to_mixture(same).item<double>(), 0.0, 1e-7) << "options that act alike carry no information";
-}
-
 TEST(DiaynBonus, NeedsADiaynModel) {
   const auto frozen = constant_encoder({0.0f}, 0.0f, 2);
   proto::BonusConfig config;

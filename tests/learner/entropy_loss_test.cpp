@@ -4,6 +4,7 @@
 // goal often, so the policy gradient alone drives the policy away from uniform.
 #include <gtest/gtest.h>
 
+#include "common/methods/goal_a2c.h"
 #include "tests/learner/goal_rollouts.h"
 
 using namespace irvic;
@@ -18,9 +19,8 @@ double entropy_after_updates(float entropy_loss_coef, int updates) {
                                       "test");
   config::validate(cfg);
   methods::GoalLearner learner(cfg);
-  methods::GoalActorPolicy policy(cfg, irvic::testing::GoalRollouts::kEnvs, 5);
-  policy.set_parameters({0, learner.parameters(), learner.parameter_count(), {}});
-  irvic::testing::GoalRollouts rollouts(cfg, policy);
+  irvic::testing::GoalRollouts rollouts(cfg, 5);
+  rollouts.policy().set_parameters({0, learner.parameters(), learner.parameter_count(), {}});
   double entropy = 0;
   for (int u = 0; u <= updates; ++u) entropy = irvic::testing::metric(learner.update(rollouts.next(0)), "entropy");
   return entropy;

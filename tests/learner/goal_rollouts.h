@@ -6,9 +6,9 @@
 #include <memory>
 #include <vector>
 
-#include "actor/rollout_recorder.h"
 #include "common/config/run_config.h"
-#include "common/methods/goal_a2c.h"
+#include "common/sampling/sampler.h"
+#include "common/wire/rollout_codec.h"
 #include "learner/batcher.h"
 
 namespace irvic::testing {
@@ -17,48 +17,37 @@ class GoalRollouts {
  public:
   static constexpr int kEnvs = 8, kSteps = 5;
 
-  GoalRollouts(const proto::RunConfig& cfg, methods::GoalActorPolicy& policy)
-      : policy_(policy),
-        envs_(options(cfg)),
-        specs_(fields(policy)),
-        rollout_(specs_, kSteps, kEnvs),
-        recorder_(envs_, rollout_),
-        batcher_(specs_, kSteps, 3) {
-    envs_.reset_all();
-  }
+  // `policy_seed`: the actor policy's sampled actions.
+  GoalRollouts(const proto::RunConfig& cfg, uint64_t policy_seed)
+      : sampler_(cfg, options(cfg, policy_seed)), batcher_(sampler_.fields(), kSteps, 3) {}
+
+  // The actor policy the rollouts are sampled with.
+  methods::ActorPolicy& policy() { return sampler_.policy(); }
 
   // Samples a rollout with the policy's current parameters, tagged `version`.
   methods::Batch& next(uint64_t version) {
-    actor::collect_rollout(envs_, policy_, recorder_, rollout_, version);
+    const rollout::Rollout& r = sampler_.collect(version);
     queued_.message = std::make_unique<proto::Envelope>();
-    wire::encode_rollout(rollout_, queued_.message->mutable_rollout());
-    queued_.view = wire::validate_rollout(queued_.message->rollout(), specs_, kSteps, kEnvs);
+    wire::encode_rollout(r, queued_.message->mutable_rollout());
+    queued_.view = wire::validate_rollout(queued_.message->rollout(), sampler_.fields(), kSteps, kEnvs);
     queued_.num_envs = kEnvs;
     return batcher_.assemble({&queued_});
   }
 
-  int episodes_in_last() const { return static_cast<int>(rollout_.episodes.size()); }
+  int episodes_in_last() { return static_cast<int>(sampler_.rollout().episodes.size()); }
 
  private:
-  static env::VectorEnvOptions options(const proto::RunConfig& cfg) {
-    env::VectorEnvOptions vo;
-    vo.spec = config::env_spec(cfg);
-    vo.num_envs = kEnvs;
-    vo.layouts = config::layout_choice(cfg);
-    vo.seed = 3;
-    return vo;
-  }
-  static std::vector<rollout::FieldSpec> fields(const methods::GoalActorPolicy& policy) {
-    auto specs = rollout::common_fields(3);
-    for (auto& f : policy.extra_fields()) specs.push_back(f);
-    return specs;
+  static sampling::SamplerOptions options(const proto::RunConfig& cfg, uint64_t policy_seed) {
+    sampling::SamplerOptions so;
+    so.num_envs = kEnvs;
+    so.layouts = config::layout_choice(cfg);
+    so.env_seed = 3;
+    so.policy_seed = policy_seed;
+    so.rollout_steps = kSteps;
+    return so;
   }
 
-  methods::GoalActorPolicy& policy_;
-  env::VectorEnv envs_;
-  std::vector<rollout::FieldSpec> specs_;
-  rollout::Rollout rollout_;
-  actor::RolloutRecorder recorder_;
+  sampling::Sampler sampler_;
   learner::Batcher batcher_;
   learner::QueuedRollout queued_;
 };

@@ -4,6 +4,7 @@
 // carried between rollouts and episodes ending inside them.
 #include <gtest/gtest.h>
 
+#include "common/methods/goal_a2c.h"
 #include "tests/learner/goal_rollouts.h"
 
 using namespace irvic;
@@ -13,12 +14,10 @@ TEST(RecomputeTest, LearnerLogProbsMatchTheActorsBehaviourLogProbs) {
       "env { name: 'MultiRoom-N2-S4-V3' max_steps: 7 } a2c { batch_envs: 8 rollout_steps: 5 }", "test");
   config::validate(cfg);
   methods::GoalLearner learner(cfg);
-  methods::GoalActorPolicy policy(cfg, 8, 5);
-
-  irvic::testing::GoalRollouts rollouts(cfg, policy);
+  irvic::testing::GoalRollouts rollouts(cfg, 5);
   int episodes = 0;
   for (uint64_t version = 0; version < 6; ++version) {
-    policy.set_parameters({version, learner.parameters(), learner.parameter_count(), {}});
+    rollouts.policy().set_parameters({version, learner.parameters(), learner.parameter_count(), {}});
     const double gap = irvic::testing::metric(learner.update(rollouts.next(version)), "logp_gap");
     episodes += rollouts.episodes_in_last();
     EXPECT_GE(gap, 0.0);

@@ -9,15 +9,6 @@
 using namespace irvic;
 using namespace irvic::models;
 
-TEST(OptionNetsTest, GaussianKlMatchesHandComputedValues) {
-  // dims: (mu 1, sigma 1) -> 0.5 * (1 + 1 - 1 - 0) = 0.5;
-  //       (mu 0, sigma 2) -> 0.5 * (0 + 4 - 1 - log 4) = 0.806853
-  const Gaussian g{torch::tensor({{1.0f, 0.0f}}), torch::tensor({{1.0f, 2.0f}})};
-  EXPECT_NEAR(kl_to_standard_normal(g).item<float>(), 0.5f + 0.5f * (3.0f - std::log(4.0f)), 1e-5);
-  const Gaussian standard{torch::zeros({3, 5}), torch::ones({3, 5})};
-  EXPECT_NEAR(kl_to_standard_normal(standard).abs().max().item<float>(), 0.0f, 1e-7);
-}
-
 TEST(OptionNetsTest, VicRewardIsLogQMinusLogPriorOverTheFirstKSlots) {
   // Four active slots with equal logits: q = 1/4 each, whatever the fifth holds.
   const auto logits = torch::tensor({{0.0f, 0.0f, 0.0f, 0.0f, 9.0f}});

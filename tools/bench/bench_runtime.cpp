@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "actor/rollout_recorder.h"
 #include "common/config/run_config.h"
 #include "common/methods/method.h"
 #include "common/models/threads.h"
+#include "common/sampling/sampler.h"
 #include "common/system/allocator.h"
 #include "common/wire/envelope.h"
 #include "common/wire/parameters_codec.h"
@@ -28,29 +28,14 @@ namespace {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Actor {
-  std::unique_ptr<env::VectorEnv> envs;
-  std::unique_ptr<methods::ActorPolicy> policy;
-  std::unique_ptr<rollout::Rollout> rollout;
-  std::unique_ptr<actor::RolloutRecorder> recorder;
-  std::vector<rollout::FieldSpec> specs;
-};
-
-Actor make_actor(const proto::RunConfig& cfg, int envs, uint64_t seed) {
-  Actor a;
-  env::VectorEnvOptions vo;
-  vo.spec = config::env_spec(cfg);
-  vo.num_envs = envs;
-  vo.layouts = config::layout_choice(cfg);
-  vo.seed = seed;
-  a.envs = std::make_unique<env::VectorEnv>(vo);
-  a.envs->reset_all();
-  a.policy = methods::make_actor_policy(cfg, envs, seed);
-  a.specs = rollout::common_fields(vo.spec.view_size);
-  for (auto& f : a.policy->extra_fields()) a.specs.push_back(f);
-  a.rollout = std::make_unique<rollout::Rollout>(a.specs, cfg.a2c().rollout_steps(), envs);
-  a.recorder = std::make_unique<actor::RolloutRecorder>(*a.envs, *a.rollout);
-  return a;
+sampling::Sampler make_sampler(const proto::RunConfig& cfg, int envs, uint64_t seed) {
+  sampling::SamplerOptions so;
+  so.num_envs = envs;
+  so.layouts = config::layout_choice(cfg);
+  so.env_seed = seed;
+  so.policy_seed = seed;
+  so.rollout_steps = cfg.a2c().rollout_steps();
+  return sampling::Sampler(cfg, so);
 }
 
 }  // namespace
@@ -89,18 +74,18 @@ int run(int argc, char** argv) {
   const int rollouts_per_batch = (B + M - 1) / M;
 
   // Real rollouts from an actor form the synthetic batches.
-  Actor a = make_actor(cfg, M, 1);
+  sampling::Sampler a = make_sampler(cfg, M, 1);
   auto learner_method = methods::make_learner_method(cfg);
-  a.policy->set_parameters(
+  a.policy().set_parameters(
       {0, learner_method->parameters(), learner_method->parameter_count(), learner_method->actor_state()});
   std::vector<std::string> wire_rollouts;
   for (int i = 0; i < rollouts_per_batch; ++i) {
-    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    a.collect(0);
     proto::Envelope e = wire::make_envelope("bench");
-    wire::encode_rollout(*a.rollout, e.mutable_rollout());
+    wire::encode_rollout(a.rollout(), e.mutable_rollout());
     wire_rollouts.push_back(wire::encode_envelope(e));
   }
-  learner::Batcher batcher(a.specs, T, config::env_spec(cfg).view_size);
+  learner::Batcher batcher(a.fields(), T, config::env_spec(cfg).view_size);
 
   auto intake = [&](std::vector<learner::QueuedRollout>& queued) {
     queued.clear();
@@ -108,7 +93,7 @@ int run(int argc, char** argv) {
       learner::QueuedRollout q;
       q.message = std::make_unique<proto::Envelope>();
       wire::decode_envelope(bytes.data(), bytes.size(), "bench", q.message.get());
-      q.view = wire::validate_rollout(q.message->rollout(), a.specs, T, M);
+      q.view = wire::validate_rollout(q.message->rollout(), a.fields(), T, M);
       q.num_envs = M;
       queued.push_back(std::move(q));
     }
@@ -146,7 +131,7 @@ int run(int argc, char** argv) {
   int rollouts = 0;
   t0 = Clock::now();
   while (since(t0) < seconds) {
-    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    a.collect(0);
     ++rollouts;
   }
   const double sampling = static_cast<double>(rollouts) * T * M / since(t0);
@@ -154,9 +139,9 @@ int run(int argc, char** argv) {
   rollouts = 0;
   t0 = Clock::now();
   while (since(t0) < seconds) {
-    actor::collect_rollout(*a.envs, *a.policy, *a.recorder, *a.rollout, 0);
+    a.collect(0);
     proto::Envelope e = wire::make_envelope("bench");
-    wire::encode_rollout(*a.rollout, e.mutable_rollout());
+    wire::encode_rollout(a.rollout(), e.mutable_rollout());
     const std::string bytes = wire::encode_envelope(e);
     ++rollouts;
   }

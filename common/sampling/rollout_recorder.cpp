@@ -1,8 +1,8 @@
-#include "actor/rollout_recorder.h"
+#include "common/sampling/rollout_recorder.h"
 
 #include <cstring>
 
-namespace irvic::actor {
+namespace irvic::sampling {
 
 namespace field = rollout::field;
 
@@ -18,8 +18,7 @@ RolloutRecorder::RolloutRecorder(const env::VectorEnv& envs, rollout::Rollout& r
       end_positions_(rollout.field(field::kEndPositions).as<int16_t>()),
       actions_(rollout.field(field::kActions).as<uint8_t>()),
       rewards_(rollout.field(field::kRewards).as<float>()),
-      dones_(rollout.field(field::kDones).as<uint8_t>()),
-      actions_buffer_(static_cast<size_t>(num_envs_), 0) {}
+      dones_(rollout.field(field::kDones).as<uint8_t>()) {}
 
 void RolloutRecorder::record_observation(int t) {
   const size_t row = static_cast<size_t>(t) * num_envs_;
@@ -48,20 +47,4 @@ void RolloutRecorder::record_step(int t, const int32_t* actions) {
   }
 }
 
-void collect_rollout(env::VectorEnv& envs, methods::ActorPolicy& policy, RolloutRecorder& recorder,
-                     rollout::Rollout& rollout, uint64_t param_version) {
-  rollout.param_version = param_version;
-  rollout.episodes.clear();
-  recorder.record_observation(0);
-  policy.begin_rollout(envs, rollout);
-  std::vector<int32_t>& actions = recorder.actions();
-  for (int t = 0; t < rollout.num_steps(); ++t) {
-    policy.act(envs.observations(), t, actions.data(), rollout);
-    envs.step(actions.data());
-    recorder.record_step(t, actions.data());
-    policy.after_step(envs, t, rollout);
-    recorder.record_observation(t + 1);
-  }
-}
-
-}  // namespace irvic::actor
+}  // namespace irvic::sampling

@@ -1,0 +1,154 @@
+#include "common/config/experiment.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "common/config/run_config.h"
+#include "common/config/text_format.h"
+
+namespace irvic::config {
+namespace {
+
+// The config at root/path with `sets` applied and validated; the problem in
+// words when it cannot be.
+std::optional<RunConfig> checked_config(const std::string& root, const std::string& path,
+                                        const std::vector<std::string>& sets, const std::string& who,
+                                        std::vector<std::string>& problems) {
+  if (path.empty()) {
+    problems.push_back(who + " has no config");
+    return std::nullopt;
+  }
+  try {
+    RunConfig c = load_run_config((std::filesystem::path(root) / path).string());
+    apply_overrides(c, sets);
+    validate(c);
+    return c;
+  } catch (const std::exception& e) {
+    problems.push_back(who + ": " + e.what());
+    return std::nullopt;
+  }
+}
+
+std::vector<std::string> sets_of(const proto::Pretraining& p) { return {p.set().begin(), p.set().end()}; }
+
+bool needs_encoder(proto::BonusConfig::Kind kind) {
+  return kind == proto::BonusConfig::IRVIC || kind == proto::BonusConfig::DIAYN ||
+         kind == proto::BonusConfig::INFOBOT;
+}
+
+}  // namespace
+
+proto::Experiment load_experiment(const std::string& path) {
+  proto::Experiment e;
+  parse_text_format(read_text_file(path, "experiment manifest"), path, e);
+  return e;
+}
+
+std::optional<proto::Pretraining> find_pretraining(const proto::Experiment& experiment, const std::string& name) {
+  for (const auto& p : experiment.pretraining()) {
+    if (p.name() == name) return p;
+  }
+  if (!experiment.has_beta_sweep()) return std::nullopt;
+  const auto& sweep = experiment.beta_sweep();
+  const std::string& prefix = sweep.name_prefix();
+  if (prefix.empty() || name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return std::nullopt;
+  const std::string beta = name.substr(prefix.size());
+  char* end = nullptr;
+  const double value = std::strtod(beta.c_str(), &end);
+  if (end != beta.c_str() + beta.size() || !std::isfinite(value) || value < 0) return std::nullopt;
+  proto::Pretraining p;
+  p.set_name(name);
+  p.set_config(sweep.config());
+  for (const auto& s : sweep.set()) p.add_set(s);
+  p.add_set(sweep.beta_field() + "=" + beta);
+  return p;
+}
+
+std::vector<std::string> experiment_problems(const proto::Experiment& experiment, const std::string& repo_root) {
+  std::vector<std::string> problems;
+  if (experiment.seeds() < 1) problems.push_back("seeds must be at least 1, got " + std::to_string(experiment.seeds()));
+
+  std::set<std::string> pretraining_names;
+  for (const auto& p : experiment.pretraining()) {
+    const std::string who = "pretraining '" + p.name() + "'";
+    if (p.name().empty()) problems.push_back("a pretraining run has no name");
+    if (!pretraining_names.insert(p.name()).second) problems.push_back(who + " is listed twice");
+    for (const auto& s : p.set()) {
+      if (s.find_first_of(" \t\n") != std::string::npos) problems.push_back(who + ": override '" + s + "' has whitespace");
+    }
+    if (p.heatmap_episodes() < 0) problems.push_back(who + ": heatmap_episodes must not be negative");
+    checked_config(repo_root, p.config(), sets_of(p), who, problems);
+  }
+
+  std::set<std::string> env_keys;
+  for (const auto& e : experiment.transfer_env()) {
+    const std::string who = "transfer env '" + e.key() + "'";
+    if (e.key().empty()) problems.push_back("a transfer env has no key");
+    if (!env_keys.insert(e.key()).second) problems.push_back(who + " is listed twice");
+    if (e.total_env_steps() == 0) problems.push_back(who + " has no total_env_steps");
+    if (e.validation_interval_env_steps() == 0) problems.push_back(who + " has no validation_interval_env_steps");
+    const auto c = checked_config(repo_root, e.config(), {}, who, problems);
+    if (c && !c->method().has_goal()) problems.push_back(who + ": " + e.config() + " is not a goal (transfer) config");
+  }
+
+  std::set<std::string> method_keys;
+  for (const auto& m : experiment.transfer_method()) {
+    const std::string who = "transfer method '" + m.key() + "'";
+    if (m.key().empty()) problems.push_back("a transfer method has no key");
+    if (!method_keys.insert(m.key()).second) problems.push_back(who + " is listed twice");
+    if (m.label().empty()) problems.push_back(who + " has no label");
+    std::set<std::string> covered;
+    for (const auto& on : m.env()) {
+      const std::string where = who + " on '" + on.env() + "'";
+      if (!env_keys.count(on.env())) problems.push_back(where + ": no transfer env has that key");
+      if (!covered.insert(on.env()).second) problems.push_back(where + " is listed twice");
+      if (!std::isfinite(on.kappa()) || on.kappa() < 0) problems.push_back(where + ": kappa must be >= 0");
+      if (!needs_encoder(m.bonus())) {
+        if (!on.encoder().empty()) problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) +
+                                                      " bonus has no encoder, yet '" + on.encoder() + "' is named");
+        continue;
+      }
+      if (on.encoder().empty()) {
+        problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) + " bonus needs an encoder");
+        continue;
+      }
+      const auto p = find_pretraining(experiment, on.encoder());
+      if (!p) {
+        problems.push_back(where + ": encoder '" + on.encoder() + "' is no pretraining run of this manifest");
+        continue;
+      }
+      std::vector<std::string> ignored;  // its own problems are reported above
+      const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
+      if (!c) continue;
+      const bool infobot = m.bonus() == proto::BonusConfig::INFOBOT;
+      const bool fits = infobot ? c->method().has_infobot()
+                                : c->method().has_options() &&
+                                      (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
+                                          (m.bonus() == proto::BonusConfig::DIAYN);
+      if (!fits) {
+        problems.push_back(where + ": encoder '" + on.encoder() + "' is not a " +
+                           proto::BonusConfig::Kind_Name(m.bonus()) + " pretraining run");
+      }
+    }
+    for (const auto& k : env_keys) {
+      if (!covered.count(k)) problems.push_back(who + " has no entry for transfer env '" + k + "'");
+    }
+  }
+
+  if (experiment.has_beta_sweep()) {
+    const auto& sweep = experiment.beta_sweep();
+    if (sweep.name_prefix().empty()) problems.push_back("beta_sweep has no name_prefix");
+    std::vector<std::string> sets(sweep.set().begin(), sweep.set().end());
+    sets.push_back(sweep.beta_field() + "=0.01");
+    checked_config(repo_root, sweep.config(), sets, "beta_sweep", problems);
+    if (!env_keys.count(sweep.transfer_env())) {
+      problems.push_back("beta_sweep: no transfer env has key '" + sweep.transfer_env() + "'");
+    }
+    if (!method_keys.count(sweep.method())) problems.push_back("beta_sweep: no transfer method has key '" + sweep.method() + "'");
+  }
+  return problems;
+}
+
+}  // namespace irvic::config

@@ -1,0 +1,82 @@
+// The committed experiment manifest is sound, and each kind of mistake in one
+// is named.
+#include "common/config/experiment.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace irvic;
+
+namespace {
+
+const std::string kRoot = IRVIC_SOURCE_DIR;
+
+proto::Experiment committed() { return config::load_experiment(kRoot + "/configs/experiments/paper.pbtxt"); }
+
+bool mentions(const std::vector<std::string>& problems, const std::string& what) {
+  for (const auto& p : problems) {
+    if (p.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+
+proto::TransferMethod& method(proto::Experiment& e, const std::string& key) {
+  for (auto& m : *e.mutable_transfer_method()) {
+    if (m.key() == key) return m;
+  }
+  throw std::runtime_error("no method " + key);
+}
+
+}  // namespace
+
+TEST(ExperimentTest, TheCommittedManifestIsSound) {
+  const auto e = committed();
+  const auto problems = config::experiment_problems(e, kRoot);
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  EXPECT_EQ(e.transfer_env_size(), 3);
+  EXPECT_EQ(e.transfer_method_size(), 7);
+  EXPECT_EQ(e.seeds(), 10);
+}
+
+TEST(ExperimentTest, AnUnknownEnvAMissingEnvAndAMissingEncoderAreNamed) {
+  auto e = committed();
+  method(e, "count").mutable_env(0)->set_env("n9s9");
+  method(e, "irvic").mutable_env(0)->clear_encoder();
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "'count' on 'n9s9': no transfer env has that key"));
+  EXPECT_TRUE(mentions(problems, "'count' has no entry for transfer env 'n3s4'"));
+  EXPECT_TRUE(mentions(problems, "'irvic' on 'n3s4': a IRVIC bonus needs an encoder"));
+}
+
+TEST(ExperimentTest, AnEncoderOfTheWrongMethodOrNoRunIsNamed) {
+  auto e = committed();
+  method(e, "diayn").mutable_env(0)->set_encoder("multiroom-n2s6-irvic-b1e-2");
+  method(e, "infobot").mutable_env(0)->set_encoder("no-such-run");
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "encoder 'multiroom-n2s6-irvic-b1e-2' is not a DIAYN pretraining run"));
+  EXPECT_TRUE(mentions(problems, "encoder 'no-such-run' is no pretraining run of this manifest"));
+}
+
+TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
+  auto e = committed();
+  e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");
+  e.mutable_transfer_env(0)->set_config("configs/transfer/missing.pbtxt");
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "no_such_field"));
+  EXPECT_TRUE(mentions(problems, "missing.pbtxt"));
+}
+
+TEST(ExperimentTest, BetaSweepNamesAreTheSweepConfigAtThatBeta) {
+  const auto e = committed();
+  const auto listed = config::find_pretraining(e, "multiroom-n2s10-irvic-b1e-2");
+  ASSERT_TRUE(listed);
+  EXPECT_EQ(listed->set_size(), 0) << "a listed run is taken as listed";
+  const auto swept = config::find_pretraining(e, "multiroom-n2s10-irvic-h128-b1e-4");
+  ASSERT_TRUE(swept);
+  EXPECT_EQ(swept->config(), "configs/irvic_multiroom_n2s10.pbtxt");
+  ASSERT_GE(swept->set_size(), 1);
+  EXPECT_EQ(swept->set(swept->set_size() - 1), "method.options.beta=1e-4") << "the beta comes last, over the sweep's sets";
+  EXPECT_FALSE(config::find_pretraining(e, "multiroom-n2s10-irvic-h128-bhigh"));
+  EXPECT_FALSE(config::find_pretraining(e, "fourrooms-vic"));
+}

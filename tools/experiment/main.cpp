@@ -1,0 +1,121 @@
+// irvic-experiment: checks an experiment manifest (configs/experiments/) and
+// hands it to the runners.
+//   irvic-experiment [--manifest FILE] --check              # problems, exit 1 if any
+//   irvic-experiment [--manifest FILE] --json               # the manifest as one JSON object
+//   irvic-experiment [--manifest FILE] --pretraining [NAME...]
+//       one line per pretraining run (all, or the NAMEs; beta-sweep names
+//       too): NAME <tab> CONFIG <tab> HEATMAP_EPISODES <tab> FIELD=VALUE ...,
+//       HEATMAP_EPISODES -1 for a run without options (no heatmap), 0 for
+//       irvic-heatmap's default
+// Every mode checks the manifest first and exits 1 naming its problems.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/config/experiment.h"
+#include "common/config/run_config.h"
+
+using namespace irvic;
+using nlohmann::json;
+
+namespace {
+
+json to_json(const proto::Experiment& e) {
+  json out;
+  out["seeds"] = e.seeds();
+  out["pretraining"] = json::array();
+  for (const auto& p : e.pretraining()) {
+    out["pretraining"].push_back({{"name", p.name()},
+                                  {"config", p.config()},
+                                  {"set", std::vector<std::string>(p.set().begin(), p.set().end())},
+                                  {"heatmap_episodes", p.heatmap_episodes()}});
+  }
+  out["transfer_env"] = json::array();
+  for (const auto& t : e.transfer_env()) {
+    out["transfer_env"].push_back({{"key", t.key()},
+                                   {"config", t.config()},
+                                   {"total_env_steps", t.total_env_steps()},
+                                   {"validation_interval_env_steps", t.validation_interval_env_steps()}});
+  }
+  out["transfer_method"] = json::array();
+  for (const auto& m : e.transfer_method()) {
+    json envs = json::array();
+    for (const auto& on : m.env()) {
+      json j{{"env", on.env()}, {"kappa", on.kappa()}};
+      if (on.has_encoder()) j["encoder"] = on.encoder();
+      if (on.has_paper_success_percent()) j["paper_success_percent"] = on.paper_success_percent();
+      envs.push_back(j);
+    }
+    out["transfer_method"].push_back(
+        {{"key", m.key()}, {"label", m.label()}, {"bonus", proto::BonusConfig::Kind_Name(m.bonus())}, {"env", envs}});
+  }
+  if (e.has_beta_sweep()) {
+    const auto& s = e.beta_sweep();
+    out["beta_sweep"] = {{"name_prefix", s.name_prefix()},
+                         {"config", s.config()},
+                         {"beta_field", s.beta_field()},
+                         {"transfer_env", s.transfer_env()},
+                         {"method", s.method()}};
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Checks an irvic experiment manifest and prints it for the runners"};
+  std::string manifest = "configs/experiments/paper.pbtxt";
+  std::string root = ".";
+  bool check = false, as_json = false, pretraining = false;
+  std::vector<std::string> names;
+  app.add_option("--manifest", manifest, "the manifest (default: configs/experiments/paper.pbtxt)");
+  app.add_option("--root", root, "the repository root its paths are relative to (default: .)");
+  auto* modes = app.add_option_group("mode");
+  modes->add_flag("--check", check, "print its problems");
+  modes->add_flag("--json", as_json, "print it as JSON");
+  modes->add_flag("--pretraining", pretraining, "print pretraining runs, one per line");
+  modes->require_option(1);
+  app.add_option("names", names, "with --pretraining: only these runs");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const proto::Experiment e = config::load_experiment(manifest);
+    const auto problems = config::experiment_problems(e, root);
+    for (const auto& p : problems) std::fprintf(stderr, "irvic-experiment: %s: %s\n", manifest.c_str(), p.c_str());
+    if (!problems.empty()) return 1;
+    if (check) {
+      std::printf("%s: sound (%d pretraining runs, %d transfer envs, %d methods, %d seeds)\n", manifest.c_str(),
+                  e.pretraining_size(), e.transfer_env_size(), e.transfer_method_size(), e.seeds());
+    } else if (as_json) {
+      std::printf("%s\n", to_json(e).dump().c_str());
+    } else {
+      std::vector<proto::Pretraining> runs;
+      if (names.empty()) runs.assign(e.pretraining().begin(), e.pretraining().end());
+      for (const auto& n : names) {
+        const auto p = config::find_pretraining(e, n);
+        if (!p) {
+          std::string known;
+          for (const auto& q : e.pretraining()) known += " " + q.name();
+          std::fprintf(stderr, "irvic-experiment: %s has no pretraining run '%s' (it has:%s, and %s<BETA>)\n",
+                       manifest.c_str(), n.c_str(), known.c_str(), e.beta_sweep().name_prefix().c_str());
+          return 1;
+        }
+        runs.push_back(*p);
+      }
+      for (const auto& p : runs) {
+        auto c = config::load_run_config(root + "/" + p.config());
+        config::apply_overrides(c, {p.set().begin(), p.set().end()});
+        std::string sets;
+        for (const auto& s : p.set()) sets += (sets.empty() ? "" : " ") + s;
+        std::printf("%s\t%s\t%d\t%s\n", p.name().c_str(), p.config().c_str(),
+                    c.method().has_options() ? p.heatmap_episodes() : -1, sets.c_str());
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "irvic-experiment: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

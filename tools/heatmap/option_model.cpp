@@ -1,0 +1,37 @@
+#include "tools/heatmap/option_model.h"
+
+#include <stdexcept>
+
+#include "common/config/run_config.h"
+#include "common/env/encoding.h"
+#include "common/methods/option_schedules.h"
+#include "learner/checkpoints.h"
+
+namespace irvic::heatmap {
+
+OptionModel load_option_model(const std::string& run_dir, const std::string& checkpoint_dir) {
+  OptionModel m;
+  m.config = config::load_run_config(run_dir + "/config.pbtxt");
+  if (!m.config.method().has_options()) throw std::runtime_error(run_dir + " is not an option-discovery run");
+  const auto& oc = m.options();
+  auto ckpt = learner::load_latest_checkpoint(checkpoint_dir, &m.checkpoint);
+  if (!ckpt) throw std::runtime_error("no checkpoint in " + checkpoint_dir);
+  m.diayn = oc.objective() == proto::OptionConfig::DIAYN;
+  const env::ObservationLayout layout(config::env_spec(m.config).view_size);
+  m.agent = models::OptionAgent(layout, oc.hidden(), oc.z_dim(), oc.max_options());
+  m.agent_parameters = std::make_unique<models::FlatParameters>(*m.agent);
+  m.agent_parameters->load(ckpt->parameters.data(), static_cast<int64_t>(ckpt->parameters.size()));
+  m.inference = models::OptionInference(m.diayn ? 1 : 2, 128, oc.max_options());
+  m.inference_parameters = std::make_unique<models::FlatParameters>(*m.inference);
+  const auto& q = rollout::find_array(ckpt->method_state, "inference.parameters").values;
+  m.inference_parameters->load(q.data(), static_cast<int64_t>(q.size()));
+  methods::OptionCurriculum curriculum(oc);
+  curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+  methods::BetaSchedule beta(oc);
+  beta.restore(rollout::find_array(ckpt->method_state, "beta_schedule").values);
+  m.num_options = curriculum.num_options();
+  m.z_noise = beta.noise_on();
+  return m;
+}
+
+}  // namespace irvic::heatmap

@@ -22,8 +22,6 @@
 namespace irvic::actor {
 namespace {
 
-double now_s() { return system::monotonic_s(); }
-
 std::string hostname() {
   char buf[256] = {0};
   gethostname(buf, sizeof(buf) - 1);
@@ -139,7 +137,7 @@ struct Actor::State {
     welcomed = false;
     credits = 0;
     send_hello();
-    last_hello_s = now_s();
+    last_hello_s = system::monotonic_s();
   }
 
   // A notice this actor cannot follow: take parameters over the socket from
@@ -194,7 +192,7 @@ struct Actor::State {
     }
     // Only the learner of this run counts as heard: messages it drops (another
     // run's learner on the endpoint) must not keep it from reconnecting.
-    last_heard_s = now_s();
+    last_heard_s = system::monotonic_s();
     switch (inbox.payload_case()) {
       case proto::Envelope::kWelcome:
         on_welcome(inbox.welcome());
@@ -268,7 +266,7 @@ struct Actor::State {
     h->set_param_version(param_version);
     if (shared) h->set_shared_parameters_token(shared->token());
     send(e);
-    last_heartbeat_s = now_s();
+    last_heartbeat_s = system::monotonic_s();
   }
 
   bool welcomed_before = false;
@@ -286,13 +284,13 @@ int Actor::run() {
   State& s = *s_;
   net::parse_scheme(s.opt.learner_url);
   s.connect();
-  const double started = now_s();
-  s.last_heard_s = now_s();
+  const double started = system::monotonic_s();
+  s.last_heard_s = system::monotonic_s();
   int exit_code = 0;
   net::Received msg;
   for (;;) {
     if (s.stopping()) return 0;
-    const double now = now_s();
+    const double now = system::monotonic_s();
     const double heartbeat_s = s.welcomed ? s.config.runtime().heartbeat_interval_s() : 1.0;
     const double timeout_s = s.welcomed ? s.config.runtime().actor_timeout_s() : 5.0;
 

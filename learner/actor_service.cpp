@@ -11,14 +11,6 @@
 #include "common/wire/rollout_codec.h"
 
 namespace irvic::learner {
-namespace {
-
-double now_s() { return system::monotonic_s(); }
-
-uint64_t random_u64() { return system::os_random_u64(); }
-
-}  // namespace
-
 ActorService::ActorService(ActorServiceOptions options)
     : opt_(std::move(options)),
       config_(*opt_.config),
@@ -45,7 +37,7 @@ void ActorService::start_shared_parameters() {
   }
   try {
     shared_ = std::make_unique<net::SharedParameterWriter>(net::shared_parameters_name(opt_.run_id, opt_.incarnation),
-                                                           random_u64(), opt_.method->parameter_count(),
+                                                           system::os_random_u64(), opt_.method->parameter_count(),
                                                            limits_.shared_parameter_slots());
   } catch (const std::exception& e) {
     spdlog::warn("{}; actors on this host get parameters over the socket", e.what());
@@ -175,7 +167,7 @@ void ActorService::on_hello(const net::Received& msg, const proto::Hello& h) {
   // welcome carries the parameters, and a flood of them would pile up in
   // the socket's queue to that peer.
   const ActorRecord* known = actors_.by_peer(msg.peer);
-  if (known && known->incarnation == h.actor_incarnation() && now_s() - known->welcomed_s < 1.0) {
+  if (known && known->incarnation == h.actor_incarnation() && system::monotonic_s() - known->welcomed_s < 1.0) {
     ++rejected_["repeated_hello"];
     return;
   }
@@ -187,7 +179,7 @@ void ActorService::on_hello(const net::Received& msg, const proto::Hello& h) {
   }
   bool replaced = false;
   ActorRecord& a =
-      actors_.admit(h.actor_id(), h.actor_incarnation(), msg.peer, envs, h.hostname(), h.pid(), now_s(), &replaced);
+      actors_.admit(h.actor_id(), h.actor_incarnation(), msg.peer, envs, h.hostname(), h.pid(), system::monotonic_s(), &replaced);
   proto::Envelope e;
   auto* w = e.mutable_welcome();
   w->set_actor_id(a.id);
@@ -203,7 +195,7 @@ void ActorService::on_hello(const net::Received& msg, const proto::Hello& h) {
     sp->set_floats(shared_->floats());
   }
   send(msg.peer, e);
-  a.welcomed_s = now_s();
+  a.welcomed_s = system::monotonic_s();
   a.sent_version = version_;
   a.reads_shared_parameters = false;  // until its heartbeat says it opened the segment
   spdlog::info("actor {} joined from {} (pid {}, {} envs){}", a.id, a.hostname, a.pid, a.num_envs,
@@ -217,7 +209,7 @@ void ActorService::on_rollout(const net::Received& msg) {
     reject(msg.peer, "unknown_actor", "unknown actor: say hello");
     return;
   }
-  a->last_heard_s = now_s();
+  a->last_heard_s = system::monotonic_s();
   actors_.answered(*a, a->last_heard_s);
   if (header.param_version() > version_) {
     reject("", "future_version", "");
@@ -257,7 +249,7 @@ void ActorService::on_heartbeat(const net::Received& msg, const proto::Heartbeat
     reject(msg.peer, "unknown_actor", "unknown actor: say hello");
     return;
   }
-  a->last_heard_s = now_s();
+  a->last_heard_s = system::monotonic_s();
   a->reads_shared_parameters = shared_ && h.shared_parameters_token() == shared_->token();
   proto::Envelope e;
   *e.mutable_heartbeat() = h;
@@ -287,7 +279,7 @@ void ActorService::on_stats_request(const net::Received& msg) {
   }
   s->set_bytes_in_per_s(bytes_in_rate_.rate(10));
   s->set_bytes_out_per_s(bytes_out_rate_.rate(10));
-  const double now = now_s();
+  const double now = system::monotonic_s();
   for (const auto& [id, a] : actors_.all()) {
     auto* as = s->add_actors();
     as->set_actor_id(id);
@@ -308,7 +300,7 @@ void ActorService::on_stats_request(const net::Received& msg) {
 void ActorService::grant_credits() {
   if (static_cast<int>(actors_.size()) < config_.runtime().min_actors()) return;
   const auto per_actor = static_cast<uint32_t>(config_.runtime().credits_per_actor());
-  for (ActorRecord* a : actors_.grant_credits(queue_.queued_envs(), limits_.credit_target_envs(), per_actor, now_s())) {
+  for (ActorRecord* a : actors_.grant_credits(queue_.queued_envs(), limits_.credit_target_envs(), per_actor, system::monotonic_s())) {
     // Each version reaches each actor once, just before the credit that uses it.
     if (a->sent_version < version_) {
       server_->send(a->peer, parameters_message(a->reads_shared_parameters));
@@ -344,8 +336,8 @@ void ActorService::shutdown_actors(const std::string& reason) {
   // Give the notices time to leave (socket linger alone proved unreliable at
   // process exit), answering nothing but still reading what arrives.
   net::Received msg;
-  const double until = now_s() + 0.5;
-  while (now_s() < until) server_->receive(20, msg);
+  const double until = system::monotonic_s() + 0.5;
+  while (system::monotonic_s() < until) server_->receive(20, msg);
 }
 
 }  // namespace irvic::learner

@@ -25,10 +25,6 @@
 namespace irvic::learner {
 namespace {
 
-double now_s() { return system::monotonic_s(); }
-
-uint64_t random_u64() { return system::os_random_u64(); }
-
 std::string human(double v) {
   char buf[32];
   if (v >= 1e6) {
@@ -95,7 +91,7 @@ struct Learner::State {
   RateWindow step_rate, update_rate;
   methods::Metrics last_method_metrics;
 
-  double elapsed() const { return elapsed_before_s + (now_s() - started_s); }
+  double elapsed() const { return elapsed_before_s + (system::monotonic_s() - started_s); }
 
   methods::ParameterView current_parameters() const {
     methods::ParameterView p;
@@ -174,9 +170,9 @@ struct Learner::State {
         episode_window.add({ep.episode_return(), ep.length(), ep.success()});
       }
     }
-    const double t_start = now_s();
+    const double t_start = system::monotonic_s();
     const methods::Metrics m = method->update(batcher->assemble(parts));
-    const double t_updated = now_s();
+    const double t_updated = system::monotonic_s();
     note_skipped_update(m, parts.size());
     queue.pop_batch(parts.size());
     ++version;
@@ -186,7 +182,7 @@ struct Learner::State {
     actors->set_version(version);
     actors->grant_credits();
     last_method_metrics = m;
-    const double now = now_s();
+    const double now = system::monotonic_s();
     // Where the time between updates goes: waiting for rollouts vs updating.
     const double wait_ms = last_update_end_s > 0 ? 1e3 * (t_start - last_update_end_s) : 0.0;
     const double update_ms = 1e3 * (t_updated - t_start);
@@ -237,7 +233,7 @@ struct Learner::State {
   void checkpoint() {
     const std::string path = run_dir->write_checkpoint(checkpoint_data(), config.runtime().keep_checkpoints());
     metrics->flush();
-    last_checkpoint_s = now_s();
+    last_checkpoint_s = system::monotonic_s();
     last_checkpoint_updates = updates;
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
   }
@@ -249,7 +245,7 @@ struct Learner::State {
     try {
       checkpoint();
     } catch (const std::exception& e) {
-      last_checkpoint_s = now_s();
+      last_checkpoint_s = system::monotonic_s();
       last_checkpoint_updates = updates;
       spdlog::error("{}; training goes on from v{}, the checkpoints before it are kept; free space under {}",
                     e.what(), version, run_dir->path());
@@ -290,7 +286,7 @@ struct Learner::State {
                 lags.mean(), method->headline_metric().c_str(), headline_value(), episode_window.mean_return(),
                 actors->actors().size(), duration(rate > 0 ? remaining / rate : NAN).c_str());
     std::fflush(stdout);
-    last_progress_s = now_s();
+    last_progress_s = system::monotonic_s();
   }
 };
 
@@ -316,7 +312,7 @@ std::string Learner::start() {
   ActorServiceOptions ao;
   ao.config = &s.config;
   ao.run_id = s.run_dir->run_id();
-  ao.incarnation = random_u64();
+  ao.incarnation = system::os_random_u64();
   ao.method = s.method.get();
   ao.rollout_fields = fields;
   ao.curve = s.opt.curve;
@@ -351,7 +347,7 @@ std::string Learner::start() {
 int Learner::run() {
   State& s = *s_;
   if (!s.actors) start();
-  s.started_s = now_s();
+  s.started_s = system::monotonic_s();
   s.last_checkpoint_s = s.last_progress_s = s.last_housekeeping_s = s.last_busy_end_s = s.started_s;
   s.step_rate.sample(s.started_s, s.env_steps);
   s.update_rate.sample(s.started_s, s.updates);
@@ -370,11 +366,11 @@ int Learner::run() {
     s.actors->poll(s.actors->queue().ready() ? 0 : 20);
     if (s.try_update()) {
       if (s.evaluation) s.evaluation->maybe_validate(s.current_parameters(), s.env_steps);
-      s.last_busy_end_s = now_s();
+      s.last_busy_end_s = system::monotonic_s();
     }
     s.actors->grant_credits();
 
-    const double now = now_s();
+    const double now = system::monotonic_s();
     if (now - s.last_housekeeping_s > 0.5) {
       s.actors->housekeeping(now, now - s.last_busy_end_s);
       s.last_housekeeping_s = now;

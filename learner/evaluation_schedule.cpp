@@ -50,12 +50,8 @@ void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, u
   append("validation", "current", current.version, env_steps, r);
   spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
                env_steps, current.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
-  if (!best_.have || r.average_return > best_.validation.average_return) {
-    best_.have = true;
-    best_.version = current.version;
-    best_.env_steps = env_steps;
-    best_.validation = r;
-    best_.parameters.assign(current.flat, current.flat + current.size);
+  if (!best_ || r.average_return > best_->validation.average_return) {
+    best_ = wire::BestByValidation{current.version, env_steps, r, {current.flat, current.flat + current.size}};
   }
 }
 
@@ -73,14 +69,14 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
   std::ostringstream json;
   json << "{\"run\": \"" << config_.name() << "\", \"env_steps\": " << env_steps << ", \"elapsed_s\": " << elapsed_s_()
        << ", \"final\": {\"version\": " << current.version << ", \"test\": " << result_json(final_r) << "}";
-  if (best_.have) {
+  if (best_) {
     methods::ParameterView best = current;
-    best.version = best_.version;
-    best.flat = best_.parameters.data();
+    best.version = best_->version;
+    best.flat = best_->parameters.data();
     const EvaluationResult best_r = tester_.run(best, seed);
-    append("test", "best_validation", best_.version, best_.env_steps, best_r);
-    json << ", \"best\": {\"version\": " << best_.version << ", \"env_steps\": " << best_.env_steps
-         << ", \"validation\": " << result_json(best_.validation) << ", \"test\": " << result_json(best_r) << "}";
+    append("test", "best_validation", best_->version, best_->env_steps, best_r);
+    json << ", \"best\": {\"version\": " << best_->version << ", \"env_steps\": " << best_->env_steps
+         << ", \"validation\": " << result_json(best_->validation) << ", \"test\": " << result_json(best_r) << "}";
   }
   json << "}\n";
   const std::string path = run_dir_ + "/evaluation.json";
@@ -90,28 +86,11 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
                final_r.average_return, path);
 }
 
-std::optional<wire::BestByValidation> EvaluationSchedule::checkpoint_state() const {
-  if (!best_.have) return std::nullopt;
-  wire::BestByValidation b;
-  b.version = best_.version;
-  b.env_steps = best_.env_steps;
-  b.episodes = best_.validation.episodes;
-  b.success_rate = best_.validation.success_rate;
-  b.average_return = best_.validation.average_return;
-  b.episode_length = best_.validation.episode_length;
-  b.rooms_reached = best_.validation.rooms_reached;
-  b.parameters = best_.parameters;
-  return b;
-}
+std::optional<wire::BestByValidation> EvaluationSchedule::checkpoint_state() const { return best_; }
 
 void EvaluationSchedule::restore(const std::optional<wire::BestByValidation>& best, int64_t parameter_count) {
   if (!best || static_cast<int64_t>(best->parameters.size()) != parameter_count) return;
-  best_.have = true;
-  best_.version = best->version;
-  best_.env_steps = best->env_steps;
-  best_.validation = {best->episodes, best->success_rate, best->average_return, best->episode_length,
-                      best->rooms_reached};
-  best_.parameters = best->parameters;
+  best_ = best;
 }
 
 }  // namespace irvic::learner

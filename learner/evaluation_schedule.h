@@ -47,12 +47,7 @@ class EvaluationSchedule {
   std::function<double()> elapsed_s_;
   Evaluator validator_, tester_;
   uint64_t next_validation_steps_ = 0;
-  struct Best {
-    bool have = false;
-    uint64_t version = 0, env_steps = 0;
-    EvaluationResult validation;
-    std::vector<float> parameters;
-  } best_;
+  std::optional<wire::BestByValidation> best_;
 };
 
 }  // namespace irvic::learner

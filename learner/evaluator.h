@@ -8,19 +8,11 @@
 
 #include "common/env/layout_sets.h"
 #include "common/methods/method.h"
+#include "common/rollout/evaluation_result.h"
 
 namespace irvic::learner {
 
-struct EvaluationResult {
-  int episodes = 0;
-  double success_rate = 0.0;
-  double average_return = 0.0;
-  double episode_length = 0.0;
-  // MultiRoom: mean number of rooms whose interior the agent entered (the
-  // start room counts; N = the goal room was reached), a progress measure
-  // where success is 0. 0 for worlds without rooms.
-  double rooms_reached = 0.0;
-};
+using rollout::EvaluationResult;
 
 // The action seed of the end-of-run test evaluation.
 uint64_t final_test_seed(const proto::RunConfig& config);

@@ -73,7 +73,7 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       m.parameters = std::move(ckpt->parameters);
       if (!infobot) {
         methods::OptionCurriculum curriculum(m.source.method().options());
-        curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+        curriculum.restore(ckpt->method_state);
         m.state.push_back({"options", {1}, {static_cast<float>(curriculum.num_options())}});
       }
       model = std::move(m);

@@ -61,6 +61,7 @@ add_executable(irvic_nn_tests
   models/option_nets_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
+  learner/method_resume_test.cpp
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
   learner/bad_input_test.cpp

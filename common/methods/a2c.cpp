@@ -124,16 +124,13 @@ Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& e
           {kUpdateSkipped, std::isfinite(grad_norm) ? 0.0 : 1.0}};
 }
 
-rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer) {
+void save_rmsprop(const models::FlatRmsProp& optimizer, rollout::MethodState& state) {
   const auto& sq = const_cast<models::FlatRmsProp&>(optimizer).square_avg();
-  rollout::NamedArray a{"rmsprop.square_avg", {sq.numel()}, {}};
-  a.values.assign(sq.data_ptr<float>(), sq.data_ptr<float>() + sq.numel());
-  return a;
+  state.add_array("rmsprop.square_avg", sq.data_ptr<float>(), sq.numel());
 }
 
-void restore_rmsprop(models::FlatRmsProp& optimizer, const std::vector<rollout::NamedArray>& state,
-                     int64_t parameter_count) {
-  const rollout::NamedArray& sq = rollout::find_array(state, "rmsprop.square_avg");
+void restore_rmsprop(models::FlatRmsProp& optimizer, const rollout::MethodState& state, int64_t parameter_count) {
+  const rollout::NamedArray& sq = state.array("rmsprop.square_avg");
   if (static_cast<int64_t>(sq.values.size()) != parameter_count) {
     throw std::invalid_argument("checkpoint optimizer state does not match the model size");
   }

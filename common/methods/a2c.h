@@ -9,7 +9,7 @@
 #include "common/env/random.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
-#include "common/rollout/named_array.h"
+#include "common/rollout/method_state.h"
 #include "common/rollout/rollout.h"
 #include "irvic/config.pb.h"
 
@@ -75,8 +75,7 @@ Metrics actor_critic_metrics(const ActorCriticLoss& loss, const torch::Tensor& e
 
 // RMSprop's running average as checkpoint state, and back (checked against
 // the model's size).
-rollout::NamedArray rmsprop_state(const models::FlatRmsProp& optimizer);
-void restore_rmsprop(models::FlatRmsProp& optimizer, const std::vector<rollout::NamedArray>& state,
-                     int64_t parameter_count);
+void save_rmsprop(const models::FlatRmsProp& optimizer, rollout::MethodState& state);
+void restore_rmsprop(models::FlatRmsProp& optimizer, const rollout::MethodState& state, int64_t parameter_count);
 
 }  // namespace irvic::methods

@@ -134,20 +134,23 @@ Metrics GoalLearner::update(const Batch& batch) {
   return m;
 }
 
-std::vector<NamedArray> GoalLearner::checkpoint_state() const {
-  NamedArray counters{"goal.counters", {2}, {}};
-  rollout::append_count(env_steps_, counters.values);
-  return {rmsprop_state(optimizer_), counters};
+MethodState GoalLearner::checkpoint_state() const {
+  MethodState s;
+  save_rmsprop(optimizer_, s);
+  s.add_count("goal.env_steps", env_steps_);
+  return s;
 }
 
-void GoalLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+void GoalLearner::restore(const std::vector<float>& parameters, const MethodState& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
   restore_rmsprop(optimizer_, state, params_.size());
-  env_steps_ = 0;  // checkpoints from before the counter: the decay restarts
-  for (const auto& a : state) {
-    if (a.name != "goal.counters") continue;
-    if (a.values.size() != 2) throw std::invalid_argument("checkpoint: bad goal counters");
-    env_steps_ = rollout::read_count(a.values.data());
+  if (state.find_count("goal.env_steps")) {
+    env_steps_ = state.count("goal.env_steps");
+  } else if (const NamedArray* packed = state.find_array("goal.counters")) {  // before typed state
+    if (packed->values.size() != 2) throw std::invalid_argument("checkpoint: bad goal counters");
+    env_steps_ = rollout::read_count(packed->values.data());
+  } else {
+    env_steps_ = 0;  // checkpoints from before the counter: the decay restarts
   }
 }
 

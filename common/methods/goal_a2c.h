@@ -50,8 +50,8 @@ class GoalLearner final : public LearnerMethod {
   int64_t parameter_count() const override { return params_.size(); }
   std::vector<NamedArray> actor_state() const override { return {}; }
   Metrics update(const Batch& batch) override;
-  std::vector<NamedArray> checkpoint_state() const override;
-  void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) override;
+  MethodState checkpoint_state() const override;
+  void restore(const std::vector<float>& parameters, const MethodState& state) override;
   std::string headline_metric() const override { return "success_rate"; }
 
  private:

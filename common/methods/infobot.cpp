@@ -141,18 +141,23 @@ bool InfoBotLearner::artifact_improved(std::string* description) {
   return true;
 }
 
-std::vector<NamedArray> InfoBotLearner::checkpoint_state() const {
-  const NamedArray a = rmsprop_state(optimizer_);
-  NamedArray c{"infobot.counters", {4}, {}};
-  rollout::append_count(env_steps_, c.values);
-  rollout::append_count(updates_, c.values);
-  return {a, c};
+MethodState InfoBotLearner::checkpoint_state() const {
+  MethodState s;
+  save_rmsprop(optimizer_, s);
+  s.add_count("infobot.env_steps", env_steps_);
+  s.add_count("infobot.updates", updates_);
+  return s;
 }
 
-void InfoBotLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+void InfoBotLearner::restore(const std::vector<float>& parameters, const MethodState& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
   restore_rmsprop(optimizer_, state, params_.size());
-  const auto& c = find_array(state, "infobot.counters").values;
+  if (state.find_count("infobot.env_steps")) {
+    env_steps_ = state.count("infobot.env_steps");
+    updates_ = state.count("infobot.updates");
+    return;
+  }
+  const auto& c = state.array("infobot.counters").values;  // before typed state: two packed counts
   if (c.size() != 4) throw std::invalid_argument("checkpoint: bad InfoBot counters");
   env_steps_ = rollout::read_count(&c[0]);
   updates_ = rollout::read_count(&c[2]);

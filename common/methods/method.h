@@ -12,12 +12,13 @@
 #include "common/env/encoding.h"
 #include "common/env/vector_env.h"
 #include "common/models/gru_init.h"
-#include "common/rollout/named_array.h"
+#include "common/rollout/method_state.h"
 #include "common/rollout/rollout.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::methods {
 
+using rollout::MethodState;
 using rollout::NamedArray;
 using rollout::find_array;
 
@@ -72,8 +73,8 @@ class LearnerMethod {
   // One update; returns its metrics, always the same names in the same order.
   virtual Metrics update(const Batch& batch) = 0;
   // Everything beyond the parameters that a resumed run needs.
-  virtual std::vector<NamedArray> checkpoint_state() const = 0;
-  virtual void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) = 0;
+  virtual MethodState checkpoint_state() const = 0;
+  virtual void restore(const std::vector<float>& parameters, const MethodState& state) = 0;
   // The metric the progress line shows for this method.
   virtual std::string headline_metric() const = 0;
   // True once after an update whose parameters deserve a checkpoint of their

@@ -283,49 +283,67 @@ bool OptionLearner::artifact_improved(std::string* description) {
   return true;
 }
 
-std::vector<NamedArray> OptionLearner::checkpoint_state() const {
-  auto flat = [](const std::string& name, const torch::Tensor& t) {
-    NamedArray a{name, {t.numel()}, {}};
-    a.values.assign(t.data_ptr<float>(), t.data_ptr<float>() + t.numel());
-    return a;
-  };
+namespace {
+// Option k's latest decoding outcomes (1 right, 0 wrong), behind options_reached().
+std::string decoding_entry(size_t k) { return "decoding.option_" + std::to_string(k); }
+}  // namespace
+
+MethodState OptionLearner::checkpoint_state() const {
   auto& self = const_cast<OptionLearner&>(*this);
-  std::vector<NamedArray> s{
-      flat("rmsprop.square_avg", self.optimizer_.square_avg()),
-      flat("inference.parameters", self.inference_params_.values()),
-      flat("inference.adam.exp_avg", self.inference_optimizer_.exp_avg()),
-      flat("inference.adam.exp_avg_sq", self.inference_optimizer_.exp_avg_sq()),
-      {"inference.adam.steps", {1}, {static_cast<float>(self.inference_optimizer_.steps())}},
-      {"curriculum", {}, curriculum_.save()},
-      {"beta_schedule", {}, beta_.save()},
-      {"counters", {2}, {static_cast<float>(updates_), static_cast<float>(episodes_)}},
-      {"best_artifact", {2}, {static_cast<float>(best_reached_), static_cast<float>(best_empowerment_)}}};
-  for (auto& a : s) {
-    if (a.shape.empty()) a.shape = {static_cast<int64_t>(a.values.size())};
-  }
+  auto add = [&](MethodState& s, const std::string& name, const torch::Tensor& t) {
+    s.add_array(name, t.data_ptr<float>(), t.numel());
+  };
+  MethodState s;
+  save_rmsprop(optimizer_, s);
+  add(s, "inference.parameters", self.inference_params_.values());
+  add(s, "inference.adam.exp_avg", self.inference_optimizer_.exp_avg());
+  add(s, "inference.adam.exp_avg_sq", self.inference_optimizer_.exp_avg_sq());
+  s.add_count("inference.adam.steps", static_cast<uint64_t>(self.inference_optimizer_.steps()));
+  curriculum_.save(s);
+  beta_.save(s);
+  s.add_count("options.updates", updates_);
+  s.add_count("options.episodes", episodes_);
+  s.add_values("best_artifact", std::vector<double>{best_reached_, best_empowerment_});
+  for (size_t k = 0; k < decoded_right_.size(); ++k) s.add_values(decoding_entry(k), decoded_right_[k]);
   return s;
 }
 
-void OptionLearner::restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) {
+void OptionLearner::restore(const std::vector<float>& parameters, const MethodState& state) {
   params_.load(parameters.data(), static_cast<int64_t>(parameters.size()));
   auto copy_into = [&](const std::string& name, torch::Tensor& t) {
-    const NamedArray& a = find_array(state, name);
+    const NamedArray& a = state.array(name);
     if (static_cast<int64_t>(a.values.size()) != t.numel()) {
       throw std::invalid_argument("checkpoint entry " + name + " does not match the model");
     }
     std::memcpy(t.data_ptr<float>(), a.values.data(), sizeof(float) * a.values.size());
   };
-  copy_into("rmsprop.square_avg", optimizer_.square_avg());
+  restore_rmsprop(optimizer_, state, params_.size());
   copy_into("inference.parameters", inference_params_.values());
   copy_into("inference.adam.exp_avg", inference_optimizer_.exp_avg());
   copy_into("inference.adam.exp_avg_sq", inference_optimizer_.exp_avg_sq());
-  inference_optimizer_.steps() = static_cast<int64_t>(find_array(state, "inference.adam.steps").values.at(0));
-  curriculum_.restore(find_array(state, "curriculum").values);
-  beta_.restore(find_array(state, "beta_schedule").values);
-  const auto& counters = find_array(state, "counters").values;
+  curriculum_.restore(state);
+  beta_.restore(state);
+  if (state.find_count("options.updates")) {
+    inference_optimizer_.steps() = static_cast<int64_t>(state.count("inference.adam.steps"));
+    updates_ = state.count("options.updates");
+    episodes_ = state.count("options.episodes");
+    const auto& best = state.values_of("best_artifact");
+    if (best.size() != 2) throw std::invalid_argument("checkpoint: bad best_artifact entry");
+    best_reached_ = best[0];
+    best_empowerment_ = best[1];
+    for (size_t k = 0; k < decoded_right_.size(); ++k) {
+      const auto& w = state.values_of(decoding_entry(k));
+      decoded_right_[k].assign(w.begin(), w.end());
+    }
+    return;
+  }
+  // Before typed state: the counts and the best artifact's figures as floats,
+  // and no decoding windows (they refill over the next episodes).
+  inference_optimizer_.steps() = static_cast<int64_t>(state.array("inference.adam.steps").values.at(0));
+  const auto& counters = state.array("counters").values;
   updates_ = static_cast<uint64_t>(counters.at(0));
   episodes_ = static_cast<uint64_t>(counters.at(1));
-  const auto& best = find_array(state, "best_artifact").values;
+  const auto& best = state.array("best_artifact").values;
   best_reached_ = best.at(0);
   best_empowerment_ = best.at(1);
 }

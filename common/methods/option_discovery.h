@@ -58,8 +58,8 @@ class OptionLearner final : public LearnerMethod {
   int64_t parameter_count() const override { return params_.size(); }
   std::vector<NamedArray> actor_state() const override;
   Metrics update(const Batch& batch) override;
-  std::vector<NamedArray> checkpoint_state() const override;
-  void restore(const std::vector<float>& parameters, const std::vector<NamedArray>& state) override;
+  MethodState checkpoint_state() const override;
+  void restore(const std::vector<float>& parameters, const MethodState& state) override;
   std::string headline_metric() const override { return "empowerment"; }
   bool checkpoint_requested() override;
   bool artifact_improved(std::string* description) override;

@@ -27,14 +27,20 @@ bool OptionCurriculum::after_update(uint64_t update, double mean_log_q) {
   return true;
 }
 
-std::vector<float> OptionCurriculum::save() const {
-  std::vector<float> s{static_cast<float>(options_)};
-  s.insert(s.end(), history_.begin(), history_.end());
-  return s;
+void OptionCurriculum::save(rollout::MethodState& state) const {
+  state.add_count("curriculum.options", static_cast<uint64_t>(options_));
+  state.add_values("curriculum.history", history_);
 }
 
-void OptionCurriculum::restore(const std::vector<float>& s) {
-  if (s.empty()) throw std::invalid_argument("empty curriculum state");
+void OptionCurriculum::restore(const rollout::MethodState& state) {
+  if (state.find_count("curriculum.options")) {
+    options_ = static_cast<int>(state.count("curriculum.options"));
+    const auto& h = state.values_of("curriculum.history");
+    history_.assign(h.begin(), h.end());
+    return;
+  }
+  const auto& s = state.array("curriculum").values;  // [K, history...]
+  if (s.empty()) throw std::invalid_argument("checkpoint: empty curriculum state");
   options_ = static_cast<int>(s[0]);
   history_.assign(s.begin() + 1, s.end());
 }
@@ -83,14 +89,20 @@ void BetaSchedule::after_update(uint64_t update, double empowerment) {
   }
 }
 
-std::vector<float> BetaSchedule::save() const {
-  std::vector<float> s{static_cast<float>(gate_opened_at_)};
-  s.insert(s.end(), empowerment_.begin(), empowerment_.end());
-  return s;
+void BetaSchedule::save(rollout::MethodState& state) const {
+  state.add_count("beta_schedule.gate_opened_at", gate_opened_at_);
+  state.add_values("beta_schedule.empowerment", empowerment_);
 }
 
-void BetaSchedule::restore(const std::vector<float>& s) {
-  if (s.empty()) throw std::invalid_argument("empty beta schedule state");
+void BetaSchedule::restore(const rollout::MethodState& state) {
+  if (state.find_count("beta_schedule.gate_opened_at")) {
+    gate_opened_at_ = state.count("beta_schedule.gate_opened_at");
+    const auto& e = state.values_of("beta_schedule.empowerment");
+    empowerment_.assign(e.begin(), e.end());
+    return;
+  }
+  const auto& s = state.array("beta_schedule").values;  // [gate opened at, empowerment...]
+  if (s.empty()) throw std::invalid_argument("checkpoint: empty beta schedule state");
   gate_opened_at_ = static_cast<uint64_t>(s[0]);
   empowerment_.assign(s.begin() + 1, s.end());
 }

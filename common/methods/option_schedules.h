@@ -6,6 +6,7 @@
 #include <deque>
 #include <vector>
 
+#include "common/rollout/method_state.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::methods {
@@ -18,8 +19,10 @@ class OptionCurriculum {
   // Returns true when K grew.
   bool after_update(uint64_t update, double mean_log_q);
 
-  std::vector<float> save() const;
-  void restore(const std::vector<float>& state);
+  // As "curriculum.options" and "curriculum.history" (checkpoints from before
+  // typed state: one float array "curriculum", read too).
+  void save(rollout::MethodState& state) const;
+  void restore(const rollout::MethodState& state);
 
  private:
   proto::OptionConfig config_;
@@ -40,8 +43,10 @@ class BetaSchedule {
   // The update at which the reference gate opened (0: not yet).
   uint64_t gate_opened_at() const { return gate_opened_at_; }
 
-  std::vector<float> save() const;
-  void restore(const std::vector<float>& state);
+  // As "beta_schedule.gate_opened_at" and "beta_schedule.empowerment" (before
+  // typed state: one float array "beta_schedule", read too).
+  void save(rollout::MethodState& state) const;
+  void restore(const rollout::MethodState& state);
 
  private:
   proto::OptionConfig config_;

@@ -12,7 +12,7 @@ namespace {
 // env steps (2 floats), episodes, success, return, length(, rooms reached)]
 // and "evaluation.best_parameters" in method_state.
 void read_legacy_best(CheckpointData& d) {
-  auto& state = d.method_state;
+  auto& state = d.method_state.arrays;
   const auto summary = std::find_if(state.begin(), state.end(), [](const auto& a) { return a.name == "evaluation.best"; });
   const auto params =
       std::find_if(state.begin(), state.end(), [](const auto& a) { return a.name == "evaluation.best_parameters"; });
@@ -21,11 +21,11 @@ void read_legacy_best(CheckpointData& d) {
     BestByValidation b;
     b.version = rollout::read_count(&v[0]);
     b.env_steps = rollout::read_count(&v[2]);
-    b.episodes = static_cast<int>(v[4]);
-    b.success_rate = v[5];
-    b.average_return = v[6];
-    b.episode_length = v[7];
-    b.rooms_reached = v.size() == 9 ? v[8] : 0.0;
+    b.validation.episodes = static_cast<int>(v[4]);
+    b.validation.success_rate = v[5];
+    b.validation.average_return = v[6];
+    b.validation.episode_length = v[7];
+    b.validation.rooms_reached = v.size() == 9 ? v[8] : 0.0;
     b.parameters = params->values;
     d.best_by_validation = std::move(b);
   }
@@ -47,10 +47,20 @@ std::string encode_checkpoint(const CheckpointData& d) {
   c.set_elapsed_s(d.elapsed_s);
   c.set_model_signature(d.model_signature);
   encode_tensor(c.mutable_parameters(), {static_cast<int64_t>(d.parameters.size())}, d.parameters.data());
-  for (const auto& a : d.method_state) {
+  for (const auto& a : d.method_state.arrays) {
     auto* nt = c.add_method_state();
     nt->set_name(a.name);
     encode_tensor(nt->mutable_tensor(), a.shape, a.values.data());
+  }
+  for (const auto& n : d.method_state.counts) {
+    auto* p = c.add_method_counts();
+    p->set_name(n.name);
+    p->set_count(n.count);
+  }
+  for (const auto& v : d.method_state.values) {
+    auto* p = c.add_method_values();
+    p->set_name(v.name);
+    for (double x : v.values) p->add_values(x);
   }
   c.set_config_text(d.config_text);
   for (uint64_t w : d.rng_state) c.add_rng_state(w);
@@ -59,11 +69,11 @@ std::string encode_checkpoint(const CheckpointData& d) {
     auto* p = c.mutable_best_by_validation();
     p->set_version(b.version);
     p->set_env_steps(b.env_steps);
-    p->set_episodes(b.episodes);
-    p->set_success_rate(b.success_rate);
-    p->set_average_return(b.average_return);
-    p->set_episode_length(b.episode_length);
-    p->set_rooms_reached(b.rooms_reached);
+    p->set_episodes(b.validation.episodes);
+    p->set_success_rate(b.validation.success_rate);
+    p->set_average_return(b.validation.average_return);
+    p->set_episode_length(b.validation.episode_length);
+    p->set_rooms_reached(b.validation.rooms_reached);
     encode_tensor(p->mutable_parameters(), {static_cast<int64_t>(b.parameters.size())}, b.parameters.data());
   }
   std::string out;
@@ -90,7 +100,11 @@ CheckpointData decode_checkpoint(const std::string& bytes) {
   d.parameters.assign(p.data, p.data + p.numel());
   for (const auto& nt : c.method_state()) {
     const auto v = decode_tensor<float>(nt.tensor(), nt.name());
-    d.method_state.push_back({nt.name(), v.shape, std::vector<float>(v.data, v.data + v.numel())});
+    d.method_state.arrays.push_back({nt.name(), v.shape, std::vector<float>(v.data, v.data + v.numel())});
+  }
+  for (const auto& n : c.method_counts()) d.method_state.counts.push_back({n.name(), n.count()});
+  for (const auto& v : c.method_values()) {
+    d.method_state.values.push_back({v.name(), std::vector<double>(v.values().begin(), v.values().end())});
   }
   d.config_text = c.config_text();
   for (int i = 0; i < 4; ++i) d.rng_state[i] = c.rng_state(i);
@@ -99,11 +113,7 @@ CheckpointData decode_checkpoint(const std::string& bytes) {
     BestByValidation b;
     b.version = p.version();
     b.env_steps = p.env_steps();
-    b.episodes = p.episodes();
-    b.success_rate = p.success_rate();
-    b.average_return = p.average_return();
-    b.episode_length = p.episode_length();
-    b.rooms_reached = p.rooms_reached();
+    b.validation = {p.episodes(), p.success_rate(), p.average_return(), p.episode_length(), p.rooms_reached()};
     const auto v = decode_tensor<float>(p.parameters(), "best_by_validation.parameters", {-1});
     b.parameters.assign(v.data, v.data + v.numel());
     d.best_by_validation = std::move(b);

@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "common/rollout/named_array.h"
+#include "common/rollout/evaluation_result.h"
+#include "common/rollout/method_state.h"
 
 namespace irvic::wire {
 
@@ -14,11 +15,7 @@ namespace irvic::wire {
 struct BestByValidation {
   uint64_t version = 0;
   uint64_t env_steps = 0;
-  int episodes = 0;
-  double success_rate = 0.0;
-  double average_return = 0.0;
-  double episode_length = 0.0;
-  double rooms_reached = 0.0;
+  rollout::EvaluationResult validation;
   std::vector<float> parameters;
 };
 
@@ -32,7 +29,7 @@ struct CheckpointData {
   double elapsed_s = 0.0;
   std::string model_signature;
   std::vector<float> parameters;
-  std::vector<rollout::NamedArray> method_state;
+  rollout::MethodState method_state;
   std::string config_text;
   std::array<uint64_t, 4> rng_state{};
   std::optional<BestByValidation> best_by_validation;

@@ -57,8 +57,7 @@ class FrozenModelTest : public ::testing::Test {
     d.version = 7;
     d.model_signature = "options:" + flat.signature();
     d.parameters.assign(flat.data(), flat.data() + flat.size());
-    d.method_state.push_back({"curriculum", {}, methods::OptionCurriculum(oc).save()});
-    d.method_state.back().shape = {static_cast<int64_t>(d.method_state.back().values.size())};
+    methods::OptionCurriculum(oc).save(d.method_state);
     d.config_text = config::to_text(source);
     artifact_file_ = learner::write_checkpoint(pretrained_ + "/artifact", d, 1);
     artifact_parameters_ = d.parameters;

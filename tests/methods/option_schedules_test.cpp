@@ -76,7 +76,9 @@ TEST(OptionCurriculumTest, StaysAtKWhenBelowThresholdOrDisabledAndRestoresItsSta
   OptionCurriculum a(small_config());
   for (uint64_t u = 1; u <= 25; ++u) a.after_update(u, std::log(0.95));
   OptionCurriculum b(small_config());
-  b.restore(a.save());
+  rollout::MethodState saved;
+  a.save(saved);
+  b.restore(saved);
   EXPECT_EQ(b.num_options(), a.num_options());
   for (uint64_t u = 26; u <= 60; ++u) EXPECT_EQ(a.after_update(u, std::log(0.95)), b.after_update(u, std::log(0.95)));
 }
@@ -137,7 +139,24 @@ TEST(BetaScheduleTest, StateRoundTrip) {
   BetaSchedule a(small_config());
   for (uint64_t u = 1; u <= 4; ++u) a.after_update(u, 0.7);
   BetaSchedule b(small_config());
-  b.restore(a.save());
+  rollout::MethodState saved;
+  a.save(saved);
+  b.restore(saved);
   EXPECT_EQ(b.gate_opened_at(), a.gate_opened_at());
   EXPECT_EQ(b.beta(20, 0), a.beta(20, 0));
+}
+
+// The encoders in results/encoders/ were checkpointed before typed state: one
+// float array per schedule. They must keep loading.
+TEST(OptionSchedulesTest, RestoreFromTheFloatArraysOfAnOlderCheckpoint) {
+  rollout::MethodState old;
+  old.arrays = {{"curriculum", {3}, {5.0f, -0.25f, -0.5f}}, {"beta_schedule", {2}, {4.0f, 0.7f}}};
+  OptionCurriculum c(small_config());
+  c.restore(old);
+  EXPECT_EQ(c.num_options(), 5);
+  BetaSchedule b(small_config());
+  b.restore(old);
+  EXPECT_EQ(b.gate_opened_at(), 4u);
+  EXPECT_TRUE(b.noise_on());
+  EXPECT_THROW(OptionCurriculum(small_config()).restore(rollout::MethodState{}), std::invalid_argument);
 }

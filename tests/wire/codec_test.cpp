@@ -219,7 +219,9 @@ TEST(CheckpointCodecTest, RoundTripKeepsEverything) {
   d.elapsed_s = 12.5;
   d.model_signature = "m";
   d.parameters = {1, 2, 3};
-  d.method_state = {{"opt", {2}, {0.1f, 0.2f}}};
+  d.method_state.arrays = {{"opt", {2}, {0.1f, 0.2f}}};
+  d.method_state.add_count("updates", (uint64_t{1} << 40) + 7);  // beyond a float's 24 bits
+  d.method_state.add_values("history", std::vector<double>{0.1, 1.0 / 3.0});
   d.config_text = "name: 'x'";
   d.rng_state = {1, 2, 3, 4};
   const auto back = wire::decode_checkpoint(wire::encode_checkpoint(d));
@@ -231,8 +233,11 @@ TEST(CheckpointCodecTest, RoundTripKeepsEverything) {
   EXPECT_EQ(back.dropped_rollouts, 3u);
   EXPECT_EQ(back.elapsed_s, 12.5);
   EXPECT_EQ(back.parameters, d.parameters);
-  ASSERT_EQ(back.method_state.size(), 1u);
-  EXPECT_EQ(back.method_state[0].values, d.method_state[0].values);
+  ASSERT_EQ(back.method_state.arrays.size(), 1u);
+  EXPECT_EQ(back.method_state.arrays[0].values, d.method_state.arrays[0].values);
+  EXPECT_EQ(back.method_state.count("updates"), (uint64_t{1} << 40) + 7);
+  EXPECT_EQ(back.method_state.values_of("history"), (std::vector<double>{0.1, 1.0 / 3.0})) << "doubles, exactly";
+  EXPECT_THROW(back.method_state.count("episodes"), std::invalid_argument);
   EXPECT_EQ(back.rng_state, d.rng_state);
   EXPECT_FALSE(back.best_by_validation.has_value());
   EXPECT_THROW(wire::decode_checkpoint("garbage\xff"), wire::WireError);
@@ -246,20 +251,20 @@ TEST(CheckpointCodecTest, KeepsTheBestByValidationWithItsCountsAsIntegers) {
   wire::BestByValidation b;
   b.version = (uint64_t{1} << 40) + 3;  // beyond a float's 24 bits
   b.env_steps = 10000001;
-  b.episodes = 256;
-  b.success_rate = 0.90234375;
-  b.average_return = 0.3145612345678;
-  b.episode_length = 90.08984375;
-  b.rooms_reached = 5.93359375;
+  b.validation.episodes = 256;
+  b.validation.success_rate = 0.90234375;
+  b.validation.average_return = 0.3145612345678;
+  b.validation.episode_length = 90.08984375;
+  b.validation.rooms_reached = 5.93359375;
   b.parameters = {0.5f, -0.5f};
   d.best_by_validation = b;
   const auto back = wire::decode_checkpoint(wire::encode_checkpoint(d));
   ASSERT_TRUE(back.best_by_validation.has_value());
   EXPECT_EQ(back.best_by_validation->version, b.version);
   EXPECT_EQ(back.best_by_validation->env_steps, b.env_steps);
-  EXPECT_EQ(back.best_by_validation->episodes, 256);
-  EXPECT_EQ(back.best_by_validation->average_return, b.average_return);
-  EXPECT_EQ(back.best_by_validation->rooms_reached, b.rooms_reached);
+  EXPECT_EQ(back.best_by_validation->validation.episodes, 256);
+  EXPECT_EQ(back.best_by_validation->validation.average_return, b.validation.average_return);
+  EXPECT_EQ(back.best_by_validation->validation.rooms_reached, b.validation.rooms_reached);
   EXPECT_EQ(back.best_by_validation->parameters, b.parameters);
 }
 
@@ -274,17 +279,17 @@ TEST(CheckpointCodecTest, ReadsTheBestByValidationOfAnOlderCheckpointFromItsMeth
   rollout::append_count(1563, summary);
   rollout::append_count(500160, summary);
   for (float v : {256.0f, 0.75f, 0.25f, 80.5f, 4.5f}) summary.push_back(v);
-  d.method_state = {{"curriculum", {1}, {4.0f}},
+  d.method_state.arrays = {{"curriculum", {1}, {4.0f}},
                     {"evaluation.best", {9}, summary},
                     {"evaluation.best_parameters", {2}, {0.5f, -0.5f}}};
   const auto back = wire::decode_checkpoint(wire::encode_checkpoint(d));
   ASSERT_TRUE(back.best_by_validation.has_value());
   EXPECT_EQ(back.best_by_validation->version, 1563u);
   EXPECT_EQ(back.best_by_validation->env_steps, 500160u);
-  EXPECT_EQ(back.best_by_validation->episodes, 256);
-  EXPECT_EQ(back.best_by_validation->success_rate, 0.75);
-  EXPECT_EQ(back.best_by_validation->rooms_reached, 4.5);
+  EXPECT_EQ(back.best_by_validation->validation.episodes, 256);
+  EXPECT_EQ(back.best_by_validation->validation.success_rate, 0.75);
+  EXPECT_EQ(back.best_by_validation->validation.rooms_reached, 4.5);
   EXPECT_EQ(back.best_by_validation->parameters, (std::vector<float>{0.5f, -0.5f}));
-  ASSERT_EQ(back.method_state.size(), 1u) << "the method's own state only";
-  EXPECT_EQ(back.method_state[0].name, "curriculum");
+  ASSERT_EQ(back.method_state.arrays.size(), 1u) << "the method's own state only";
+  EXPECT_EQ(back.method_state.arrays[0].name, "curriculum");
 }

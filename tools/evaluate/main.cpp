@@ -19,7 +19,6 @@
 
 #include "common/config/run_config.h"
 #include "common/models/threads.h"
-#include "common/rollout/named_array.h"
 #include "learner/checkpoints.h"
 #include "learner/evaluator.h"
 

@@ -23,12 +23,12 @@ OptionModel load_option_model(const std::string& run_dir, const std::string& che
   m.agent_parameters->load(ckpt->parameters.data(), static_cast<int64_t>(ckpt->parameters.size()));
   m.inference = models::OptionInference(m.diayn ? 1 : 2, 128, oc.max_options());
   m.inference_parameters = std::make_unique<models::FlatParameters>(*m.inference);
-  const auto& q = rollout::find_array(ckpt->method_state, "inference.parameters").values;
+  const auto& q = ckpt->method_state.array("inference.parameters").values;
   m.inference_parameters->load(q.data(), static_cast<int64_t>(q.size()));
   methods::OptionCurriculum curriculum(oc);
-  curriculum.restore(rollout::find_array(ckpt->method_state, "curriculum").values);
+  curriculum.restore(ckpt->method_state);
   methods::BetaSchedule beta(oc);
-  beta.restore(rollout::find_array(ckpt->method_state, "beta_schedule").values);
+  beta.restore(ckpt->method_state);
   m.num_options = curriculum.num_options();
   m.z_noise = beta.noise_on();
   return m;

@@ -60,6 +60,12 @@ ActorRecord& ActorRegistry::admit(int requested_id, uint64_t incarnation, const 
   return actors_[id];
 }
 
+size_t ActorRegistry::pending() const {
+  size_t n = 0;
+  for (const auto& [id, a] : actors_) n += a.pending();
+  return n;
+}
+
 std::vector<ActorRecord*> ActorRegistry::grant_credits(int queued_envs, int target_envs, uint32_t per_actor,
                                                        double now_s) {
   std::vector<ActorRecord*> grants;

@@ -21,6 +21,8 @@ struct ActorRecord {
   double joined_s = 0.0;
   double last_heard_s = 0.0;
   double welcomed_s = -1e300;  // when it was last sent a welcome
+  // Welcomed and not heard from since (no heartbeat or rollout yet).
+  bool pending() const { return last_heard_s <= welcomed_s; }
   uint32_t credits = 0;  // granted, rollout not yet received
   std::deque<double> credit_granted_s;  // when each of those credits was granted, oldest first
   double rollout_s = 0.0;  // running mean of grant-to-arrival time (0: no rollout yet)
@@ -67,6 +69,7 @@ class ActorRegistry {
   std::map<int, ActorRecord>& all() { return actors_; }
   const std::map<int, ActorRecord>& all() const { return actors_; }
   size_t size() const { return actors_.size(); }
+  size_t pending() const;
 
  private:
   std::map<int, ActorRecord> actors_;

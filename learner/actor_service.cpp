@@ -162,13 +162,23 @@ void ActorService::on_hello(const net::Received& msg, const proto::Hello& h) {
                                       std::to_string(config::kMaxEnvsPerActor) + ")");
     return;
   }
-  // A hello repeated within a second by the same incarnation on the same
-  // socket (an actor re-sends until welcomed) gets no second welcome: each
-  // welcome carries the parameters, and a flood of them would pile up in
-  // the socket's queue to that peer.
+  // A hello repeated on the same socket (an actor re-sends each second until
+  // welcomed; a restarted actor has a new socket) gets no second welcome,
+  // whatever incarnation it names, within a second of the last one, or
+  // while that one is unanswered until the peer would time out: each welcome
+  // carries the parameters, and a flood of them would pile up in the
+  // socket's queue to a peer that does not read.
   const ActorRecord* known = actors_.by_peer(msg.peer);
-  if (known && known->incarnation == h.actor_incarnation() && system::monotonic_s() - known->welcomed_s < 1.0) {
+  const double rewelcome_after_s = known && known->pending() ? config_.runtime().actor_timeout_s() : 1.0;
+  if (known && system::monotonic_s() - known->welcomed_s < rewelcome_after_s) {
     ++rejected_["repeated_hello"];
+    return;
+  }
+  // Many sockets at once: no more welcomes in flight than max_pending_actors.
+  if (!known && actors_.pending() >= static_cast<size_t>(config_.runtime().max_pending_actors())) {
+    reject(msg.peer, "pending_limit",
+           "busy: " + std::to_string(config_.runtime().max_pending_actors()) +
+               " actors have not answered their welcome yet (runtime.max_pending_actors); say hello again");
     return;
   }
   if (!known && actors_.size() >= static_cast<size_t>(config_.runtime().max_actors())) {

@@ -37,3 +37,6 @@ target_link_libraries(irvic-keygen PRIVATE irvic_net CLI11::CLI11)
 
 add_executable(irvic-bonus-map bonus_map/main.cpp)
 target_link_libraries(irvic-bonus-map PRIVATE irvic_learner CLI11::CLI11)
+
+add_executable(irvic-hello-flood fault/hello_flood.cpp)
+target_link_libraries(irvic-hello-flood PRIVATE irvic_net irvic_wire CLI11::CLI11)

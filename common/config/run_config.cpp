@@ -256,6 +256,7 @@ void validate(const RunConfig& c) {
   require(r.min_actors() >= 1, "runtime.min_actors", "must be at least 1");
   require(r.max_actors() >= r.min_actors() && r.max_actors() <= 65536, "runtime.max_actors",
           "must be in [runtime.min_actors, 65536]");
+  require(r.max_pending_actors() >= 1, "runtime.max_pending_actors", "must be at least 1");
   require(c.evaluation().episodes() >= 1 && c.evaluation().episodes() <= 4096, "evaluation.episodes",
           "must be in [1, 4096]");
   require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal() || c.method().has_infobot(),

@@ -23,7 +23,7 @@ class LearnerUnderAttack : public ::testing::Test {
     std::filesystem::remove_all(run_dir_);
     auto cfg = config::parse_run_config(
         "env { name: 'MultiRoom-N2-S4-V3' } runtime { learner_url: 'inproc://bad-input' max_message_bytes: 65536 "
-        "max_actors: 2 }",
+        "max_actors: 2 " + extra_runtime() + " }",
         "test");
     learner::LearnerOptions opt;
     opt.config = cfg;
@@ -35,6 +35,7 @@ class LearnerUnderAttack : public ::testing::Test {
     thread_ = std::thread([this] { learner_->run(); });
     client_.connect(endpoint_);
   }
+  virtual std::string extra_runtime() const { return ""; }
   void TearDown() override {
     stop_ = true;
     thread_.join();
@@ -208,5 +209,66 @@ TEST_F(LearnerUnderAttack, ANewActorBeyondMaxActorsIsRefusedWithAFatalReject) {
   EXPECT_NE(reject.reject().reason().find("runtime.max_actors"), std::string::npos) << reject.reject().reason();
   const proto::StatsReply s = stats();
   EXPECT_EQ(counter(s.rejected(), "too_many_actors"), 1u);
+  EXPECT_EQ(s.actors_size(), 2);
+}
+
+// The same socket naming a new incarnation with every hello is one peer: it
+// still gets one welcome, not one per incarnation.
+TEST_F(LearnerUnderAttack, AHelloFloodWithANewIncarnationEachTimeGetsOneWelcome) {
+  for (int i = 0; i < 70; ++i) {
+    proto::Envelope hello = wire::make_envelope("");
+    hello.mutable_hello()->set_actor_incarnation(1000 + i);
+    hello.mutable_hello()->set_num_envs(4);
+    client_.send(wire::encode_envelope(hello));
+  }
+  int welcomes = 0;
+  net::Received msg;
+  proto::Envelope e;
+  for (int i = 0; i < 20; ++i) {
+    while (client_.receive(20, msg)) {
+      if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok &&
+          e.payload_case() == proto::Envelope::kWelcome) {
+        ++welcomes;
+      }
+    }
+  }
+  EXPECT_EQ(welcomes, 1);
+  const proto::StatsReply s = stats();
+  EXPECT_EQ(counter(s.rejected(), "repeated_hello"), 69u);
+  EXPECT_EQ(s.actors_size(), 1);
+}
+
+class LearnerUnderHelloFlood : public LearnerUnderAttack {
+ protected:
+  std::string extra_runtime() const override { return "max_pending_actors: 1"; }
+};
+
+// Welcomes in flight are bounded: while one welcomed actor has not answered,
+// a new socket's hello is turned away for now (not for good), and admitted
+// once the first one answers.
+TEST_F(LearnerUnderHelloFlood, ANewActorWaitsWhileMaxPendingActorsHaveNotAnsweredTheirWelcome) {
+  net::ControlClient second;
+  second.connect(endpoint_);
+  proto::Envelope hello = wire::make_envelope("");
+  hello.mutable_hello()->set_actor_incarnation(7);
+  hello.mutable_hello()->set_num_envs(4);
+  client_.send(wire::encode_envelope(hello));
+  const proto::Welcome welcome = receive(proto::Envelope::kWelcome, client_).welcome();
+
+  hello.mutable_hello()->set_actor_incarnation(8);
+  second.send(wire::encode_envelope(hello));
+  const proto::Envelope busy = receive(proto::Envelope::kReject, second);
+  EXPECT_EQ(busy.reject().reason().rfind("busy: ", 0), 0u) << busy.reject().reason();
+  EXPECT_NE(busy.reject().reason().find("runtime.max_pending_actors"), std::string::npos) << busy.reject().reason();
+
+  proto::Envelope beat = wire::make_envelope(busy.run_id());
+  beat.mutable_heartbeat()->set_actor_id(welcome.actor_id());
+  beat.mutable_heartbeat()->set_actor_incarnation(welcome.actor_incarnation());
+  client_.send(wire::encode_envelope(beat));
+  receive(proto::Envelope::kHeartbeat, client_);  // answered: no longer pending
+  second.send(wire::encode_envelope(hello));
+  receive(proto::Envelope::kWelcome, second);
+  const proto::StatsReply s = stats();
+  EXPECT_EQ(counter(s.rejected(), "pending_limit"), 1u);
   EXPECT_EQ(s.actors_size(), 2);
 }

@@ -31,6 +31,7 @@ struct ActorRecord {
   bool reads_shared_parameters = false;  // it opened this learner's shared-memory segment
   uint64_t env_steps = 0;  // in the rollouts the learner accepted from it
   uint64_t rollouts = 0;
+  uint64_t next_sequence = 0;  // an actor numbers its rollouts 0, 1, ...: lower ones were seen
   RateWindow rate;
 };
 

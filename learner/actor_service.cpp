@@ -220,6 +220,12 @@ void ActorService::on_rollout(const net::Received& msg) {
     return;
   }
   a->last_heard_s = system::monotonic_s();
+  // A rollout sent again (a buggy or hostile client, a replay) is never
+  // trained on twice, nor taken as the answer to a credit.
+  if (header.sequence() < a->next_sequence) {
+    reject("", "repeated_rollout", "");
+    return;
+  }
   actors_.answered(*a, a->last_heard_s);
   if (header.param_version() > version_) {
     reject("", "future_version", "");
@@ -237,6 +243,7 @@ void ActorService::on_rollout(const net::Received& msg) {
     spdlog::warn("dropped a rollout from actor {}: {}", a->id, printable_peer_string(e.what(), 512));
     return;
   }
+  a->next_sequence = r.sequence() + 1;
   q.actor_id = a->id;
   q.param_version = r.param_version();
   q.sequence = r.sequence();

@@ -99,3 +99,10 @@ add_test(NAME runners.transfer_report_from_the_archived_jobs
     --results "${CMAKE_CURRENT_BINARY_DIR}/transfer_report")
 set_tests_properties(runners.transfer_report_from_the_archived_jobs PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*table1.md")
+
+# The learner and its actors in separate network namespaces over a veth pair,
+# CURVE on, the link cut for 10 s mid-run. Needs root: skipped (77) without.
+add_test(NAME netns.learner_and_actors_in_separate_namespaces
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_test.sh" "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    "${PROJECT_SOURCE_DIR}")
+set_tests_properties(netns.learner_and_actors_in_separate_namespaces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

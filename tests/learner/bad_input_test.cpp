@@ -152,11 +152,13 @@ TEST_F(LearnerUnderAttack, EveryBadMessageIsCountedByReasonAndNothingIsApplied) 
   future.mutable_rollout()->set_param_version(1000);
   client_.send(wire::encode_envelope(future));
   client_.send(wire::encode_envelope(rollout_envelope(run_id, id, 42)));  // the one good rollout
+  client_.send(wire::encode_envelope(rollout_envelope(run_id, id, 42)));  // and that one again
 
   proto::StatsReply s = stats();
   for (int i = 0; i < 50 && s.queue_depth() < 1; ++i) s = stats();
   for (const char* reason : {"undecodable", "wrong_version", "empty_payload", "oversized", "wrong_run_id",
-                             "unknown_actor", "non_finite", "bad_shape", "bad_value", "future_version"}) {
+                             "unknown_actor", "non_finite", "bad_shape", "bad_value", "future_version",
+                             "repeated_rollout"}) {
     EXPECT_EQ(counter(s.rejected(), reason), reason == std::string("undecodable") ? 2u : 1u) << reason;
   }
   EXPECT_EQ(counter(s.rejected(), "out_of_range"), 2u);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Starts a learner and N actor processes on this machine, all in one run dir:
-#   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--curve KEYDIR] [--set field=value]...
+#   deploy/launch.sh CONFIG --actors N [--run-dir DIR] [--url URL] [--curve KEYDIR] [--slurm] [--set field=value]...
 # The run dir holds the config, the learner's log and metrics, checkpoints and
 # actors/actor-K.log. An actor that dies is restarted, unless the run cannot use
 # it (exit 3: refused by the learner, or rollouts over the message limit) or it
@@ -11,19 +11,25 @@
 # --curve KEYDIR: CURVE authentication (for a --url other hosts can reach); keys
 # are made on first use: KEYDIR/learner.{key,pub}, KEYDIR/local.{key,pub} for
 # these actors, and KEYDIR/allowed/*.pub, the actor keys the learner lets in.
+# --slurm: inside a SLURM allocation (deploy/slurm/irvic.sbatch): the learner on
+# this, the first, node, bound to its address; the N actors with srun on the
+# other nodes (round-robin; on this one when it is the only node); CURVE on,
+# keys in RUN_DIR/keys unless --curve says otherwise. The run dir must be on a
+# filesystem every node sees.
 set -uo pipefail
 
-usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 root="$(cd "$(dirname "$0")/.." && pwd)"
-bin="$root/build/bin"
+bin="${IRVIC_BIN:-$root/build/bin}"  # IRVIC_BIN: another build's binaries
 
-config="" actors=1 run_dir="" url="" curve_dir="" sets=()
+config="" actors=1 run_dir="" url="" curve_dir="" slurm=0 sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --actors) actors="$2"; shift 2 ;;
     --run-dir) run_dir="$2"; shift 2 ;;
     --url) url="$2"; shift 2 ;;
     --curve) curve_dir="$2"; shift 2 ;;
+    --slurm) slurm=1; shift ;;
     --set) sets+=(--set "$2"); shift 2 ;;
     -h|--help) usage ;;
     -*) echo "launch.sh: unknown option $1" >&2; usage ;;
@@ -41,6 +47,28 @@ if [ -z "$run_dir" ]; then
   run_dir="$root/runs/$(basename "$config" .pbtxt)-$(date +%Y%m%d-%H%M%S)"
 fi
 mkdir -p "$run_dir/actors"
+
+actor_nodes=()
+if [ "$slurm" = 1 ]; then
+  [ -n "${SLURM_JOB_ID:-}" ] || { echo "launch.sh: --slurm runs inside a SLURM allocation (sbatch deploy/slurm/irvic.sbatch CONFIG ...)" >&2; exit 2; }
+  command -v srun > /dev/null || { echo "launch.sh: --slurm needs srun on the PATH" >&2; exit 2; }
+  mapfile -t nodes < <(scontrol show hostnames "$SLURM_JOB_NODELIST")
+  [ "${#nodes[@]}" -ge 1 ] || { echo "launch.sh: SLURM_JOB_NODELIST '$SLURM_JOB_NODELIST' names no node" >&2; exit 2; }
+  actor_nodes=("${nodes[@]:1}")
+  [ "${#actor_nodes[@]}" -ge 1 ] || actor_nodes=("${nodes[0]}")
+  if [ -z "$url" ]; then
+    # ZeroMQ binds to an address, not a host name: this node's, as the other
+    # nodes resolve it; not a loopback one (Debian maps the host name to
+    # 127.0.1.1 in /etc/hosts) unless there is nothing else.
+    address="$(getent ahostsv4 "${nodes[0]}" | awk '$1 !~ /^127\./ {print $1; exit}')"
+    [ -n "$address" ] || address="$(hostname -I 2> /dev/null | awk '{print $1}')"
+    [ -n "$address" ] || address="$(getent ahostsv4 "${nodes[0]}" | awk 'NR == 1 {print $1}')"
+    [ -n "$address" ] || { echo "launch.sh: cannot resolve this node's name ${nodes[0]} to an address" >&2; exit 2; }
+    url="tcp://$address:*"
+  fi
+  [ -n "$curve_dir" ] || curve_dir="$run_dir/keys"
+  echo "launch: SLURM job $SLURM_JOB_ID: learner on ${nodes[0]}, actors on ${actor_nodes[*]}"
+fi
 # Requests wait for all N actors, so that (with max_policy_lag 0) a run is
 # reproducible from its seed; a later --set runtime.min_actors=... overrides.
 sets=(--set "runtime.min_actors=$actors" "${sets[@]}")
@@ -95,7 +123,13 @@ echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${
 
 actor_pids=() actor_started_s=() quick_failures=() actors_given_up=0 no_actors_left=0
 start_actor() {
-  "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" >> "$run_dir/actors/actor-$1.log" 2>&1 &
+  local on_node=()
+  if [ "$slurm" = 1 ]; then
+    on_node=(srun --nodes=1 --ntasks=1 --overlap --kill-on-bad-exit=0 --job-name="irvic-actor-$1"
+             --nodelist="${actor_nodes[$(($1 % ${#actor_nodes[@]}))]}")
+  fi
+  "${on_node[@]}" "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" \
+    >> "$run_dir/actors/actor-$1.log" 2>&1 &
   actor_pids[$1]=$!
   actor_started_s[$1]=$SECONDS
 }

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy
   procps psmisc iproute2
+  slurmctld slurmd slurm-client munge
 )
 
 missing=()

@@ -106,3 +106,11 @@ add_test(NAME netns.learner_and_actors_in_separate_namespaces
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_test.sh" "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
     "${PROJECT_SOURCE_DIR}")
 set_tests_properties(netns.learner_and_actors_in_separate_namespaces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# deploy/slurm/irvic.sbatch on a single-node SLURM the test configures and
+# starts itself. Needs root and Debian's SLURM + munge: skipped (77) without.
+add_test(NAME slurm.sbatch_runs_learner_and_actors_and_restarts_a_dead_one
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/integration/slurm_test.sh" "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    "${PROJECT_SOURCE_DIR}")
+set_tests_properties(slurm.sbatch_runs_learner_and_actors_and_restarts_a_dead_one PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

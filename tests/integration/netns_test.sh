@@ -5,8 +5,9 @@
 # has netem, a phase of 200 ms delay and 5% loss follows. The run must
 # finish with every update applied once (versions 1..N, one metrics row
 # each, 320 env steps apart), and an actor whose key is not on the allow
-# list must be refused. Needs root and network namespaces: exits 77
-# (skipped) without them.
+# list must be refused. The namespaces are held by two `unshare --net`
+# processes and entered with `nsenter --net` (no mounts, so it also runs in a
+# chroot). Needs root and network namespaces: exits 77 (skipped) without.
 #   netns_test.sh BIN_DIR SOURCE_DIR
 set -uo pipefail
 bin="${1:?usage: netns_test.sh BIN_DIR SOURCE_DIR}"
@@ -15,34 +16,40 @@ skip() { echo "SKIPPED: $*"; exit 77; }
 fail() { echo "FAILED: $*"; [ -f "$dir/run/learner.log" ] && tail -n 20 "$dir/run/learner.log"; exit 1; }
 
 [ "$(id -u)" = 0 ] || skip "needs root (network namespaces)"
-command -v ip > /dev/null || skip "needs iproute2 (ip)"
+for b in ip unshare nsenter; do command -v "$b" > /dev/null || skip "needs $b (iproute2, util-linux)"; done
 tag="irv$$"
-L="$tag-l" A="$tag-a"
-ip netns add "$L" 2> /dev/null || skip "cannot create network namespaces here"
 dir="$(mktemp -d)"
-pids=()
+pids=() holders=()
 cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2> /dev/null; done
-  ip netns del "$L" 2> /dev/null
-  ip netns del "$A" 2> /dev/null
+  for p in "${pids[@]}" "${holders[@]}"; do  # the namespaces go with their holders
+    kill -KILL "$p" 2> /dev/null
+    wait "$p" 2> /dev/null
+  done
   rm -rf "$dir"
 }
 trap cleanup EXIT
-ip netns add "$A" || fail "cannot create a second namespace"
+for side in learner actors; do
+  unshare --net sleep 100000 &
+  holders+=("$!")
+done
+sleep 0.2
+in_ns() { local ns="$1"; shift; nsenter --net="/proc/$ns/ns/net" "$@"; }
+L="${holders[0]}" A="${holders[1]}"
+in_ns "$L" ip link set lo up 2> /dev/null || skip "cannot create or enter network namespaces here"
+in_ns "$A" ip link set lo up || fail "cannot enter the second namespace"
 # The subnet from the pid, so that tests running at once do not collide.
 net="10.$((100 + $$ % 100)).$(($$ / 100 % 250))"
 ip link add "$tag-vl" type veth peer name "$tag-va" || skip "cannot create veth pairs here"
 ip link set "$tag-vl" netns "$L" && ip link set "$tag-va" netns "$A" || fail "cannot move the veth ends"
-ip -n "$L" addr add "$net.1/24" dev "$tag-vl" && ip -n "$A" addr add "$net.2/24" dev "$tag-va" || fail "addresses"
-for ns in "$L" "$A"; do ip -n "$ns" link set lo up; done
-ip -n "$L" link set "$tag-vl" up && ip -n "$A" link set "$tag-va" up || fail "links up"
+in_ns "$L" ip addr add "$net.1/24" dev "$tag-vl" && in_ns "$A" ip addr add "$net.2/24" dev "$tag-va" || fail "addresses"
+in_ns "$L" ip link set "$tag-vl" up && in_ns "$A" ip link set "$tag-va" up || fail "links up"
 
 mkdir -p "$dir/keys/allowed" "$dir/run"
 for k in learner actor stranger; do "$bin/irvic-keygen" "$dir/keys/$k" > /dev/null || fail "irvic-keygen $k"; done
 cp "$dir/keys/actor.pub" "$dir/keys/allowed/"
 
 total_env_steps=400000
-( cd "$src" && exec ip netns exec "$L" "$bin/irvic-learner" --config configs/goal_multiroom_n2s4.pbtxt \
+( cd "$src" && exec nsenter --net="/proc/$L/ns/net" "$bin/irvic-learner" --config configs/goal_multiroom_n2s4.pbtxt \
     --run-dir "$dir/run" --set "runtime.learner_url=tcp://$net.1:*" --set runtime.min_actors=2 \
     --set "runtime.total_env_steps=$total_env_steps" --curve-key "$dir/keys/learner.key" \
     --curve-allow "$dir/keys/allowed" --quiet > "$dir/run/learner.log" 2>&1 ) &
@@ -51,14 +58,14 @@ pids+=("$learner")
 for _ in $(seq 1 300); do [ -s "$dir/run/endpoint" ] && break; sleep 0.1; done
 endpoint="$(head -n 1 "$dir/run/endpoint" 2> /dev/null)"
 case "$endpoint" in tcp://"$net".1:*) ;; *) fail "the learner did not bind on the veth address (endpoint '$endpoint')" ;; esac
-echo "learner at $endpoint (namespace $L), actors in namespace $A"
+echo "learner at $endpoint (namespace of pid $L), actors in the namespace of pid $A"
 
 for id in 0 1; do
-  ip netns exec "$A" "$bin/irvic-actor" --learner "$endpoint" --actor-id "$id" --curve-key "$dir/keys/actor.key" \
+  in_ns "$A" "$bin/irvic-actor" --learner "$endpoint" --actor-id "$id" --curve-key "$dir/keys/actor.key" \
     --learner-key "$dir/keys/learner.pub" > "$dir/actor-$id.log" 2>&1 &
   pids+=("$!")
 done
-ip netns exec "$A" timeout 30 "$bin/irvic-actor" --learner "$endpoint" --curve-key "$dir/keys/stranger.key" \
+in_ns "$A" timeout 30 "$bin/irvic-actor" --learner "$endpoint" --curve-key "$dir/keys/stranger.key" \
   --learner-key "$dir/keys/learner.pub" --give-up-after 5 > "$dir/stranger.log" 2>&1
 stranger_rc=$?
 [ "$stranger_rc" -ne 0 ] || fail "an actor whose key is not allowed joined (exit 0)"
@@ -70,16 +77,16 @@ wait_rows() {  # until metrics.csv has $1 rows, at most $2 s
 }
 wait_rows 100 120
 before_outage=$(rows)
-ip -n "$A" link set "$tag-va" down
+in_ns "$A" ip link set "$tag-va" down
 sleep 10
-ip -n "$A" link set "$tag-va" up
+in_ns "$A" ip link set "$tag-va" up
 echo "link down 10 s at $before_outage updates"
 wait_rows $((before_outage + 20)) 120
 netem="not available in this kernel"
-if ip netns exec "$A" tc qdisc add dev "$tag-va" root netem delay 200ms loss 5% 2> /dev/null; then
+if in_ns "$A" tc qdisc add dev "$tag-va" root netem delay 200ms loss 5% 2> /dev/null; then
   start=$(rows)
   wait_rows $((start + 10)) 120
-  ip netns exec "$A" tc qdisc del dev "$tag-va" root
+  in_ns "$A" tc qdisc del dev "$tag-va" root
   netem="10 updates under it"
 fi
 echo "netem delay 200 ms + 5% loss: $netem"

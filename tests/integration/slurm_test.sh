@@ -10,7 +10,7 @@
 set -uo pipefail
 bin="${1:?usage: slurm_test.sh BIN_DIR SOURCE_DIR}"
 src="${2:?usage: slurm_test.sh BIN_DIR SOURCE_DIR}"
-skip() { echo "SKIPPED: $*"; exit 77; }
+skip() { echo "SKIPPED: $*"; rm -rf "${dir:-}"; exit 77; }
 dir="$(mktemp -d)"
 fail() {
   echo "FAILED: $*"
@@ -24,6 +24,9 @@ fail() {
 for b in slurmctld slurmd sbatch srun scontrol munged munge unmunge; do
   command -v "$b" > /dev/null || skip "needs $b (deploy/setup.sh installs slurmctld slurmd slurm-client munge)"
 done
+# slurmd 22.05 cannot run without a cgroup filesystem (its cgroup plugin has
+# no "disabled"): a chroot or container without /sys/fs/cgroup cannot host it.
+mountpoint -q /sys/fs/cgroup 2> /dev/null || skip "slurmd needs a cgroup filesystem mounted at /sys/fs/cgroup"
 export SLURM_CONF="$dir/slurm.conf"
 started_munge=0
 cleanup() {

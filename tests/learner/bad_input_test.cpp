@@ -56,6 +56,22 @@ class LearnerUnderAttack : public ::testing::Test {
     return e;
   }
 
+  // The welcomes client_ receives in about 400 ms.
+  int welcomes_within_400ms() {
+    int welcomes = 0;
+    net::Received msg;
+    proto::Envelope e;
+    for (int i = 0; i < 20; ++i) {
+      while (client_.receive(20, msg)) {
+        if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok &&
+            e.payload_case() == proto::Envelope::kWelcome) {
+          ++welcomes;
+        }
+      }
+    }
+    return welcomes;
+  }
+
   proto::StatsReply stats() {
     proto::Envelope req = wire::make_envelope("");
     req.mutable_stats_request();
@@ -175,18 +191,7 @@ TEST_F(LearnerUnderAttack, AHelloFloodFromOneSocketGetsOneWelcomeASecond) {
   hello.mutable_hello()->set_actor_incarnation(5);
   hello.mutable_hello()->set_num_envs(4);
   for (int i = 0; i < 70; ++i) client_.send(wire::encode_envelope(hello));
-  int welcomes = 0;
-  net::Received msg;
-  proto::Envelope e;
-  for (int i = 0; i < 20; ++i) {
-    while (client_.receive(20, msg)) {
-      if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok &&
-          e.payload_case() == proto::Envelope::kWelcome) {
-        ++welcomes;
-      }
-    }
-  }
-  EXPECT_EQ(welcomes, 1);
+  EXPECT_EQ(welcomes_within_400ms(), 1);
   const proto::StatsReply s = stats();
   EXPECT_EQ(counter(s.rejected(), "repeated_hello"), 69u);
   EXPECT_EQ(s.actors_size(), 1);
@@ -223,18 +228,7 @@ TEST_F(LearnerUnderAttack, AHelloFloodWithANewIncarnationEachTimeGetsOneWelcome)
     hello.mutable_hello()->set_num_envs(4);
     client_.send(wire::encode_envelope(hello));
   }
-  int welcomes = 0;
-  net::Received msg;
-  proto::Envelope e;
-  for (int i = 0; i < 20; ++i) {
-    while (client_.receive(20, msg)) {
-      if (wire::decode_envelope(msg.data, msg.size, "", &e) == wire::DecodeStatus::Ok &&
-          e.payload_case() == proto::Envelope::kWelcome) {
-        ++welcomes;
-      }
-    }
-  }
-  EXPECT_EQ(welcomes, 1);
+  EXPECT_EQ(welcomes_within_400ms(), 1);
   const proto::StatsReply s = stats();
   EXPECT_EQ(counter(s.rejected(), "repeated_hello"), 69u);
   EXPECT_EQ(s.actors_size(), 1);

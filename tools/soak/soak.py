@@ -80,7 +80,6 @@ class Soak:
         self.peak_learner_mb = 0.0
         self.peak_actor_mb = 0.0
         self.redone = []
-        self.killed_learner = False
 
     def start(self):
         cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, self.a.config), "--actors",

@@ -1,6 +1,6 @@
 # Floor 1: env core (plain C++, no torch, no protobuf, no zmq), rollout data,
 # networking (the only zmq). Floor 2: config and wire codecs (protobuf).
-# Floor 3: models and methods (torch).
+# Floor 3: models and methods (torch; each method's validation is floor 2).
 set(IRVIC_MAZE15_MAP "${PROJECT_SOURCE_DIR}/configs/maps/maze15.txt")
 file(READ "${IRVIC_MAZE15_MAP}" IRVIC_MAZE15_TEXT)
 configure_file(env/maze15.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/maze15.cpp" @ONLY)
@@ -38,8 +38,17 @@ add_library(irvic_net STATIC net/context.cpp net/curve_keys.cpp net/handshake_mo
 target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(irvic_net PRIVATE cppzmq)
 
+# The torch-free half of every method folder: its config validation.
+add_library(irvic_method_configs STATIC
+  methods/method_configs.cpp
+  methods/goal/goal_config.cpp
+  methods/infobot/infobot_config.cpp
+  methods/options/options_config.cpp
+)
+target_link_libraries(irvic_method_configs PUBLIC irvic_env irvic_proto)
+
 add_library(irvic_config STATIC config/experiment.cpp config/run_config.cpp)
-target_link_libraries(irvic_config PUBLIC irvic_env irvic_proto)
+target_link_libraries(irvic_config PUBLIC irvic_env irvic_proto irvic_method_configs)
 
 add_library(irvic_wire STATIC
   wire/checkpoint_codec.cpp
@@ -61,29 +70,43 @@ add_library(irvic_bonus STATIC
 )
 target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 
-add_library(irvic_nn STATIC
-  bonus/infobot_bonus.cpp
-  bonus/option_bonus_models.cpp
+# The network pieces every method builds from (torch).
+add_library(irvic_models STATIC
   models/conv_trunk.cpp
   models/flat_parameters.cpp
-  models/goal_policy_net.cpp
-  models/infobot_net.cpp
   models/gru.cpp
   models/init.cpp
   models/observation.cpp
   models/option_measures.cpp
-  models/option_nets.cpp
   models/threads.cpp
-  methods/a2c.cpp
-  methods/goal_a2c.cpp
-  methods/infobot.cpp
-  methods/method.cpp
-  methods/option_discovery.cpp
-  methods/option_schedules.cpp
 )
-target_link_libraries(irvic_nn PUBLIC irvic_config irvic_rollout irvic_bonus "${TORCH_LIBRARIES}")
-target_precompile_headers(irvic_nn PRIVATE <torch/torch.h>)
+target_link_libraries(irvic_models PUBLIC irvic_env "${TORCH_LIBRARIES}")
+target_precompile_headers(irvic_models PRIVATE <torch/torch.h>)
 
-# Envs + actor policy + rollout: how every process samples (torch only through irvic_nn).
+# The methods: the interface, the registry and the shared A2C pieces, then one
+# folder per method with its networks, actor policy, learner, the transfer
+# bonus its artifact serves, and its registry entry.
+add_library(irvic_methods STATIC
+  methods/a2c.cpp
+  methods/method.cpp
+  methods/registry.cpp
+  methods/goal/goal_a2c.cpp
+  methods/goal/goal_entry.cpp
+  methods/goal/goal_policy_net.cpp
+  methods/infobot/infobot.cpp
+  methods/infobot/infobot_bonus.cpp
+  methods/infobot/infobot_entry.cpp
+  methods/infobot/infobot_net.cpp
+  methods/options/option_bonus_models.cpp
+  methods/options/option_discovery.cpp
+  methods/options/option_nets.cpp
+  methods/options/option_schedules.cpp
+  methods/options/options_entry.cpp
+  methods/options/random_network.cpp
+)
+target_link_libraries(irvic_methods PUBLIC irvic_models irvic_config irvic_rollout irvic_bonus)
+target_precompile_headers(irvic_methods PRIVATE <torch/torch.h>)
+
+# Envs + actor policy + rollout: how every process samples (torch only through irvic_methods).
 add_library(irvic_sampling STATIC sampling/rollout_recorder.cpp sampling/sampler.cpp)
-target_link_libraries(irvic_sampling PUBLIC irvic_nn irvic_env irvic_rollout irvic_config)
+target_link_libraries(irvic_sampling PUBLIC irvic_methods irvic_env irvic_rollout irvic_config)

@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "common/bonus/state_bonus.h"
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
+#include "common/methods/options/random_network.h"
+#include "common/methods/registry.h"
 #include "common/sampling/sampler.h"
-#include "common/methods/option_schedules.h"
 #include "learner/checkpoints.h"
 
 namespace irvic::learner {
@@ -61,27 +61,24 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       }
       bonus::FrozenModel m;
       m.source = config::load_run_config(run + "/config.pbtxt");
-      const bool infobot = b.kind() == proto::BonusConfig::INFOBOT;
-      if (infobot ? !m.source.method().has_infobot() : !m.source.method().has_options()) {
+      const methods::MethodEntry& source = methods::method_entry(methods::bonus_source_method(b.kind()));
+      if (m.source.method().method_case() != source.method) {
         throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " +
-                                 (infobot ? "InfoBot" : "option-discovery") + " run");
+                                 (source.method == proto::MethodConfig::kInfobot ? "InfoBot" : "option-discovery") +
+                                 " run");
       }
       std::string path;
       auto ckpt = load_latest_checkpoint(artifact_dir, &path);
       if (!ckpt) throw std::runtime_error("method.goal.bonus.pretrained_run: no readable checkpoint in " + artifact_dir);
       m.signature = ckpt->model_signature;
       m.parameters = std::move(ckpt->parameters);
-      if (!infobot) {
-        methods::OptionCurriculum curriculum(m.source.method().options());
-        curriculum.restore(ckpt->method_state);
-        m.state.push_back({"options", {1}, {static_cast<float>(curriculum.num_options())}});
-      }
+      m.state = source.frozen_state(m.source, ckpt->method_state);
       model = std::move(m);
       break;
     }
   }
   // Built once here so that an unusable model fails the learner, not every actor.
-  bonus::make_state_bonus_model(b, &*model, env::ObservationLayout(view_size));
+  methods::make_state_bonus_model(b, &*model, env::ObservationLayout(view_size));
   return model;
 }
 

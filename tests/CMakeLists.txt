@@ -51,14 +51,14 @@ target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire irvic_
 target_compile_definitions(irvic_runtime_tests PRIVATE IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(irvic_nn_tests
-  bonus/infobot_bonus_test.cpp
-  bonus/option_bonus_models_test.cpp
+add_executable(irvic_torch_tests
+  methods/infobot/infobot_bonus_test.cpp
+  methods/options/option_bonus_models_test.cpp
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp
-  methods/option_schedules_test.cpp
+  methods/options/option_schedules_test.cpp
   models/option_measures_test.cpp
-  models/option_nets_test.cpp
+  methods/options/option_nets_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/method_resume_test.cpp
@@ -72,9 +72,9 @@ add_executable(irvic_nn_tests
   actor/actor_refusal_test.cpp
   sampling/sampler_test.cpp
 )
-target_link_libraries(irvic_nn_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
-target_precompile_headers(irvic_nn_tests PRIVATE <torch/torch.h>)
-gtest_discover_tests(irvic_nn_tests DISCOVERY_TIMEOUT 120)
+target_link_libraries(irvic_torch_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)
+target_precompile_headers(irvic_torch_tests PRIVATE <torch/torch.h>)
+gtest_discover_tests(irvic_torch_tests DISCOVERY_TIMEOUT 120)
 
 # End-to-end tests with real learner and actor processes.
 add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp

@@ -1,6 +1,8 @@
 #pragma once
 // b(s) of the exploration bonus from a frozen model, on a batch of
-// observations. Torch stays behind this interface.
+// observations. Torch stays behind this interface: the models are in their
+// method's folder (common/methods/options/, common/methods/infobot/), made by
+// methods::make_state_bonus_model (common/methods/registry.h).
 #include <memory>
 
 #include "common/bonus/frozen_model.h"
@@ -35,19 +37,5 @@ class StateBonusModel {
     (void)n;
   }
 };
-
-// The model behind config.kind() (IRVIC, DIAYN, RANDOM_NETWORK, INFOBOT) from the frozen
-// model the learner served; nullptr for the kinds without one.
-std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig& config, const FrozenModel* frozen,
-                                                        const env::ObservationLayout& layout);
-
-// What the learner serves for RANDOM_NETWORK: an untrained option encoder of
-// the configured sizes, initialized from random_seed.
-FrozenModel make_random_option_encoder(const proto::BonusConfig& config, int view_size);
-
-// Sets the model's "bonus_scale" so that its mean b over `observations`
-// ([n][layout size]) is 1; returns that scale.
-float rescale_to_unit_mean(FrozenModel& model, const proto::BonusConfig& config, const float* observations, int n,
-                           const env::ObservationLayout& layout);
 
 }  // namespace irvic::bonus

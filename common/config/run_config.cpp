@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "common/config/text_format.h"
+#include "common/config/validation.h"
+#include "common/methods/method_configs.h"
 
 namespace irvic::config {
 namespace {
@@ -59,23 +61,6 @@ void materialize(pb::Message& m) {
       }
     }
   }
-}
-
-[[noreturn]] void bad(const std::string& field, const std::string& why) {
-  throw ConfigError("config field " + field + ": " + why);
-}
-
-void require(bool ok, const std::string& field, const std::string& why) {
-  if (!ok) bad(field, why);
-}
-
-void require_finite_positive(double v, const std::string& field) {
-  require(std::isfinite(v) && v > 0, field, "must be a positive number, got " + std::to_string(v));
-}
-
-void require_unit(double v, const std::string& field, bool open_low) {
-  const bool ok = std::isfinite(v) && (open_low ? v > 0 : v >= 0) && v <= 1;
-  require(ok, field, std::string("must be in ") + (open_low ? "(0, 1]" : "[0, 1]") + ", got " + std::to_string(v));
 }
 
 }  // namespace
@@ -183,60 +168,7 @@ void validate(const RunConfig& c) {
           "must be >= 0");
   require(std::isfinite(a.importance_clip()) && a.importance_clip() >= 0, "a2c.importance_clip", "must be >= 0");
 
-  switch (c.method().method_case()) {
-    case proto::MethodConfig::kGoal:
-      require(c.method().goal().hidden() > 0, "method.goal.hidden", "must be positive");
-      require(std::isfinite(c.method().goal().reward_scale()), "method.goal.reward_scale", "must be finite");
-      require(c.env().goal(), "env.goal", "the goal policy needs a goal (env.goal = true)");
-      {
-        const auto& b = c.method().goal().bonus();
-        require(std::isfinite(b.kappa()) && b.kappa() >= 0, "method.goal.bonus.kappa", "must be >= 0");
-        require(std::isfinite(b.heuristic_kappa()) && b.heuristic_kappa() >= 0, "method.goal.bonus.heuristic_kappa",
-                "must be >= 0");
-        const bool pretrained = b.kind() == proto::BonusConfig::IRVIC || b.kind() == proto::BonusConfig::DIAYN ||
-                                b.kind() == proto::BonusConfig::INFOBOT;
-        require(!pretrained || !b.pretrained_run().empty(), "method.goal.bonus.pretrained_run",
-                "must name the pretraining run directory for an IRVIC, DIAYN or INFOBOT bonus");
-        require(b.random_options() >= 1 && b.random_options() <= 32, "method.goal.bonus.random_options",
-                "must be in [1, 32]");
-        require(b.random_hidden() > 0 && b.random_z_dim() > 0, "method.goal.bonus.random_hidden",
-                "random_hidden and random_z_dim must be positive");
-      }
-      break;
-    case proto::MethodConfig::kInfobot: {
-      const auto& ib = c.method().infobot();
-      require(ib.hidden() > 0, "method.infobot.hidden", "must be positive");
-      require(ib.z_dim() > 0, "method.infobot.z_dim", "must be positive");
-      require(std::isfinite(ib.reward_scale()), "method.infobot.reward_scale", "must be finite");
-      require(std::isfinite(ib.beta()) && ib.beta() >= 0, "method.infobot.beta", "must be >= 0");
-      require(c.env().goal(), "env.goal", "InfoBot needs a goal (env.goal = true)");
-      break;
-    }
-    case proto::MethodConfig::kOptions: {
-      const auto& o = c.method().options();
-      require(o.hidden() > 0, "method.options.hidden", "must be positive");
-      require(o.z_dim() > 0, "method.options.z_dim", "must be positive");
-      require(o.max_options() >= 2 && o.max_options() <= 1024, "method.options.max_options", "must be in [2, 1024]");
-      require(o.initial_options() >= 1 && o.initial_options() <= o.max_options(), "method.options.initial_options",
-              "must be in [1, max_options]");
-      require(std::isfinite(o.beta()) && o.beta() >= 0, "method.options.beta", "must be >= 0");
-      require(o.curriculum_threshold() > 0 && o.curriculum_threshold() < 1, "method.options.curriculum_threshold",
-              "must be in (0, 1)");
-      require(o.curriculum_interval() > 0, "method.options.curriculum_interval", "must be positive");
-      require(o.curriculum_window() > 0, "method.options.curriculum_window", "must be positive");
-      require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
-      require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
-              "must be positive");
-      require(o.beta_schedule().gate_check_interval() > 0, "method.options.beta_schedule.gate_check_interval",
-              "must be positive");
-      require(!c.env().goal(), "env.goal", "option discovery runs without a goal (env.goal = false)");
-      require(c.env().max_steps() == c.a2c().rollout_steps(), "a2c.rollout_steps",
-              "must equal env.max_steps: a rollout is one option episode of H steps");
-      break;
-    }
-    case proto::MethodConfig::METHOD_NOT_SET:
-      bad("method", "no method chosen");
-  }
+  methods::validate_method_config(c);
 
   const auto& r = c.runtime();
   require(!r.learner_url().empty(), "runtime.learner_url", "must not be empty");

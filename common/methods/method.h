@@ -96,6 +96,7 @@ int seed_torch(uint64_t seed);
 // networks.gru_init: how a learner initializes its GRUs (actors load theirs).
 models::GruInit gru_init(const proto::RunConfig& config);
 
+// Through the method's registry entry (common/methods/registry.h).
 // `frozen`: the model behind a transfer run's exploration bonus, as the
 // learner served it (nullptr when there is none).
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,

@@ -8,10 +8,10 @@
 //   kl_to_option_mixture   KL(pi(. | x, omega) || mean over omega of pi(. | x, omega)):
 //                          how much the action depends on the option (DIAYN)
 // The empowerment's log q(omega | s_0, s_f) - log p(omega) stays with the
-// learner (common/methods/option_discovery.cpp), whose prior is per episode.
+// learner (common/methods/options/option_discovery.cpp), whose prior is per episode.
 #include <torch/torch.h>
 
-#include "common/models/option_nets.h"
+#include "common/models/gaussian.h"
 
 namespace irvic::models {
 

@@ -95,6 +95,7 @@ int segments_left(const std::string& run_dir) {
 
 nlohmann::json stats_json(const std::string& url, const std::string& run_dir) {
   const std::string out = run_dir + "/stats.json";
+  fs::remove(out);  // Process appends
   Process stats({kBin + "/irvic-stats", url, "--once", "--json"}, out);
   EXPECT_EQ(stats.wait(20), 0);
   return nlohmann::json::parse(read_text(out));
@@ -244,20 +245,36 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   EXPECT_EQ(repeated, 0u) << "every version once in metrics.csv across the kill";
 }
 
-TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsADeadOne) {
+// The same actor killed 6 times, each soon after it rejoined: an actor that
+// joined and was then killed is restarted however often (launch.sh gives up
+// only on one that fails before joining).
+TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsAnActorKilledAgainAndAgain) {
   Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_, "--url",
-                  url_, "--set", "runtime.total_env_steps=500000"},
+                  url_, "--set", "runtime.total_env_steps=1000000"},
                  run_dir_ + "/launch.log");
   ASSERT_TRUE(wait_for([&] { return fs::exists(run_dir_ + "/metrics.csv") && last_version(run_dir_) >= 50; }, 120))
       << read_text(run_dir_ + "/launch.log");
   const auto s = stats_json(url_, run_dir_);
   ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
   for (const auto& a : s["actors"]) EXPECT_GT(a["steps_per_s_10s"].get<double>(), 0.0) << s.dump();
-  const int victim = s["actors"][0]["pid"].get<int>();
-  ::kill(victim, SIGKILL);
+  const auto actor_0_pid = [&] {
+    const auto stats = stats_json(url_, run_dir_);
+    for (const auto& a : stats["actors"]) {
+      if (a["id"].get<int>() == 0) return a["pid"].get<int>();
+    }
+    return 0;
+  };
+  for (int kill = 0; kill < 6; ++kill) {
+    int victim = 0;
+    ASSERT_TRUE(wait_for([&] { return (victim = actor_0_pid()) > 0; }, 30)) << "kill " << kill << ": actor 0 is back";
+    ::kill(victim, SIGKILL);
+    ASSERT_TRUE(wait_for([&] { return actor_0_pid() != victim; }, 30)) << "kill " << kill;
+  }
   ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
-  EXPECT_NE(read_text(run_dir_ + "/launch.log").find("restarting it"), std::string::npos);
-  EXPECT_GE(late_median_success(run_dir_, 500000), 0.8);
+  const std::string log = read_text(run_dir_ + "/launch.log");
+  EXPECT_GE(occurrences(log, "actor 0 died (exit 137); restarting it"), 6u) << log;
+  EXPECT_EQ(log.find("not restarting it"), std::string::npos) << log;
+  EXPECT_GE(late_median_success(run_dir_, 1000000), 0.8);
 }
 
 // Configs that pass parsing but could never train stop launch.sh at once with

@@ -4,7 +4,7 @@
 // goal often, so the policy gradient alone drives the policy away from uniform.
 #include <gtest/gtest.h>
 
-#include "common/methods/goal_a2c.h"
+#include "common/methods/goal/goal_a2c.h"
 #include "tests/learner/goal_rollouts.h"
 
 using namespace irvic;

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/config/run_config.h"
-#include "common/methods/goal_a2c.h"
+#include "common/methods/goal/goal_a2c.h"
 #include "learner/evaluator.h"
 
 using namespace irvic;

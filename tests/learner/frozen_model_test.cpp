@@ -11,10 +11,10 @@
 
 #include "actor/actor.h"
 #include "common/config/run_config.h"
-#include "common/methods/option_schedules.h"
+#include "common/methods/goal/goal_policy_net.h"
+#include "common/methods/options/option_nets.h"
+#include "common/methods/options/option_schedules.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/goal_policy_net.h"
-#include "common/models/option_nets.h"
 #include "common/net/sockets.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"

@@ -4,7 +4,7 @@
 // carried between rollouts and episodes ending inside them.
 #include <gtest/gtest.h>
 
-#include "common/methods/goal_a2c.h"
+#include "common/methods/goal/goal_a2c.h"
 #include "tests/learner/goal_rollouts.h"
 
 using namespace irvic;

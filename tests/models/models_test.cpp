@@ -2,9 +2,9 @@
 #include <torch/torch.h>
 
 #include "common/env/encoding.h"
+#include "common/methods/goal/goal_policy_net.h"
 #include "common/models/conv_trunk.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/goal_policy_net.h"
 #include "common/models/gru.h"
 
 using namespace irvic::models;

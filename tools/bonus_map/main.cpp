@@ -21,6 +21,7 @@
 #include "common/config/run_config.h"
 #include "common/env/encoding.h"
 #include "common/env/layout_sets.h"
+#include "common/methods/registry.h"
 #include "common/models/threads.h"
 #include "learner/frozen_models.h"
 
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
     const auto frozen = learner::load_frozen_model(config);
     const env::EnvSpec spec = config::env_spec(config);
     const env::ObservationLayout layout(spec.view_size);
-    auto model = bonus::make_state_bonus_model(b, frozen ? &*frozen : nullptr, layout);
+    auto model = methods::make_state_bonus_model(b, frozen ? &*frozen : nullptr, layout);
 
     env::LayoutChoice choice = config::evaluation_layout_choice(config, env::LayoutSplit::Validation);
     env::LayoutPool pool(spec, choice);

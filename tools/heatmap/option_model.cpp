@@ -4,7 +4,7 @@
 
 #include "common/config/run_config.h"
 #include "common/env/encoding.h"
-#include "common/methods/option_schedules.h"
+#include "common/methods/options/option_schedules.h"
 #include "learner/checkpoints.h"
 
 namespace irvic::heatmap {

@@ -7,8 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "common/methods/options/option_nets.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/option_nets.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::heatmap {

@@ -73,6 +73,7 @@ class Soak:
         self.a = a
         self.bin = a.bin
         self.run_dir = a.run_dir or tempfile.mkdtemp(prefix="irvic-soak-")
+        os.makedirs(self.run_dir, exist_ok=True)
         self.launch = None
         self.launches = 0
         self.unexpected_exits = []

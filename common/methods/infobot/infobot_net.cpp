@@ -1,4 +1,4 @@
-#include "common/models/infobot_net.h"
+#include "common/methods/infobot/infobot_net.h"
 
 #include "common/models/init.h"
 #include "common/models/observation.h"

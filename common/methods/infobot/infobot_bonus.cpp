@@ -1,4 +1,4 @@
-#include "common/bonus/infobot_bonus.h"
+#include "common/methods/infobot/infobot_bonus.h"
 
 #include <cstring>
 #include <stdexcept>

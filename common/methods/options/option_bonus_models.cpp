@@ -1,11 +1,9 @@
-#include "common/bonus/option_bonus_models.h"
+#include "common/methods/options/option_bonus_models.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
-#include "common/bonus/infobot_bonus.h"
 #include "common/bonus/memoized_bonus.h"
 #include "common/config/run_config.h"
 #include "common/models/option_measures.h"
@@ -74,73 +72,18 @@ void DiaynBonus::compute(const float* obs, int n, float* out) {
   std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
 }
 
-std::unique_ptr<StateBonusModel> make_state_bonus_model(const proto::BonusConfig& config, const FrozenModel* frozen,
-                                                        const env::ObservationLayout& layout) {
-  switch (config.kind()) {
-    case proto::BonusConfig::IRVIC:
-    case proto::BonusConfig::DIAYN:
-    case proto::BonusConfig::RANDOM_NETWORK: {
-      if (!frozen) {
-        throw std::invalid_argument("the " + proto::BonusConfig::Kind_Name(config.kind()) +
-                                    " bonus needs a frozen model, and the learner sent none");
-      }
-      const bool diayn_model = frozen->source.method().has_options() &&
-                               frozen->source.method().options().objective() == proto::OptionConfig::DIAYN;
-      // Both are functions of the single observation: memoized.
-      if (config.kind() == proto::BonusConfig::DIAYN) {
-        if (!diayn_model) throw std::invalid_argument("the DIAYN bonus needs a DIAYN pretraining run");
-        return std::make_unique<MemoizedStateBonus>(std::make_unique<DiaynBonus>(*frozen, layout), layout.size);
-      }
-      if (config.kind() == proto::BonusConfig::IRVIC && diayn_model) {
-        throw std::invalid_argument("the IRVIC bonus needs an IR-VIC (or VIC) pretraining run, not DIAYN");
-      }
-      return std::make_unique<MemoizedStateBonus>(std::make_unique<OptionInformationBonus>(*frozen, layout),
-                                                  layout.size);
-    }
-    case proto::BonusConfig::INFOBOT:
-      if (!frozen) throw std::invalid_argument("the INFOBOT bonus needs a frozen model, and the learner sent none");
-      return std::make_unique<InfoBotBonus>(*frozen, layout);
-    case proto::BonusConfig::NONE:
-    case proto::BonusConfig::COUNT:
-    case proto::BonusConfig::HEURISTIC:
-      return nullptr;
+std::unique_ptr<StateBonusModel> make_option_bonus_model(const proto::BonusConfig& config, const FrozenModel& frozen,
+                                                         const env::ObservationLayout& layout) {
+  const bool diayn_model = frozen.source.method().has_options() &&
+                           frozen.source.method().options().objective() == proto::OptionConfig::DIAYN;
+  if (config.kind() == proto::BonusConfig::DIAYN) {
+    if (!diayn_model) throw std::invalid_argument("the DIAYN bonus needs a DIAYN pretraining run");
+    return std::make_unique<MemoizedStateBonus>(std::make_unique<DiaynBonus>(frozen, layout), layout.size);
   }
-  return nullptr;
-}
-
-FrozenModel make_random_option_encoder(const proto::BonusConfig& config, int view_size) {
-  FrozenModel m;
-  auto* oc = m.source.mutable_method()->mutable_options();
-  oc->set_hidden(config.random_hidden());
-  oc->set_z_dim(config.random_z_dim());
-  m.source.mutable_env()->set_view_size(view_size);
-  m.source.mutable_env()->set_goal(false);
-  m.source.set_name("random-network");
-  torch::manual_seed(config.random_seed());
-  const env::ObservationLayout layout(view_size);
-  models::OptionAgent agent(layout, oc->hidden(), oc->z_dim(), oc->max_options(), oc->policy_init_scale());
-  models::FlatParameters params(*agent);
-  m.signature = "options:" + params.signature();
-  m.parameters.assign(params.data(), params.data() + params.size());
-  m.state.push_back({"options", {1}, {static_cast<float>(config.random_options())}});
-  return m;
-}
-
-float rescale_to_unit_mean(FrozenModel& model, const proto::BonusConfig& config, const float* observations, int n,
-                           const env::ObservationLayout& layout) {
-  model.state.erase(std::remove_if(model.state.begin(), model.state.end(),
-                                   [](const rollout::NamedArray& a) { return a.name == "bonus_scale"; }),
-                    model.state.end());
-  auto bonus = make_state_bonus_model(config, &model, layout);
-  std::vector<float> b(static_cast<size_t>(n));
-  bonus->compute(observations, n, b.data());
-  double mean = 0.0;
-  for (float v : b) mean += v;
-  mean /= n;
-  if (!(mean > 0.0) || !std::isfinite(mean)) throw std::runtime_error("the random network's bonus is 0 everywhere");
-  const auto scale = static_cast<float>(1.0 / mean);
-  model.state.push_back({"bonus_scale", {1}, {scale}});
-  return scale;
+  if (config.kind() == proto::BonusConfig::IRVIC && diayn_model) {
+    throw std::invalid_argument("the IRVIC bonus needs an IR-VIC (or VIC) pretraining run, not DIAYN");
+  }
+  return std::make_unique<MemoizedStateBonus>(std::make_unique<OptionInformationBonus>(frozen, layout), layout.size);
 }
 
 }  // namespace irvic::bonus

@@ -1,4 +1,4 @@
-#include "common/methods/option_discovery.h"
+#include "common/methods/options/option_discovery.h"
 
 #include <cmath>
 #include <cstring>

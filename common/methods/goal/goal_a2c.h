@@ -1,29 +1,28 @@
 #pragma once
-// InfoBot trained with A2C on goal-driven episodes (the supervised baseline of
-// the paper's Table 1): recurrent, goal through the bottleneck z only,
-// r_t = reward_scale * R_e - beta * KL_t - alpha * log pi, beta * KL_t also in
-// the loss, beta on a schedule of env steps. Its artifact is the frozen
-// encoder of the INFOBOT transfer bonus.
+// The goal-conditioned transfer policy trained with A2C
+// (shared/design/algorithm.md section 4): recurrent, goal vector input,
+// reward scale * R_e plus the exploration bonus (which actors compute, from a
+// frozen model the learner serves) minus the max-entropy term.
 #include <torch/torch.h>
 
+#include "common/bonus/exploration_bonus.h"
 #include "common/env/random.h"
+#include "common/methods/goal/goal_policy_net.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/infobot_net.h"
 
 namespace irvic::methods {
 
-namespace infobot_field {
 constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
-constexpr const char* kNoise = "eps";        // f32 [T][M][z]: reparameterization noise of z_t
-}  // namespace infobot_field
+// f32 [T][M]: kappa(s) b(s) / sqrt(c(s)) of step t (0 without a bonus)
+constexpr const char* kExplorationBonus = "exploration_bonus";
+// u8 [M]: step 0 of env i is the first of an episode
+constexpr const char* kStartsEpisode = "starts_episode";
 
-// beta's weight after `env_steps` steps: 0 for the delay, then a linear ramp to 1.
-double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps);
-
-class InfoBotActorPolicy final : public ActorPolicy {
+class GoalActorPolicy final : public ActorPolicy {
  public:
-  InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed);
+  GoalActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                  const bonus::FrozenModel* frozen = nullptr);
   std::vector<rollout::FieldSpec> extra_fields() const override;
   std::string model_signature() const override;
   void set_parameters(const ParameterView& params) override;
@@ -34,15 +33,17 @@ class InfoBotActorPolicy final : public ActorPolicy {
  private:
   env::ObservationLayout layout_;
   int num_envs_;
-  models::InfoBotNet net_;
+  models::GoalPolicyNet net_;
   models::FlatParameters params_;
   torch::Tensor state_;  // [M, hidden]
+  std::vector<uint8_t> starts_episode_;  // [M]: the next step is an episode's first
   env::Rng rng_;
+  std::unique_ptr<bonus::ExplorationBonus> bonus_;  // none without a bonus
 };
 
-class InfoBotLearner final : public LearnerMethod {
+class GoalLearner final : public LearnerMethod {
  public:
-  explicit InfoBotLearner(const proto::RunConfig& config);
+  explicit GoalLearner(const proto::RunConfig& config);
   std::vector<rollout::FieldSpec> extra_fields() const override;
   std::string model_signature() const override;
   const float* parameters() const override { return params_.data(); }
@@ -52,20 +53,17 @@ class InfoBotLearner final : public LearnerMethod {
   MethodState checkpoint_state() const override;
   void restore(const std::vector<float>& parameters, const MethodState& state) override;
   std::string headline_metric() const override { return "success_rate"; }
-  // Once beta is at full weight: the latest parameters, every 50 updates.
-  bool artifact_improved(std::string* description) override;
 
  private:
   int seeded_;  // first member: seeds torch before the network is built
   proto::A2CConfig a2c_;
-  proto::InfoBotConfig config_;
+  uint64_t total_env_steps_;
+  uint64_t env_steps_ = 0;  // trained on so far (checkpointed): drives the lr decay
+  float reward_scale_;
   env::ObservationLayout layout_;
-  models::InfoBotNet net_;
+  models::GoalPolicyNet net_;
   models::FlatParameters params_;
   models::FlatRmsProp optimizer_;
-  uint64_t env_steps_ = 0;
-  uint64_t updates_ = 0;
-  double last_kl_ = 0.0;
 };
 
 }  // namespace irvic::methods

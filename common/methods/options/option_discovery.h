@@ -8,9 +8,9 @@
 
 #include "common/env/random.h"
 #include "common/methods/method.h"
-#include "common/methods/option_schedules.h"
+#include "common/methods/options/option_nets.h"
+#include "common/methods/options/option_schedules.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/option_nets.h"
 
 namespace irvic::methods {
 

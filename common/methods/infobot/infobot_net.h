@@ -7,8 +7,8 @@
 
 #include "common/env/encoding.h"
 #include "common/models/conv_trunk.h"
+#include "common/models/gaussian.h"
 #include "common/models/gru.h"
-#include "common/models/option_nets.h"
 
 namespace irvic::models {
 

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "common/bonus/state_bonus.h"
+#include "common/methods/infobot/infobot_net.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/infobot_net.h"
 
 namespace irvic::bonus {
 

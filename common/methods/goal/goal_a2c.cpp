@@ -1,10 +1,11 @@
-#include "common/methods/goal_a2c.h"
+#include "common/methods/goal/goal_a2c.h"
 
 #include <algorithm>
 #include <cstring>
 
 #include "common/config/run_config.h"
 #include "common/methods/a2c.h"
+#include "common/methods/registry.h"
 
 namespace irvic::methods {
 namespace {
@@ -35,7 +36,7 @@ GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, u
       rng_(seed) {
   const proto::BonusConfig& b = config.method().goal().bonus();
   if (b.kind() != proto::BonusConfig::NONE) {
-    bonus_ = std::make_unique<bonus::ExplorationBonus>(b, bonus::make_state_bonus_model(b, frozen, layout_));
+    bonus_ = std::make_unique<bonus::ExplorationBonus>(b, make_state_bonus_model(b, frozen, layout_));
   }
 }
 

@@ -4,7 +4,9 @@
 
 #include <cmath>
 
-#include "common/bonus/option_bonus_models.h"
+#include "common/methods/options/option_bonus_models.h"
+#include "common/methods/options/random_network.h"
+#include "common/methods/registry.h"
 #include "common/models/flat_parameters.h"
 
 using namespace irvic;
@@ -53,7 +55,7 @@ TEST(OptionInformationBonus, IsTheKlOfTheEncodersGaussianToTheStandardNormal) {
   const auto frozen = constant_encoder(mu, pre_std, 3);
   proto::BonusConfig config;
   config.set_kind(proto::BonusConfig::IRVIC);
-  auto model = bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(3));
+  auto model = methods::make_state_bonus_model(config, &frozen, env::ObservationLayout(3));
   ASSERT_NE(model, nullptr);
   const auto obs = some_observations(5);
   std::vector<float> b(5);
@@ -67,7 +69,7 @@ TEST(DiaynBonus, NeedsADiaynModel) {
   const auto frozen = constant_encoder({0.0f}, 0.0f, 2);
   proto::BonusConfig config;
   config.set_kind(proto::BonusConfig::DIAYN);
-  EXPECT_THROW(bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(3)), std::invalid_argument);
+  EXPECT_THROW(methods::make_state_bonus_model(config, &frozen, env::ObservationLayout(3)), std::invalid_argument);
 }
 
 TEST(RandomNetworkBonus, IsAnUntrainedEncoderFixedByItsSeed) {
@@ -80,7 +82,7 @@ TEST(RandomNetworkBonus, IsAnUntrainedEncoderFixedByItsSeed) {
   EXPECT_EQ(a.parameters, b.parameters) << "every learner serves the same network for a seed";
   EXPECT_NE(a.parameters, c.parameters);
   EXPECT_EQ(bonus::frozen_option_count(a), 2);
-  auto model = bonus::make_state_bonus_model(config, &a, env::ObservationLayout(3));
+  auto model = methods::make_state_bonus_model(config, &a, env::ObservationLayout(3));
   const auto obs = some_observations(4);
   std::vector<float> v(4);
   model->compute(obs.data(), 4, v.data());
@@ -94,7 +96,7 @@ TEST(FrozenModelBonus, RefusesAModelOfAnotherViewSize) {
   const auto frozen = constant_encoder({0.0f}, 0.0f, 2);
   proto::BonusConfig config;
   config.set_kind(proto::BonusConfig::IRVIC);
-  EXPECT_THROW(bonus::make_state_bonus_model(config, &frozen, env::ObservationLayout(7)), std::invalid_argument);
+  EXPECT_THROW(methods::make_state_bonus_model(config, &frozen, env::ObservationLayout(7)), std::invalid_argument);
 }
 
 TEST(RandomNetworkBonus, RescalingMakesItsMeanOverTheSampleOne) {
@@ -104,9 +106,9 @@ TEST(RandomNetworkBonus, RescalingMakesItsMeanOverTheSampleOne) {
   const auto obs = some_observations(16);
   const env::ObservationLayout layout(3);
   std::vector<float> raw(16), scaled(16);
-  bonus::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, raw.data());
+  methods::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, raw.data());
   const float scale = bonus::rescale_to_unit_mean(model, config, obs.data(), 16, layout);
-  bonus::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, scaled.data());
+  methods::make_state_bonus_model(config, &model, layout)->compute(obs.data(), 16, scaled.data());
   double mean = 0.0;
   for (int i = 0; i < 16; ++i) {
     mean += scaled[i] / 16.0;
@@ -123,7 +125,7 @@ TEST(FrozenModelBonus, IsMemoizedPerObservationAndKeepsTheModelsValues) {
   const auto frozen = bonus::make_random_option_encoder(config, 3);
   const env::ObservationLayout layout(3);
   bonus::OptionInformationBonus direct(frozen, layout);
-  auto memoized = bonus::make_state_bonus_model(config, &frozen, layout);
+  auto memoized = methods::make_state_bonus_model(config, &frozen, layout);
   const int n = 8;
   std::vector<float> obs(static_cast<size_t>(n) * layout.size, 0.0f);
   for (int r = 0; r < n; ++r) obs[static_cast<size_t>(r) * layout.size + r] = 1.0f;  // distinct rows

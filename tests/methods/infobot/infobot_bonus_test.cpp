@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "common/bonus/infobot_bonus.h"
-#include "common/methods/infobot.h"
+#include "common/methods/infobot/infobot.h"
+#include "common/methods/infobot/infobot_bonus.h"
 
 using namespace irvic;
 

@@ -1,4 +1,4 @@
-#include "common/methods/option_schedules.h"
+#include "common/methods/options/option_schedules.h"
 
 #include <algorithm>
 #include <cmath>

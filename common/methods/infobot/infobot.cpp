@@ -1,4 +1,4 @@
-#include "common/methods/infobot.h"
+#include "common/methods/infobot/infobot.h"
 
 #include <algorithm>
 #include <cstring>

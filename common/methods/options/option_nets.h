@@ -10,14 +10,10 @@
 
 #include "common/env/encoding.h"
 #include "common/models/conv_trunk.h"
+#include "common/models/gaussian.h"
 #include "common/models/gru.h"
 
 namespace irvic::models {
-
-struct Gaussian {
-  torch::Tensor mu;
-  torch::Tensor sigma;
-};
 
 class OptionEncoderImpl : public torch::nn::Module {
  public:

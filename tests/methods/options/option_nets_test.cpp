@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "common/methods/a2c.h"
-#include "common/models/option_nets.h"
+#include "common/methods/options/option_nets.h"
 
 using namespace irvic;
 using namespace irvic::models;

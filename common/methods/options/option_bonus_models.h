@@ -7,9 +7,11 @@
 //   DiaynBonus              mean over omega of KL(pi(. | x, omega) || mixture)
 #include <torch/torch.h>
 
+#include <memory>
+
 #include "common/bonus/state_bonus.h"
+#include "common/methods/options/option_nets.h"
 #include "common/models/flat_parameters.h"
-#include "common/models/option_nets.h"
 
 namespace irvic::bonus {
 
@@ -40,5 +42,10 @@ class DiaynBonus final : public OptionModelBonus {
   DiaynBonus(const FrozenModel& frozen, const env::ObservationLayout& layout) : OptionModelBonus(frozen, layout) {}
   void compute(const float* obs, int n, float* out) override;
 };
+
+// The IRVIC, DIAYN or RANDOM_NETWORK bonus (config.kind()) from a frozen
+// option model (memoized: each is a function of the single observation).
+std::unique_ptr<StateBonusModel> make_option_bonus_model(const proto::BonusConfig& config, const FrozenModel& frozen,
+                                                         const env::ObservationLayout& layout);
 
 }  // namespace irvic::bonus

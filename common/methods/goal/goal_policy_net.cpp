@@ -1,4 +1,4 @@
-#include "common/models/goal_policy_net.h"
+#include "common/methods/goal/goal_policy_net.h"
 
 #include "common/models/init.h"
 #include "common/models/observation.h"

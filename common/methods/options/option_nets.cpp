@@ -1,4 +1,4 @@
-#include "common/models/option_nets.h"
+#include "common/methods/options/option_nets.h"
 
 #include "common/models/init.h"
 #include "common/models/observation.h"

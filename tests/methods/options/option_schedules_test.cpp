@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "common/methods/option_schedules.h"
+#include "common/methods/options/option_schedules.h"
 
 using namespace irvic;
 using methods::BetaSchedule;

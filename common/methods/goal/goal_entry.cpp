@@ -1,0 +1,25 @@
+// The goal-conditioned A2C of transfer (shared/design/algorithm.md section 4):
+// its artifact is the transfer policy itself, no bonus source.
+#include "common/methods/goal/goal_a2c.h"
+#include "common/methods/registry.h"
+
+namespace irvic::methods {
+
+const MethodEntry& goal_entry() {
+  static const MethodEntry entry{
+      proto::MethodConfig::kGoal,
+      "goal",
+      [](const proto::RunConfig& config, int num_envs, uint64_t seed,
+         const bonus::FrozenModel* frozen) -> std::unique_ptr<ActorPolicy> {
+        return std::make_unique<GoalActorPolicy>(config, num_envs, seed, frozen);
+      },
+      [](const proto::RunConfig& config) -> std::unique_ptr<LearnerMethod> {
+        return std::make_unique<GoalLearner>(config);
+      },
+      nullptr,
+      nullptr,
+  };
+  return entry;
+}
+
+}  // namespace irvic::methods

@@ -1,0 +1,29 @@
+// InfoBot (Goyal et al. 2019): a goal policy with a goal bottleneck, whose
+// artifact serves the INFOBOT transfer bonus.
+#include "common/methods/infobot/infobot.h"
+#include "common/methods/infobot/infobot_bonus.h"
+#include "common/methods/registry.h"
+
+namespace irvic::methods {
+
+const MethodEntry& infobot_entry() {
+  static const MethodEntry entry{
+      proto::MethodConfig::kInfobot,
+      "infobot",
+      [](const proto::RunConfig& config, int num_envs, uint64_t seed,
+         const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
+        return std::make_unique<InfoBotActorPolicy>(config, num_envs, seed);
+      },
+      [](const proto::RunConfig& config) -> std::unique_ptr<LearnerMethod> {
+        return std::make_unique<InfoBotLearner>(config);
+      },
+      [](const proto::RunConfig&, const MethodState&) -> std::vector<NamedArray> { return {}; },
+      [](const proto::BonusConfig&, const bonus::FrozenModel& frozen,
+         const env::ObservationLayout& layout) -> std::unique_ptr<bonus::StateBonusModel> {
+        return std::make_unique<bonus::InfoBotBonus>(frozen, layout);
+      },
+  };
+  return entry;
+}
+
+}  // namespace irvic::methods

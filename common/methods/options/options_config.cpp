@@ -1,0 +1,32 @@
+#include <cmath>
+
+#include "common/config/validation.h"
+#include "common/methods/method_configs.h"
+
+namespace irvic::methods {
+
+using config::require;
+
+void validate_options_config(const proto::RunConfig& c) {
+  const auto& o = c.method().options();
+  require(o.hidden() > 0, "method.options.hidden", "must be positive");
+  require(o.z_dim() > 0, "method.options.z_dim", "must be positive");
+  require(o.max_options() >= 2 && o.max_options() <= 1024, "method.options.max_options", "must be in [2, 1024]");
+  require(o.initial_options() >= 1 && o.initial_options() <= o.max_options(), "method.options.initial_options",
+          "must be in [1, max_options]");
+  require(std::isfinite(o.beta()) && o.beta() >= 0, "method.options.beta", "must be >= 0");
+  require(o.curriculum_threshold() > 0 && o.curriculum_threshold() < 1, "method.options.curriculum_threshold",
+          "must be in (0, 1)");
+  require(o.curriculum_interval() > 0, "method.options.curriculum_interval", "must be positive");
+  require(o.curriculum_window() > 0, "method.options.curriculum_window", "must be positive");
+  require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
+  require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
+          "must be positive");
+  require(o.beta_schedule().gate_check_interval() > 0, "method.options.beta_schedule.gate_check_interval",
+          "must be positive");
+  require(!c.env().goal(), "env.goal", "option discovery runs without a goal (env.goal = false)");
+  require(c.env().max_steps() == c.a2c().rollout_steps(), "a2c.rollout_steps",
+          "must equal env.max_steps: a rollout is one option episode of H steps");
+}
+
+}  // namespace irvic::methods

@@ -1,0 +1,58 @@
+#include "common/methods/registry.h"
+
+#include <stdexcept>
+
+namespace irvic::methods {
+
+const MethodEntry& method_entry(proto::MethodConfig::MethodCase method) {
+  switch (method) {
+    case proto::MethodConfig::kGoal:
+      return goal_entry();
+    case proto::MethodConfig::kOptions:
+      return options_entry();
+    case proto::MethodConfig::kInfobot:
+      return infobot_entry();
+    case proto::MethodConfig::METHOD_NOT_SET:
+      break;
+  }
+  throw std::invalid_argument("config field method: no method chosen");
+}
+
+std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
+                                               const bonus::FrozenModel* frozen) {
+  return method_entry(config.method().method_case()).make_actor_policy(config, num_envs, seed, frozen);
+}
+
+std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config) {
+  return method_entry(config.method().method_case()).make_learner(config);
+}
+
+proto::MethodConfig::MethodCase bonus_source_method(proto::BonusConfig::Kind kind) {
+  switch (kind) {
+    case proto::BonusConfig::IRVIC:
+    case proto::BonusConfig::DIAYN:
+    case proto::BonusConfig::RANDOM_NETWORK:
+      return proto::MethodConfig::kOptions;
+    case proto::BonusConfig::INFOBOT:
+      return proto::MethodConfig::kInfobot;
+    case proto::BonusConfig::NONE:
+    case proto::BonusConfig::COUNT:
+    case proto::BonusConfig::HEURISTIC:
+      break;
+  }
+  return proto::MethodConfig::METHOD_NOT_SET;
+}
+
+std::unique_ptr<bonus::StateBonusModel> make_state_bonus_model(const proto::BonusConfig& config,
+                                                               const bonus::FrozenModel* frozen,
+                                                               const env::ObservationLayout& layout) {
+  const auto source = bonus_source_method(config.kind());
+  if (source == proto::MethodConfig::METHOD_NOT_SET) return nullptr;
+  if (!frozen) {
+    throw std::invalid_argument("the " + proto::BonusConfig::Kind_Name(config.kind()) +
+                                " bonus needs a frozen model, and the learner sent none");
+  }
+  return method_entry(source).make_state_bonus(config, *frozen, layout);
+}
+
+}  // namespace irvic::methods

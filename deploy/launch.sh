@@ -4,7 +4,8 @@
 # The run dir holds the config, the learner's log and metrics, checkpoints and
 # actors/actor-K.log. An actor that dies is restarted, unless the run cannot use
 # it (exit 3: refused by the learner, or rollouts over the message limit) or it
-# failed 5 times in a row before joining the run; with no actor left the
+# failed 5 times in a row at once (before joining the run, or a crash within
+# 10 s of starting; a kill after joining never counts); with no actor left the
 # learner is stopped and launch.sh exits 3. Ctrl-C stops everything (the
 # learner checkpoints first). Exits with the learner's status; a failing
 # learner's last log lines are printed. Starting on an existing run dir resumes it.
@@ -18,7 +19,7 @@
 # filesystem every node sees.
 set -uo pipefail
 
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${IRVIC_BIN:-$root/build/bin}"  # IRVIC_BIN: another build's binaries
 
@@ -121,20 +122,22 @@ fi
 endpoint="$(head -n 1 "$run_dir/endpoint")"
 echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${actor_auth[*]}"
 
-actor_pids=() actor_log_bytes=() quick_failures=() actors_given_up=0 no_actors_left=0
+actor_pids=() actor_log_bytes=() actor_started_s=() quick_failures=() actors_given_up=0 no_actors_left=0
 start_actor() {
   local on_node=()
   if [ "$slurm" = 1 ]; then
     on_node=(srun --nodes=1 --ntasks=1 --overlap --kill-on-bad-exit=0 --job-name="irvic-actor-$1"
              --nodelist="${actor_nodes[$(($1 % ${#actor_nodes[@]}))]}")
   fi
-  actor_log_bytes[$1]=$(stat -c %s "$run_dir/actors/actor-$1.log" 2>/dev/null || echo 0)
+  actor_log_bytes[$1]=$(wc -c < "$run_dir/actors/actor-$1.log" 2>/dev/null || echo 0)
   "${on_node[@]}" "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" \
     >> "$run_dir/actors/actor-$1.log" 2>&1 &
   actor_pids[$1]=$!
+  actor_started_s[$1]=$SECONDS
 }
 joined_since_start() {  # actor number: did this incarnation join the run (its log says so)?
-  tail -c +$((actor_log_bytes[$1] + 1)) "$run_dir/actors/actor-$1.log" 2>/dev/null | grep -q ": joined run "
+  # Not a pipe: grep -q stops at the first match and tail's SIGPIPE would fail it under pipefail.
+  grep -qF ": joined run " < <(tail -c +$((actor_log_bytes[$1] + 1)) "$run_dir/actors/actor-$1.log" 2>/dev/null)
 }
 give_up_actor() {  # actor number, why
   echo "launch: actor $1 $2; not restarting it. Its log ends with:" >&2
@@ -161,15 +164,18 @@ while kill -0 "$learner" 2>/dev/null; do
       if [ "$arc" -eq 3 ]; then  # actor::kExitRefused: a restart would fail the same way
         give_up_actor "$k" "cannot be used by this run (exit 3)"
       elif [ "$arc" -ne 0 ]; then
-        # Only an actor that never joined fails the same way again; one killed
-        # while it trained (a node lost, kill -9) is restarted however often.
-        if joined_since_start "$k"; then
-          quick_failures[k]=0
-        else
+        # A failure at once (never joined, or a crash soon after its start)
+        # would happen again; one killed after it joined (kill -9, a node
+        # lost, SIGTERM) is restarted however often.
+        if ! joined_since_start "$k"; then
           quick_failures[k]=$((quick_failures[k] + 1))
+        elif [ "$arc" -ne 137 ] && [ "$arc" -ne 143 ] && [ $((SECONDS - actor_started_s[k])) -lt 10 ]; then
+          quick_failures[k]=$((quick_failures[k] + 1))
+        else
+          quick_failures[k]=0
         fi
         if [ "${quick_failures[k]}" -ge 5 ]; then
-          give_up_actor "$k" "failed 5 times in a row before joining the run (last exit $arc)"
+          give_up_actor "$k" "failed 5 times in a row at once (before joining the run or within 10 s of starting; last exit $arc)"
         else
           echo "launch: actor $k died (exit $arc); restarting it" >&2
           start_actor "$k"

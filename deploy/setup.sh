@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy
-  procps psmisc iproute2
+  procps psmisc iproute2 iptables
   slurmctld slurmd slurm-client munge
 )
 

@@ -63,9 +63,10 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       m.source = config::load_run_config(run + "/config.pbtxt");
       const methods::MethodEntry& source = methods::method_entry(methods::bonus_source_method(b.kind()));
       if (m.source.method().method_case() != source.method) {
-        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " +
-                                 (source.method == proto::MethodConfig::kInfobot ? "InfoBot" : "option-discovery") +
-                                 " run");
+        throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " + source.label + " run");
+      }
+      if (!source.frozen_state) {
+        throw std::logic_error(std::string("the ") + source.label + " method serves no bonus");
       }
       std::string path;
       auto ckpt = load_latest_checkpoint(artifact_dir, &path);

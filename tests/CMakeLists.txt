@@ -56,6 +56,8 @@ add_executable(irvic_torch_tests
   methods/options/option_bonus_models_test.cpp
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp
+  methods/goal/goal_policy_net_test.cpp
+  methods/registry_test.cpp
   methods/options/option_schedules_test.cpp
   models/option_measures_test.cpp
   methods/options/option_nets_test.cpp

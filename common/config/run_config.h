@@ -2,10 +2,10 @@
 // Run configs: protobuf text-format files following proto/irvic/config.proto,
 // `--set path=value` overrides, validation that names the offending field, and
 // the conversions to the env core's types.
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/config/config_error.h"
 #include "common/env/env_spec.h"
 #include "common/env/layout_sets.h"
 #include "irvic/config.pb.h"
@@ -16,11 +16,6 @@ namespace irvic::config {
 inline constexpr int kMaxEnvsPerActor = 4096;
 
 using proto::RunConfig;
-
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // `source` names the text in errors ("configs/x.pbtxt:3:7: ...").
 RunConfig parse_run_config(const std::string& text, const std::string& source);

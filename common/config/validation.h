@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "common/config/run_config.h"
+#include "common/config/config_error.h"
 
 namespace irvic::config {
 

@@ -1,6 +1,7 @@
 #include "common/methods/registry.h"
 
 #include <stdexcept>
+#include <string>
 
 namespace irvic::methods {
 
@@ -52,7 +53,12 @@ std::unique_ptr<bonus::StateBonusModel> make_state_bonus_model(const proto::Bonu
     throw std::invalid_argument("the " + proto::BonusConfig::Kind_Name(config.kind()) +
                                 " bonus needs a frozen model, and the learner sent none");
   }
-  return method_entry(source).make_state_bonus(config, *frozen, layout);
+  const MethodEntry& entry = method_entry(source);
+  if (!entry.make_state_bonus) {
+    throw std::logic_error(std::string("bonus_source_method names the ") + entry.label +
+                           " method, which serves no bonus");
+  }
+  return entry.make_state_bonus(config, *frozen, layout);
 }
 
 }  // namespace irvic::methods

@@ -2,10 +2,12 @@
 // The method registry: the only list of the methods. Each folder under
 // common/methods/ (goal/, options/, infobot/) defines its entry in
 // <folder>/<name>_entry.cpp; its torch-free config validation is beside it
-// (<folder>/<name>_config.cpp, listed in method_configs.cpp). Adding a method:
-// a oneof case in proto/irvic/config.proto, a folder with its networks, actor
-// policy, learner, validation and entry, and one line in registry.cpp and in
-// method_configs.cpp (ARCHITECTURE.md, "Adding a method").
+// (<folder>/<name>_config.cpp, declared in method_configs.h and dispatched by
+// validate_method_config). Adding a method: a oneof case in
+// proto/irvic/config.proto, a folder with its networks, actor policy, learner,
+// validation and entry, the entry's declaration here and a case in
+// method_entry (ARCHITECTURE.md section 4, "A method"). The bonus models stay
+// in namespace irvic::bonus, wherever their folder.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -20,11 +22,12 @@ namespace irvic::methods {
 
 struct MethodEntry {
   proto::MethodConfig::MethodCase method;
-  const char* name;  // the config's oneof field: "goal", "options", "infobot"
+  const char* label;  // in messages: "goal", "option-discovery", "InfoBot"
   std::unique_ptr<ActorPolicy> (*make_actor_policy)(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                     const bonus::FrozenModel* frozen);
   std::unique_ptr<LearnerMethod> (*make_learner)(const proto::RunConfig& config);
-  // For a method whose artifact serves a transfer bonus (nullptr otherwise):
+  // For a method whose artifact serves a transfer bonus (both nullptr
+  // otherwise; bonus_source_method names only methods that have them):
   // what the frozen model carries beside the artifact checkpoint's parameters
   // (e.g. the option count K), from that checkpoint's method state...
   std::vector<NamedArray> (*frozen_state)(const proto::RunConfig& source, const MethodState& state);

@@ -2,7 +2,8 @@
 # Multi-host for real: the learner in one network namespace and two actors
 # in another, joined by a veth pair, CURVE on, all traffic over the veth
 # addresses. Mid-run the actors' link goes down for 10 s; where the kernel
-# has netem, a phase of 200 ms delay and 5% loss follows. The run must
+# has netem, a phase of 200 ms delay and 5% loss follows (without netem, 5%
+# loss alone, from iptables' statistic match). The run must
 # finish with every update applied once (versions 1..N, one metrics row
 # each, 320 env steps apart), and an actor whose key is not on the allow
 # list must be refused. The namespaces are held by two `unshare --net`
@@ -82,12 +83,22 @@ sleep 10
 in_ns "$A" ip link set "$tag-va" up
 echo "link down 10 s at $before_outage updates"
 wait_rows $((before_outage + 20)) 120
-netem="not available in this kernel"
+netem="not available in this kernel, nor iptables"
 if in_ns "$A" tc qdisc add dev "$tag-va" root netem delay 200ms loss 5% 2> /dev/null; then
   start=$(rows)
   wait_rows $((start + 10)) 120
   in_ns "$A" tc qdisc del dev "$tag-va" root
   netem="10 updates under it"
+elif in_ns "$A" iptables -A INPUT -i "$tag-va" -m statistic --mode random --probability 0.05 -j DROP 2> /dev/null &&
+     in_ns "$A" iptables -A OUTPUT -o "$tag-va" -m statistic --mode random --probability 0.05 -j DROP; then
+  # No netem: the 5% loss at least, both ways, from netfilter's statistic
+  # match (the rules live in the actors' namespace and go with it).
+  start=$(rows)
+  wait_rows $((start + 100)) 120
+  dropped=$(in_ns "$A" iptables -L -v -n -x | awk '$3 == "DROP" { n += $1 } END { print n + 0 }')
+  in_ns "$A" iptables -F INPUT && in_ns "$A" iptables -F OUTPUT
+  [ "$dropped" -gt 0 ] || fail "the 5% loss rules dropped no packet"
+  netem="no netem in this kernel; 5% loss both ways instead (iptables), 100 updates under it, $dropped packets dropped, no delay"
 fi
 echo "netem delay 200 ms + 5% loss: $netem"
 

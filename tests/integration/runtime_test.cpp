@@ -247,7 +247,7 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
 
 // The same actor killed 6 times, each soon after it rejoined: an actor that
 // joined and was then killed is restarted however often (launch.sh gives up
-// only on one that fails before joining).
+// only on one that fails at once).
 TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsAnActorKilledAgainAndAgain) {
   Process launch({"/bin/bash", kSource + "/deploy/launch.sh", kConfig, "--actors", "2", "--run-dir", run_dir_, "--url",
                   url_, "--set", "runtime.total_env_steps=1000000"},
@@ -257,18 +257,20 @@ TEST_F(RuntimeTest, LaunchScriptLearnsShowsBothActorsAndRestartsAnActorKilledAga
   const auto s = stats_json(url_, run_dir_);
   ASSERT_EQ(s["actors"].size(), 2u) << s.dump();
   for (const auto& a : s["actors"]) EXPECT_GT(a["steps_per_s_10s"].get<double>(), 0.0) << s.dump();
-  const auto actor_0_pid = [&] {
+  // Actor 0's pid once that incarnation has sent a rollout (so it joined), else 0.
+  const auto training_actor_0 = [&] {
     const auto stats = stats_json(url_, run_dir_);
     for (const auto& a : stats["actors"]) {
-      if (a["id"].get<int>() == 0) return a["pid"].get<int>();
+      if (a["id"].get<int>() == 0 && a["rollouts"].get<int>() > 0) return a["pid"].get<int>();
     }
     return 0;
   };
-  for (int kill = 0; kill < 6; ++kill) {
-    int victim = 0;
-    ASSERT_TRUE(wait_for([&] { return (victim = actor_0_pid()) > 0; }, 30)) << "kill " << kill << ": actor 0 is back";
+  int victim = 0;
+  for (int kills = 0; kills < 6; ++kills) {
+    const int previous = victim;
+    ASSERT_TRUE(wait_for([&] { return (victim = training_actor_0()) > 0 && victim != previous; }, 30))
+        << "kill " << kills << ": actor 0 is back and training";
     ::kill(victim, SIGKILL);
-    ASSERT_TRUE(wait_for([&] { return actor_0_pid() != victim; }, 30)) << "kill " << kill;
   }
   ASSERT_EQ(launch.wait(300), 0) << read_text(run_dir_ + "/launch.log");
   const std::string log = read_text(run_dir_ + "/launch.log");

@@ -29,11 +29,27 @@ def run_once(a, churn, seed):
     run_dir = tempfile.mkdtemp(prefix=f"irvic-churn-{'kills' if churn else 'calm'}-")
     cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, a.config), "--actors", str(a.actors),
            "--run-dir", run_dir, "--url", "tcp://127.0.0.1:*"]
-    log = open(os.path.join(run_dir, "churn-launch.log"), "w")
-    t0 = time.time()
-    launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, IRVIC_BIN=a.bin),
-                              cwd=ROOT)
-    rng = random.Random(seed)
+    with open(os.path.join(run_dir, "churn-launch.log"), "w") as log:
+        t0 = time.time()
+        launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, IRVIC_BIN=a.bin),
+                                  cwd=ROOT)
+        kills = churn_until_done(a, launch, run_dir, churn, random.Random(seed), t0)
+    wall = time.time() - t0
+    rows = []
+    if os.path.exists(os.path.join(run_dir, "metrics.csv")):
+        with open(os.path.join(run_dir, "metrics.csv"), newline="") as f:
+            rows = [r for r in csv.DictReader(f) if r.get("version")]
+    versions = [int(r["version"]) for r in rows]
+    success = next((r.get("success_rate") for r in reversed(rows) if r.get("success_rate")), "")
+    return {"mode": "churn" if churn else "undisturbed", "rc": launch.returncode, "wall_s": round(wall, 1),
+            "actor_kills": kills, "updates": len(versions),
+            "versions_each_once": versions == list(range(1, len(versions) + 1)),
+            "env_steps": int(rows[-1]["env_steps"]) if rows else 0, "final_success_rate": success,
+            "run_dir": run_dir}
+
+
+def churn_until_done(a, launch, run_dir, churn, rng, t0):
+    """Waits for launch.sh to end, killing a random actor every MIN-MAX s when churning; returns the kills."""
     kills = 0
     next_kill = t0 + rng.uniform(*a.kill_every_s)
     while launch.poll() is None:
@@ -46,19 +62,13 @@ def run_once(a, churn, seed):
                 endpoint = ""
             pids = list(processes("irvic-actor", endpoint)) if endpoint else []
             if pids:
-                os.kill(rng.choice(pids), signal.SIGKILL)
-                kills += 1
+                try:
+                    os.kill(rng.choice(pids), signal.SIGKILL)
+                    kills += 1
+                except ProcessLookupError:  # it exited on its own (the run ending)
+                    pass
             next_kill = time.time() + rng.uniform(*a.kill_every_s)
-    wall = time.time() - t0
-    with open(os.path.join(run_dir, "metrics.csv"), newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r.get("version")]
-    versions = [int(r["version"]) for r in rows]
-    success = next((r.get("success_rate") for r in reversed(rows) if r.get("success_rate")), "")
-    return {"mode": "churn" if churn else "undisturbed", "rc": launch.returncode, "wall_s": round(wall, 1),
-            "actor_kills": kills, "updates": len(versions),
-            "versions_each_once": versions == list(range(1, len(versions) + 1)),
-            "env_steps": int(rows[-1]["env_steps"]) if rows else 0, "final_success_rate": success,
-            "run_dir": run_dir}
+    return kills
 
 
 def main():

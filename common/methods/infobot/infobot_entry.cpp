@@ -9,7 +9,7 @@ namespace irvic::methods {
 const MethodEntry& infobot_entry() {
   static const MethodEntry entry{
       proto::MethodConfig::kInfobot,
-      "infobot",
+      "InfoBot",
       [](const proto::RunConfig& config, int num_envs, uint64_t seed,
          const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<InfoBotActorPolicy>(config, num_envs, seed);

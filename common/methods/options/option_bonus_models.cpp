@@ -1,6 +1,5 @@
 #include "common/methods/options/option_bonus_models.h"
 
-#include <cmath>
 #include <cstring>
 #include <stdexcept>
 

@@ -11,7 +11,7 @@ namespace irvic::methods {
 const MethodEntry& options_entry() {
   static const MethodEntry entry{
       proto::MethodConfig::kOptions,
-      "options",
+      "option-discovery",
       [](const proto::RunConfig& config, int num_envs, uint64_t seed,
          const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<OptionActorPolicy>(config, num_envs, seed);

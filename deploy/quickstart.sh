@@ -2,7 +2,7 @@
 # The main job on this machine: installs dependencies if missing, builds, then
 # trains IR-VIC (beta 1e-3) on FourRooms with a learner and 2 actors embedded
 # in one process (the first 16M env steps of configs/irvic_fourrooms.pbtxt,
-# about 6 min on 2 cores; the results run trains 32M) and draws the heatmap of
+# about 8 min on 2 cores; the results run trains 32M) and draws the heatmap of
 # necessary option information as a PNG.
 # Extra arguments go to irvic-learner; for a 20 s version in a 7x7 room:
 #   deploy/quickstart.sh --config configs/irvic_room_quickstart.pbtxt

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -112,6 +113,8 @@ class RuntimeTest : public ::testing::Test {
     fs::create_directories(run_dir_);
     port_ = irvic::testing::free_port_pair();
     url_ = "tcp://127.0.0.1:" + std::to_string(port_);
+    // launch.sh runs this build's binaries, not <source>/build/bin's.
+    ::setenv("IRVIC_BIN", kBin.c_str(), 1);
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(run_dir_);

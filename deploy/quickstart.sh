@@ -12,11 +12,21 @@ bash deploy/setup.sh
 bash deploy/build.sh
 config=configs/irvic_fourrooms.pbtxt
 budget=(--set runtime.total_env_steps=16000000)
-if [ "${1:-}" = "--config" ]; then config="$2"; budget=(); shift 2; fi
+# Where the default run lands on most seeds (README, quick start); the last
+# line says whether this one did.
+expect=(--expect 'K>=8' --expect 'empowerment>=1.5' --expect 'doorway_ratio>=2')
+if [ "${1:-}" = "--config" ]; then config="$2"; budget=(); expect=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
 build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \
   --set runtime.learner_url=inproc://quickstart --set runtime.min_actors=2 --set runtime.progress_interval_s=5 \
   --embedded-actors 2 "${budget[@]}" "$@"
-build/bin/irvic-heatmap --run-dir "$run_dir" --episodes 65536
+build/bin/irvic-heatmap --run-dir "$run_dir" --episodes 65536 "${expect[@]}" | tee "$run_dir/heatmap.txt"
 /usr/bin/python3 tools/plot_heatmap.py "$run_dir/heatmap.json" "$run_dir/heatmap.png"
 echo "quickstart: heatmap in $run_dir/heatmap.png; metrics in $run_dir/metrics.csv; transfer artifact in $run_dir/artifact"
+if [ ${#expect[@]} -gt 0 ]; then
+  verdict=$(tail -n 1 "$run_dir/heatmap.txt")
+  case "$verdict" in
+    "in the expected range"*) echo "quickstart: $verdict, where this run lands on most seeds" ;;
+    *) echo "quickstart: $verdict; most seeds land in it (README): run again with another seed (--set seed=2) or train the config's full 32M steps (--set runtime.total_env_steps=32000000)" ;;
+  esac
+fi

@@ -15,6 +15,8 @@
 // the map's minimum cell: the doorway percentile, the mean over doorway cells
 // of the fraction of valued cells below them (ties count half): 0.5 where
 // doorways are typical cells, 1 where they are the map's brightest.
+// --expect NAME>=VALUE (repeatable) adds a last line saying whether the
+// figures landed in the expected range (tools/heatmap/expectations.h).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -25,6 +27,7 @@
 #include "common/config/run_config.h"
 #include "common/models/threads.h"
 #include "tools/heatmap/cell_map.h"
+#include "tools/heatmap/expectations.h"
 #include "tools/heatmap/map_geometry.h"
 #include "tools/heatmap/option_episodes.h"
 #include "tools/heatmap/option_model.h"
@@ -67,6 +70,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "spawns, options and actions");
   app.add_option("--out", out_path, "output JSON (default: <run-dir>/heatmap.json)");
+  std::vector<std::string> expect_texts;
+  app.add_option("--expect", expect_texts, "NAME>=VALUE or NAME<=VALUE: print whether the run is in this range");
   CLI11_PARSE(app, argc, argv);
   models::use_single_thread();
   torch::manual_seed(seed);  // the z noise: a map is a function of --seed
@@ -74,6 +79,8 @@ int main(int argc, char** argv) {
   if (out_path.empty()) out_path = run_dir + "/heatmap.json";
 
   try {
+    std::vector<Expectation> expected;
+    for (const auto& t : expect_texts) expected.push_back(parse_expectation(t));
     const OptionModel model = load_option_model(run_dir, checkpoint_dir);
     const auto& oc = model.options();
     env::Rng rng(seed);
@@ -128,6 +135,15 @@ int main(int argc, char** argv) {
                   ratio_exact, percentile, percentile_exact);
     }
     std::printf("\nwrote %s\n", out_path.c_str());
+    if (!expected.empty()) {
+      const std::map<std::string, double> figures{{"K", K},
+                                                  {"empowerment", empowerment},
+                                                  {"doorway_ratio", ratio},
+                                                  {"doorway_ratio_exact", ratio_exact},
+                                                  {"doorway_percentile", percentile},
+                                                  {"doorway_percentile_exact", percentile_exact}};
+      std::printf("%s\n", check_expectations(expected, figures).line.c_str());
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-heatmap: %s\n", e.what());
     return 1;

@@ -12,6 +12,7 @@ add_executable(irvic_env_tests
   env/vector_env_test.cpp
   env/view_test.cpp
   tools/cell_map_test.cpp
+  tools/expectations_test.cpp
 )
 target_link_libraries(irvic_env_tests PRIVATE irvic_env irvic_heatmap_cells GTest::gtest GTest::gtest_main)
 
@@ -79,7 +80,7 @@ target_precompile_headers(irvic_torch_tests PRIVATE <torch/torch.h>)
 gtest_discover_tests(irvic_torch_tests DISCOVERY_TIMEOUT 120)
 
 # End-to-end tests with real learner and actor processes.
-add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp
+add_executable(irvic_integration_tests integration/runtime_test.cpp integration/options_test.cpp integration/process_test.cpp
   integration/transfer_test.cpp)
 target_link_libraries(irvic_integration_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_include_directories(irvic_integration_tests PRIVATE "${PROJECT_SOURCE_DIR}")

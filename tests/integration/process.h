@@ -1,6 +1,9 @@
 #pragma once
 // Child processes for integration tests: spawn with output to a log file,
-// signal, wait with a timeout; killed when the handle goes away.
+// signal, wait with a timeout; killed when the handle goes away, with every
+// process it started (a failed deploy/launch.sh test leaves no learner or
+// actor behind).
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -10,7 +13,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -20,6 +25,40 @@
 extern char** environ;
 
 namespace irvic::testing {
+
+// The live descendants of `root`, from the parent pids in /proc/*/stat.
+inline std::vector<pid_t> descendants(pid_t root) {
+  std::multimap<pid_t, pid_t> children_of;
+  if (DIR* proc = ::opendir("/proc")) {
+    while (const dirent* e = ::readdir(proc)) {
+      const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+      if (pid <= 0) continue;
+      std::ifstream stat("/proc/" + std::string(e->d_name) + "/stat");
+      std::string line;
+      if (!std::getline(stat, line)) continue;
+      // "pid (comm) state ppid ...": comm may hold spaces, so read after the last ')'.
+      const size_t close = line.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream rest(line.substr(close + 1));
+      std::string state;
+      pid_t ppid = 0;
+      if (rest >> state >> ppid) children_of.emplace(ppid, pid);
+    }
+    ::closedir(proc);
+  }
+  std::vector<pid_t> found;
+  std::vector<pid_t> frontier{root};
+  while (!frontier.empty()) {
+    const pid_t p = frontier.back();
+    frontier.pop_back();
+    const auto range = children_of.equal_range(p);
+    for (auto it = range.first; it != range.second; ++it) {
+      found.push_back(it->second);
+      frontier.push_back(it->second);
+    }
+  }
+  return found;
+}
 
 class Process {
  public:
@@ -37,6 +76,9 @@ class Process {
   }
   ~Process() {
     if (running()) {
+      // Stop the process first so that it starts no one new, then its descendants.
+      ::kill(pid_, SIGSTOP);
+      for (const pid_t d : descendants(pid_)) ::kill(d, SIGKILL);
       ::kill(pid_, SIGKILL);
       wait(10);
     }

@@ -26,23 +26,28 @@ extern char** environ;
 
 namespace irvic::testing {
 
+// A process's state letter and parent pid from /proc/<pid>/stat; false when
+// it is gone. "pid (comm) state ppid ...": comm may hold spaces, so read after
+// the last ')'.
+inline bool read_proc_stat(pid_t pid, char* state, pid_t* ppid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream rest(line.substr(close + 1));
+  return static_cast<bool>(rest >> *state >> *ppid);
+}
+
 // The live descendants of `root`, from the parent pids in /proc/*/stat.
 inline std::vector<pid_t> descendants(pid_t root) {
   std::multimap<pid_t, pid_t> children_of;
   if (DIR* proc = ::opendir("/proc")) {
     while (const dirent* e = ::readdir(proc)) {
       const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-      if (pid <= 0) continue;
-      std::ifstream stat("/proc/" + std::string(e->d_name) + "/stat");
-      std::string line;
-      if (!std::getline(stat, line)) continue;
-      // "pid (comm) state ppid ...": comm may hold spaces, so read after the last ')'.
-      const size_t close = line.rfind(')');
-      if (close == std::string::npos) continue;
-      std::istringstream rest(line.substr(close + 1));
-      std::string state;
+      char state = 0;
       pid_t ppid = 0;
-      if (rest >> state >> ppid) children_of.emplace(ppid, pid);
+      if (pid > 0 && read_proc_stat(pid, &state, &ppid)) children_of.emplace(ppid, pid);
     }
     ::closedir(proc);
   }

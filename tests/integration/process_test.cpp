@@ -10,13 +10,11 @@ using irvic::testing::descendants;
 using irvic::testing::Process;
 
 namespace {
+// A zombie still answers kill(0): read its state instead.
 bool alive(pid_t pid) {
-  // A zombie still answers kill(0): read its state instead.
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string line;
-  if (!std::getline(stat, line)) return false;
-  const size_t close = line.rfind(')');
-  return close != std::string::npos && line.size() > close + 2 && line[close + 2] != 'Z';
+  char state = 0;
+  pid_t ppid = 0;
+  return irvic::testing::read_proc_stat(pid, &state, &ppid) && state != 'Z';
 }
 }  // namespace
 

@@ -70,6 +70,12 @@ add_library(irvic_bonus STATIC
 )
 target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 
+# The actors' forward passes in Eigen (torch-free): the layers, and each
+# method's actor network beside its torch module.
+add_library(irvic_inference STATIC inference/action_sampling.cpp inference/conv_trunk.cpp inference/layers.cpp methods/goal/goal_policy_forward.cpp
+  methods/options/option_agent_forward.cpp)
+target_link_libraries(irvic_inference PUBLIC irvic_env Eigen3::Eigen PRIVATE BLAS::BLAS)
+
 # The network pieces every method builds from (torch).
 add_library(irvic_models STATIC
   models/conv_trunk.cpp
@@ -104,7 +110,7 @@ add_library(irvic_methods STATIC
   methods/options/options_entry.cpp
   methods/options/random_network.cpp
 )
-target_link_libraries(irvic_methods PUBLIC irvic_models irvic_config irvic_rollout irvic_bonus)
+target_link_libraries(irvic_methods PUBLIC irvic_models irvic_config irvic_rollout irvic_bonus irvic_inference)
 target_precompile_headers(irvic_methods PRIVATE <torch/torch.h>)
 
 # Envs + actor policy + rollout: how every process samples (torch only through irvic_methods).

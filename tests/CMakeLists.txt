@@ -40,6 +40,10 @@ add_executable(irvic_net_tests net/curve_test.cpp net/shared_parameters_test.cpp
 target_link_libraries(irvic_net_tests PRIVATE irvic_net GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_net_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(irvic_inference_tests inference/action_sampling_test.cpp)
+target_link_libraries(irvic_inference_tests PRIVATE irvic_inference GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_inference_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(irvic_runtime_tests
   config/experiment_test.cpp
   config/run_config_test.cpp
@@ -58,10 +62,12 @@ add_executable(irvic_torch_tests
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp
   methods/goal/goal_policy_net_test.cpp
+  methods/goal/goal_policy_forward_test.cpp
   methods/registry_test.cpp
   methods/options/option_schedules_test.cpp
   models/option_measures_test.cpp
   methods/options/option_nets_test.cpp
+  methods/options/option_agent_forward_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/method_resume_test.cpp

@@ -167,6 +167,9 @@ void validate(const RunConfig& c) {
   require(std::isfinite(a.entropy_loss_coef()) && a.entropy_loss_coef() >= 0, "a2c.entropy_loss_coef",
           "must be >= 0");
   require(std::isfinite(a.importance_clip()) && a.importance_clip() >= 0, "a2c.importance_clip", "must be >= 0");
+  require(std::isfinite(a.trace_clip()) && a.trace_clip() > 0, "a2c.trace_clip", "must be > 0");
+  require(a.off_policy_correction() != proto::A2CConfig::VTRACE || a.importance_clip() > 0, "a2c.importance_clip",
+          "must be > 0 with off_policy_correction VTRACE (it is V-trace's rho-bar)");
 
   methods::validate_method_config(c);
 

@@ -36,17 +36,27 @@ torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torc
   return torch::exp(logp.detach() - behaviour_logp).clamp_max(clip);
 }
 
-int sample_categorical(const float* log_probs, int n, double u) {
-  double cumulative = 0.0;
-  for (int i = 0; i < n; ++i) {
-    cumulative += std::exp(static_cast<double>(log_probs[i]));
-    if (u < cumulative) return i;
+VTrace vtrace(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& dones,
+              const torch::Tensor& log_ratio, double gamma, double lambda, double rho_clip, double c_clip) {
+  torch::NoGradGuard no_grad;
+  const int64_t steps = rewards.size(0);
+  const torch::Tensor ratio = torch::exp(log_ratio);
+  const torch::Tensor discount = gamma * (1.0 - dones);
+  VTrace v;
+  v.rhos = ratio.clamp_max(rho_clip);
+  const torch::Tensor cs = lambda * ratio.clamp_max(c_clip);
+  const torch::Tensor now = values.narrow(0, 0, steps), next = values.narrow(0, 1, steps);
+  const torch::Tensor deltas = v.rhos * (rewards + discount * next - now);
+  torch::Tensor vs_minus_v = torch::empty_like(rewards);
+  torch::Tensor running = torch::zeros_like(rewards[0]);
+  for (int64_t t = steps - 1; t >= 0; --t) {
+    running = deltas[t] + discount[t] * cs[t] * running;
+    vs_minus_v[t] = running;
   }
-  // u fell in the rounding gap at the top: the last action with mass.
-  for (int i = n - 1; i > 0; --i) {
-    if (std::exp(log_probs[i]) > 0.0) return i;
-  }
-  return 0;
+  v.vs = vs_minus_v + now;
+  const torch::Tensor vs_next = torch::cat({v.vs.narrow(0, 1, steps - 1), values.narrow(0, steps, 1)}, 0);
+  v.policy_advantages = rewards + discount * vs_next - now;
+  return v;
 }
 
 torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
@@ -54,27 +64,24 @@ torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, t
   return torch::from_blob(const_cast<uint8_t*>(r.field(name).bytes.data()), shape, torch::TensorOptions(type));
 }
 
-void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* actions, float* behaviour_logp) {
-  const int64_t m = log_probs.size(0);
-  const int n = static_cast<int>(log_probs.size(1));
-  const float* lp = log_probs.data_ptr<float>();
-  for (int64_t i = 0; i < m; ++i) {
-    const float* row = lp + i * n;
-    const int a = sample_categorical(row, n, rng.uniform01());
-    actions[i] = a;
-    behaviour_logp[i] = row[a];
-  }
-}
-
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
                                   const proto::A2CConfig& a2c, const torch::Tensor& loss_mask) {
   const int64_t T = shaped.size(0);
-  const auto advantages = gae(shaped, values.detach(), dones, a2c.gamma(), a2c.gae_lambda());
-  const auto returns = advantages + values.narrow(0, 0, T).detach();
-  const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages) : advantages;
   ActorCriticLoss l;
-  l.weights = truncated_importance_weights(logp, behaviour_logp, a2c.importance_clip());
+  torch::Tensor advantages, returns;
+  if (a2c.off_policy_correction() == proto::A2CConfig::VTRACE) {
+    const VTrace v = vtrace(shaped, values.detach(), dones, logp.detach() - behaviour_logp, a2c.gamma(),
+                            a2c.gae_lambda(), a2c.importance_clip(), a2c.trace_clip());
+    advantages = v.policy_advantages;
+    returns = v.vs;
+    l.weights = v.rhos;
+  } else {
+    advantages = gae(shaped, values.detach(), dones, a2c.gamma(), a2c.gae_lambda());
+    returns = advantages + values.narrow(0, 0, T).detach();
+    l.weights = truncated_importance_weights(logp, behaviour_logp, a2c.importance_clip());
+  }
+  const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages) : advantages;
   auto policy_terms = l.weights * policy_advantages * logp;
   auto value_terms = (returns - values.narrow(0, 0, T)).pow(2);
   if (loss_mask.defined()) {

@@ -20,10 +20,6 @@ namespace irvic::methods {
 torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
                            std::vector<int64_t> shape);
 
-// One action per row of log_probs [M, A] (contiguous), sampled with `rng`;
-// writes the actions and their log-probabilities.
-void sample_actions(const torch::Tensor& log_probs, env::Rng& rng, int32_t* actions, float* behaviour_logp);
-
 // Generalized advantage estimation. rewards, dones: [T, B]; values: [T+1, B]
 // (the last row bootstraps). An episode end (done, time limits included) cuts
 // both the bootstrap and the trace. Returns advantages [T, B].
@@ -37,13 +33,23 @@ torch::Tensor normalize_per_step(const torch::Tensor& x);
 torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
                                            double clip);
 
-// Sampling an action from logits with a uniform u in [0, 1): inverse CDF.
-int sample_categorical(const float* log_probs, int n, double u);
+// V-trace (IMPALA) on one batch, without gradients. rewards, dones,
+// log_ratio (log pi - log mu) [T, B]; values [T+1, B] (the last row
+// bootstraps); an episode end cuts bootstrap and trace as in gae(). rho =
+// min(rho_clip, pi/mu), c = lambda * min(c_clip, pi/mu).
+struct VTrace {
+  torch::Tensor vs;                 // [T, B] value targets
+  torch::Tensor policy_advantages;  // [T, B] r_t + gamma v_{s+1} - V(x_t) (not yet weighted by rho)
+  torch::Tensor rhos;               // [T, B]
+};
+VTrace vtrace(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& dones,
+              const torch::Tensor& log_ratio, double gamma, double lambda, double rho_clip, double c_clip);
 
 // The actor-critic part of an A2C loss: GAE advantages of the shaped rewards
 // [T, B] against values [T+1, B] (which keep their graph), optionally
 // normalized per step, truncated importance weights of logp [T, B] against the
-// behaviour's, and the value regression to the GAE returns. A defined
+// behaviour's, and the value regression to the GAE returns; or, with
+// a2c.off_policy_correction VTRACE, V-trace's advantages, weights and targets. A defined
 // loss_mask [T, B] multiplies both terms per step (the means stay over T * B).
 struct ActorCriticLoss {
   torch::Tensor policy_loss;

@@ -84,6 +84,19 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
   check("evaluation.episodes=0", "evaluation.episodes");
   check("env.start_direction=4", "env");
   check("env.random_cutoff_prob=1", "env");
+  check("a2c.trace_clip=0", "a2c.trace_clip");
+  {
+    auto c = config::parse_run_config("a2c { off_policy_correction: VTRACE importance_clip: 0 }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "a2c.importance_clip"));
+    c.mutable_a2c()->set_importance_clip(1);
+    EXPECT_NO_THROW(config::validate(c)) << "V-trace on the goal A2C";
+  }
+  {
+    auto c = config::parse_run_config(
+        "env { goal: false max_steps: 30 } a2c { rollout_steps: 30 off_policy_correction: VTRACE } method { options {} }",
+        "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "a2c.off_policy_correction"));
+  }
   {
     auto c = config::parse_run_config("env { layouts { fixed: true fresh_train_layouts: true } }", "test");
     EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "env.layouts.fresh_train_layouts"));

@@ -46,15 +46,6 @@ TEST(A2CTest, ImportanceWeightsAreTruncatedAndOffWhenClipIsZero) {
   EXPECT_EQ(off[1].item<float>(), 1.0f);
 }
 
-TEST(A2CTest, CategoricalSamplingInvertsTheCdf) {
-  const float lp[3] = {std::log(0.2f), std::log(0.5f), std::log(0.3f)};
-  EXPECT_EQ(sample_categorical(lp, 3, 0.1), 0);
-  EXPECT_EQ(sample_categorical(lp, 3, 0.25), 1);
-  EXPECT_EQ(sample_categorical(lp, 3, 0.69), 1);
-  EXPECT_EQ(sample_categorical(lp, 3, 0.71), 2);
-  EXPECT_EQ(sample_categorical(lp, 3, 0.9999999), 2);
-}
-
 TEST(A2CTest, ALossMaskDropsMaskedStepsFromBothTermsAndKeepsTheMeanOverAllSteps) {
   irvic::proto::A2CConfig a2c;
   a2c.set_normalize_advantages(false);
@@ -93,4 +84,38 @@ TEST(A2CTest, ApplyLossSkipsAStepWhoseLossIsNotFinite) {
   const float applied = apply_loss(net(x).sum(), params, optimizer, 0.5f);
   EXPECT_TRUE(std::isfinite(applied));
   EXPECT_FALSE(torch::equal(params.values(), before));
+}
+
+TEST(A2CTest, VTraceOnPolicyGivesTheGaeReturns) {
+  torch::manual_seed(3);
+  const auto rewards = torch::randn({6, 4});
+  const auto values = torch::randn({7, 4});
+  const auto dones = (torch::rand({6, 4}) < 0.2).to(torch::kFloat32);
+  const auto v = vtrace(rewards, values, dones, torch::zeros({6, 4}), 0.99, 0.95, 1.0, 1.0);
+  const auto gae_returns = gae(rewards, values, dones, 0.99, 0.95) + values.narrow(0, 0, 6);
+  EXPECT_TRUE(torch::allclose(v.vs, gae_returns, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(v.rhos, torch::ones({6, 4})));
+  // With lambda 1 the policy advantage is GAE(1)'s.
+  const auto one = vtrace(rewards, values, dones, torch::zeros({6, 4}), 0.99, 1.0, 1.0, 1.0);
+  EXPECT_TRUE(torch::allclose(one.policy_advantages, gae(rewards, values, dones, 0.99, 1.0), 1e-5, 1e-6));
+}
+
+TEST(A2CTest, VTraceTruncatesRatiosAndAnEpisodeEndCutsTheTrace) {
+  // T = 2, one env, gamma 0.9, lambda 1, pi/mu = (2, 0.5), rho-bar = c-bar = 1:
+  // rho = c = (1, 0.5). By hand: delta_1 = 0.5 (2 + 0.9 * 1 - 0.25) = 1.325,
+  // v_1 = 0.25 + 1.325; v_0 = 0.5 + (1 + 0.9 * 0.25 - 0.5) + 0.9 * 1 * 1.325.
+  const auto rewards = torch::tensor({1.0f, 2.0f}).view({2, 1});
+  const auto values = torch::tensor({0.5f, 0.25f, 1.0f}).view({3, 1});
+  const auto log_ratio = torch::log(torch::tensor({2.0f, 0.5f})).view({2, 1});
+  const auto v = vtrace(rewards, values, torch::zeros({2, 1}), log_ratio, 0.9, 1.0, 1.0, 1.0);
+  EXPECT_NEAR(v.rhos[0][0].item<float>(), 1.0f, 1e-6);
+  EXPECT_NEAR(v.rhos[1][0].item<float>(), 0.5f, 1e-6);
+  EXPECT_NEAR(v.vs[1][0].item<float>(), 1.575f, 1e-5);
+  EXPECT_NEAR(v.vs[0][0].item<float>(), 2.4175f, 1e-5);
+  EXPECT_NEAR(v.policy_advantages[0][0].item<float>(), 1.0f + 0.9f * 1.575f - 0.5f, 1e-5);
+  EXPECT_NEAR(v.policy_advantages[1][0].item<float>(), 2.0f + 0.9f * 1.0f - 0.25f, 1e-5);
+  // Step 0 ends its episode: nothing of step 1 reaches it.
+  const auto cut = vtrace(rewards, values, torch::tensor({1.0f, 0.0f}).view({2, 1}), log_ratio, 0.9, 1.0, 1.0, 1.0);
+  EXPECT_NEAR(cut.vs[0][0].item<float>(), 1.0f, 1e-6);
+  EXPECT_NEAR(cut.policy_advantages[0][0].item<float>(), 0.5f, 1e-6);
 }

@@ -6,7 +6,7 @@
 #include "common/env/encoding.h"
 #include "common/env/env.h"
 #include "common/env/gridworld.h"
-#include "common/methods/a2c.h"
+#include "common/inference/action_sampling.h"
 #include "common/models/option_measures.h"
 
 namespace irvic::heatmap {
@@ -105,7 +105,7 @@ double run_option_episodes(const OptionModel& model, const MapGeometry& geometry
           record->information[omega[b]].at(cell) += inf[b];
           record->visits[omega[b]].at(cell) += 1.0;
         }
-        const int a = methods::sample_categorical(lp + b * env::kNumActions, env::kNumActions, rng.uniform01());
+        const int a = inference::sample_categorical(lp + b * env::kNumActions, env::kNumActions, rng.uniform01());
         envs[b].step(static_cast<env::Action>(a));
       }
       if (diayn) {

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "common/config/run_config.h"
+#include "common/inference/action_sampling.h"
 #include "common/methods/a2c.h"
 #include "common/methods/registry.h"
 
@@ -29,38 +30,39 @@ GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, u
                                  const bonus::FrozenModel* frozen)
     : layout_(observation_layout(config)),
       num_envs_(num_envs),
-      net_(layout_, config.method().goal().hidden(), goal_input(config)),
-      params_(*net_),
-      state_(torch::zeros({num_envs, config.method().goal().hidden()})),
+      forward_(layout_, config.method().goal().hidden(), goal_input(config) == models::GoalPolicyInput::ConvTrunk),
+      state_(inference::Matrix::Zero(num_envs, config.method().goal().hidden())),
       starts_episode_(static_cast<size_t>(num_envs), 1),
       rng_(seed) {
+  {
+    // The learner's module, built once for its signature.
+    models::GoalPolicyNet net(layout_, config.method().goal().hidden(), goal_input(config));
+    signature_ = models::FlatParameters(*net).signature();
+  }
   const proto::BonusConfig& b = config.method().goal().bonus();
   if (b.kind() != proto::BonusConfig::NONE) {
     bonus_ = std::make_unique<bonus::ExplorationBonus>(b, make_state_bonus_model(b, frozen, layout_));
   }
 }
 
-std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const { return goal_fields(net_->hidden()); }
+std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const { return goal_fields(forward_.hidden()); }
 
-std::string GoalActorPolicy::model_signature() const { return "goal_a2c:" + params_.signature(); }
+std::string GoalActorPolicy::model_signature() const { return "goal_a2c:" + signature_; }
 
-void GoalActorPolicy::set_parameters(const ParameterView& params) { params_.load(params.flat, params.size); }
+void GoalActorPolicy::set_parameters(const ParameterView& params) { forward_.load(params.flat, params.size); }
 
 void GoalActorPolicy::begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) {
   if (bonus_ && !bonus_->started()) bonus_->start(envs);
-  std::memcpy(rollout.field(kInitialState).bytes.data(), state_.data_ptr<float>(),
-              sizeof(float) * static_cast<size_t>(state_.numel()));
+  std::memcpy(rollout.field(kInitialState).bytes.data(), state_.data(), sizeof(float) * static_cast<size_t>(state_.size()));
   std::memcpy(rollout.field(kStartsEpisode).bytes.data(), starts_episode_.data(), starts_episode_.size());
 }
 
 void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
   if (bonus_) bonus_->before_step(obs, num_envs_);
-  torch::InferenceMode inference;
-  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
-  state_ = net_->gru()->step(net_->features(x), state_);
-  const auto log_probs = torch::log_softmax(net_->logits(state_), 1).contiguous();
-  sample_actions(log_probs, rng_, actions,
-                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
+  forward_.step(obs, num_envs_, state_, log_probs_);
+  inference::sample_actions(log_probs_.data(), num_envs_, env::kNumActions, rng_, actions,
+                            rollout.field(rollout::field::kBehaviourLogp).as<float>() +
+                                static_cast<size_t>(t) * num_envs_);
 }
 
 void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) {
@@ -70,10 +72,9 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
   } else {
     std::fill(bonus, bonus + num_envs_, 0.0f);
   }
-  torch::InferenceMode inference;
   for (int i = 0; i < num_envs_; ++i) {
     starts_episode_[i] = envs.done()[i];
-    if (envs.done()[i]) state_[i].zero_();
+    if (envs.done()[i]) state_.row(i).setZero();
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "common/bonus/exploration_bonus.h"
 #include "common/env/random.h"
+#include "common/methods/goal/goal_policy_forward.h"
 #include "common/methods/goal/goal_policy_net.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
@@ -33,9 +34,12 @@ class GoalActorPolicy final : public ActorPolicy {
  private:
   env::ObservationLayout layout_;
   int num_envs_;
-  models::GoalPolicyNet net_;
-  models::FlatParameters params_;
-  torch::Tensor state_;  // [M, hidden]
+  std::string signature_;
+  // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
+  // goal_policy_forward_test): no dispatch or autograd per step.
+  inference::GoalPolicyForward forward_;
+  inference::Matrix state_;  // [M, hidden]
+  inference::Matrix log_probs_;  // [M, kNumActions] of the last step
   std::vector<uint8_t> starts_episode_;  // [M]: the next step is an episode's first
   env::Rng rng_;
   std::unique_ptr<bonus::ExplorationBonus> bonus_;  // none without a bonus

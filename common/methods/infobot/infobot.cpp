@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/config/run_config.h"
+#include "common/inference/action_sampling.h"
 #include "common/methods/a2c.h"
 #include "common/models/option_measures.h"
 
@@ -65,8 +66,9 @@ void InfoBotActorPolicy::act(const float* obs, int t, int32_t* actions, rollout:
   for (int k = 0; k < num_envs_ * z_dim; ++k) noise[k] = static_cast<float>(rng_.normal());
   const auto z = g.mu + g.sigma * torch::from_blob(noise, {num_envs_, z_dim});
   const auto log_probs = torch::log_softmax(net_->logits(state_, z), 1).contiguous();
-  sample_actions(log_probs, rng_, actions,
-                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
+  inference::sample_actions(log_probs.data_ptr<float>(), num_envs_, env::kNumActions, rng_, actions,
+                            rollout.field(rollout::field::kBehaviourLogp).as<float>() +
+                                static_cast<size_t>(t) * num_envs_);
 }
 
 void InfoBotActorPolicy::after_step(const env::VectorEnv& envs, int, rollout::Rollout&) {

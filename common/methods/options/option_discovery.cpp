@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/config/run_config.h"
+#include "common/inference/action_sampling.h"
 #include "common/methods/a2c.h"
 #include "common/models/option_measures.h"
 
@@ -13,7 +14,6 @@ namespace irvic::methods {
 namespace {
 
 namespace of = option_field;
-
 
 }  // namespace
 
@@ -30,17 +30,20 @@ OptionActorPolicy::OptionActorPolicy(const proto::RunConfig& config, int num_env
     : config_(config.method().options()),
       layout_(observation_layout(config)),
       num_envs_(num_envs),
-      agent_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
-      params_(*agent_),
+      forward_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
       num_options_(config_.initial_options()),
-      state_(torch::zeros({num_envs, config_.hidden()})),
-      one_hot_(torch::zeros({num_envs, config_.max_options()})),
-      rng_(seed) {}
+      state_(inference::Matrix::Zero(num_envs, config_.hidden())),
+      one_hot_(inference::Matrix::Zero(num_envs, config_.max_options())),
+      rng_(seed) {
+  // The learner's module, built once for its signature.
+  models::OptionAgent agent(layout_, config_.hidden(), config_.z_dim(), config_.max_options());
+  signature_ = models::FlatParameters(*agent).signature();
+}
 
-std::string OptionActorPolicy::model_signature() const { return "options:" + params_.signature(); }
+std::string OptionActorPolicy::model_signature() const { return "options:" + signature_; }
 
 void OptionActorPolicy::set_parameters(const ParameterView& params) {
-  params_.load(params.flat, params.size);
+  forward_.load(params.flat, params.size);
   num_options_ = static_cast<int>(find_array(params.state, kStateNumOptions).values.at(0));
   noise_ = find_array(params.state, kStateNoise).values.at(0) > 0.5f;
 }
@@ -48,31 +51,23 @@ void OptionActorPolicy::set_parameters(const ParameterView& params) {
 void OptionActorPolicy::begin_rollout(const env::VectorEnv&, rollout::Rollout& rollout) {
   auto* options = rollout.field(of::kOption).as<int32_t>();
   auto* ks = rollout.field(of::kNumOptions).as<int32_t>();
-  torch::InferenceMode inference;
-  one_hot_.zero_();
-  state_.zero_();
-  float* hot = one_hot_.data_ptr<float>();
+  one_hot_.setZero();
+  state_.setZero();
   for (int i = 0; i < num_envs_; ++i) {
     options[i] = static_cast<int32_t>(rng_.below(static_cast<uint32_t>(num_options_)));
     ks[i] = num_options_;
-    hot[static_cast<size_t>(i) * config_.max_options() + options[i]] = 1.0f;
+    one_hot_(i, options[i]) = 1.0f;
   }
 }
 
 void OptionActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
-  torch::InferenceMode inference;
-  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
-  auto& encoder = agent_->encoder;
-  state_ = encoder->gru()->step(encoder->inputs(x, one_hot_), state_);
-  const models::Gaussian g = encoder->head(state_);
   const int z_dim = config_.z_dim();
   float* noise = rollout.field(of::kNoise).as<float>() + static_cast<size_t>(t) * num_envs_ * z_dim;
   for (int k = 0; k < num_envs_ * z_dim; ++k) noise[k] = noise_ ? static_cast<float>(rng_.normal()) : 0.0f;
-  const auto eps = torch::from_blob(noise, {num_envs_, z_dim});
-  const auto z = g.mu + g.sigma * eps;
-  const auto log_probs = torch::log_softmax(agent_->policy->logits(agent_->policy->features(x), z), 1).contiguous();
-  sample_actions(log_probs, rng_, actions,
-                 rollout.field(rollout::field::kBehaviourLogp).as<float>() + static_cast<size_t>(t) * num_envs_);
+  forward_.step(obs, num_envs_, one_hot_, state_, noise, log_probs_);
+  inference::sample_actions(log_probs_.data(), num_envs_, env::kNumActions, rng_, actions,
+                            rollout.field(rollout::field::kBehaviourLogp).as<float>() +
+                                static_cast<size_t>(t) * num_envs_);
 }
 
 OptionLearner::OptionLearner(const proto::RunConfig& config)

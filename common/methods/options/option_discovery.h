@@ -8,6 +8,7 @@
 
 #include "common/env/random.h"
 #include "common/methods/method.h"
+#include "common/methods/options/option_agent_forward.h"
 #include "common/methods/options/option_nets.h"
 #include "common/methods/options/option_schedules.h"
 #include "common/models/flat_parameters.h"
@@ -40,12 +41,15 @@ class OptionActorPolicy final : public ActorPolicy {
   proto::OptionConfig config_;
   env::ObservationLayout layout_;
   int num_envs_;
-  models::OptionAgent agent_;
-  models::FlatParameters params_;
+  std::string signature_;
+  // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
+  // option_agent_forward_test).
+  inference::OptionAgentForward forward_;
   int num_options_;
   bool noise_ = false;
-  torch::Tensor state_;    // encoder GRU state [M, hidden]
-  torch::Tensor one_hot_;  // [M, max_options]
+  inference::Matrix state_;    // encoder GRU state [M, hidden]
+  inference::Matrix one_hot_;  // [M, max_options]
+  inference::Matrix log_probs_;  // [M, kNumActions] of the last step
   env::Rng rng_;
 };
 

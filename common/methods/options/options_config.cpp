@@ -24,6 +24,9 @@ void validate_options_config(const proto::RunConfig& c) {
           "must be positive");
   require(o.beta_schedule().gate_check_interval() > 0, "method.options.beta_schedule.gate_check_interval",
           "must be positive");
+  require(c.a2c().off_policy_correction() != proto::A2CConfig::VTRACE, "a2c.off_policy_correction",
+          "VTRACE is for goal-driven runs (goal, InfoBot): option discovery's VIC reward is one per-episode return "
+          "added undiscounted to every step, outside V-trace's per-step recursion; use TRUNCATED_IS");
   require(!c.env().goal(), "env.goal", "option discovery runs without a goal (env.goal = false)");
   require(c.env().max_steps() == c.a2c().rollout_steps(), "a2c.rollout_steps",
           "must equal env.max_steps: a rollout is one option episode of H steps");

@@ -73,7 +73,7 @@ target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 # The actors' forward passes in Eigen (torch-free): the layers, and each
 # method's actor network beside its torch module.
 add_library(irvic_inference STATIC inference/action_sampling.cpp inference/conv_trunk.cpp inference/layers.cpp methods/goal/goal_policy_forward.cpp
-  methods/options/option_agent_forward.cpp)
+  methods/infobot/infobot_forward.cpp methods/options/option_agent_forward.cpp)
 target_link_libraries(irvic_inference PUBLIC irvic_env Eigen3::Eigen PRIVATE BLAS::BLAS)
 
 # The network pieces every method builds from (torch).

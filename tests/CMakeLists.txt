@@ -58,6 +58,7 @@ gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_torch_tests
   methods/infobot/infobot_bonus_test.cpp
+  methods/infobot/infobot_forward_test.cpp
   methods/options/option_bonus_models_test.cpp
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp

@@ -134,6 +134,10 @@ void GruCell::step(const Matrix& x, Matrix& h) {
   h.array() = n_gate + z * (h.array() - n_gate);
 }
 
+void softplus_std(Matrix& x) {
+  x = x.unaryExpr([](float v) { return (v > 20.0f ? v : std::log1p(std::exp(v))) + 1e-6f; });
+}
+
 void log_softmax_rows(Matrix& x) {
   for (int64_t i = 0; i < x.rows(); ++i) {
     auto row = x.row(i);

@@ -92,4 +92,7 @@ class GruCell {
 // Row-wise log-softmax in place.
 void log_softmax_rows(Matrix& x);
 
+// The encoders' standard deviation: torch's softplus (threshold 20) + 1e-6.
+void softplus_std(Matrix& x);
+
 }  // namespace irvic::inference

@@ -22,7 +22,6 @@ std::vector<rollout::FieldSpec> infobot_fields(const proto::InfoBotConfig& c) {
            -100.0f, 100.0f}};
 }
 
-
 }  // namespace
 
 double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps) {
@@ -35,46 +34,43 @@ double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_step
 InfoBotActorPolicy::InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed)
     : layout_(observation_layout(config)),
       num_envs_(num_envs),
-      net_(layout_, config.method().infobot().hidden(), config.method().infobot().z_dim()),
-      params_(*net_),
-      state_(torch::zeros({num_envs, config.method().infobot().hidden()})),
-      rng_(seed) {}
+      forward_(layout_, config.method().infobot().hidden(), config.method().infobot().z_dim()),
+      state_(inference::Matrix::Zero(num_envs, config.method().infobot().hidden())),
+      rng_(seed) {
+  // The learner's module, built once for its signature.
+  models::InfoBotNet net(layout_, forward_.hidden(), forward_.z_dim());
+  signature_ = models::FlatParameters(*net).signature();
+}
 
 std::vector<rollout::FieldSpec> InfoBotActorPolicy::extra_fields() const {
   proto::InfoBotConfig c;
-  c.set_hidden(net_->hidden());
-  c.set_z_dim(net_->z_dim());
+  c.set_hidden(forward_.hidden());
+  c.set_z_dim(forward_.z_dim());
   return infobot_fields(c);
 }
 
-std::string InfoBotActorPolicy::model_signature() const { return "infobot:" + params_.signature(); }
+std::string InfoBotActorPolicy::model_signature() const { return "infobot:" + signature_; }
 
-void InfoBotActorPolicy::set_parameters(const ParameterView& params) { params_.load(params.flat, params.size); }
+void InfoBotActorPolicy::set_parameters(const ParameterView& params) { forward_.load(params.flat, params.size); }
 
 void InfoBotActorPolicy::begin_rollout(const env::VectorEnv&, rollout::Rollout& rollout) {
-  std::memcpy(rollout.field(field::kInitialState).bytes.data(), state_.data_ptr<float>(),
-              sizeof(float) * static_cast<size_t>(state_.numel()));
+  std::memcpy(rollout.field(field::kInitialState).bytes.data(), state_.data(),
+              sizeof(float) * static_cast<size_t>(state_.size()));
 }
 
 void InfoBotActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
-  torch::InferenceMode inference;
-  const int z_dim = net_->z_dim();
-  const auto x = torch::from_blob(const_cast<float*>(obs), {num_envs_, layout_.size});
-  state_ = net_->gru()->step(net_->features(x), state_);
-  const models::Gaussian g = net_->encode(state_, net_->goal(x));
+  const int z_dim = forward_.z_dim();
   float* noise = rollout.field(field::kNoise).as<float>() + static_cast<size_t>(t) * num_envs_ * z_dim;
   for (int k = 0; k < num_envs_ * z_dim; ++k) noise[k] = static_cast<float>(rng_.normal());
-  const auto z = g.mu + g.sigma * torch::from_blob(noise, {num_envs_, z_dim});
-  const auto log_probs = torch::log_softmax(net_->logits(state_, z), 1).contiguous();
-  inference::sample_actions(log_probs.data_ptr<float>(), num_envs_, env::kNumActions, rng_, actions,
+  forward_.step(obs, num_envs_, state_, noise, log_probs_);
+  inference::sample_actions(log_probs_.data(), num_envs_, env::kNumActions, rng_, actions,
                             rollout.field(rollout::field::kBehaviourLogp).as<float>() +
                                 static_cast<size_t>(t) * num_envs_);
 }
 
 void InfoBotActorPolicy::after_step(const env::VectorEnv& envs, int, rollout::Rollout&) {
-  torch::InferenceMode inference;
   for (int i = 0; i < num_envs_; ++i) {
-    if (envs.done()[i]) state_[i].zero_();
+    if (envs.done()[i]) state_.row(i).setZero();
   }
 }
 

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include "common/env/random.h"
+#include "common/methods/infobot/infobot_forward.h"
 #include "common/methods/infobot/infobot_net.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
@@ -34,9 +35,12 @@ class InfoBotActorPolicy final : public ActorPolicy {
  private:
   env::ObservationLayout layout_;
   int num_envs_;
-  models::InfoBotNet net_;
-  models::FlatParameters params_;
-  torch::Tensor state_;  // [M, hidden]
+  std::string signature_;
+  // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
+  // infobot_forward_test).
+  inference::InfoBotForward forward_;
+  inference::Matrix state_;      // [M, hidden]
+  inference::Matrix log_probs_;  // [M, kNumActions] of the last step
   env::Rng rng_;
 };
 

@@ -1,15 +1,10 @@
 #include "common/methods/options/option_agent_forward.h"
 
-#include <cmath>
-
 #include "common/env/geometry.h"
 
 namespace irvic::inference {
 namespace {
 constexpr int kHeadWidth = 128;  // option_nets.cpp's encoder head and policy layer
-
-// torch::nn::functional::softplus with its default threshold 20.
-float softplus(float x) { return x > 20.0f ? x : std::log1p(std::exp(x)); }
 }  // namespace
 
 OptionAgentForward::OptionAgentForward(const env::ObservationLayout& layout, int hidden, int z_dim, int max_options)
@@ -49,14 +44,14 @@ void OptionAgentForward::step(const float* obs, int64_t n, const Matrix& options
   u_ = u_.array().tanh();
   mu_.forward(u_, mu_out_);
   std_.forward(u_, std_out_);
+  softplus_std(std_out_);
 
   policy_trunk_.forward(image, n, layout_.size, trunk_out_);
   policy_in_.resize(n, hidden_ + env::kNumDirections + z_dim_);
   policy_in_.leftCols(hidden_) = trunk_out_;
   policy_in_.middleCols(hidden_, env::kNumDirections) = direction;
   const ConstMatrixMap eps(noise, n, z_dim_);
-  policy_in_.rightCols(z_dim_) =
-      mu_out_.array() + (std_out_.unaryExpr([](float v) { return softplus(v) + 1e-6f; }).array() * eps.array());
+  policy_in_.rightCols(z_dim_) = mu_out_.array() + std_out_.array() * eps.array();
   actor_hidden_.forward(policy_in_, actor_hidden_out_);
   actor_hidden_out_ = actor_hidden_out_.array().tanh();
   actor_out_.forward(actor_hidden_out_, log_probs);

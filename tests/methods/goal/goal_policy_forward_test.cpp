@@ -9,27 +9,14 @@
 #include "common/methods/goal/goal_policy_forward.h"
 #include "common/methods/goal/goal_policy_net.h"
 #include "common/models/flat_parameters.h"
+#include "tests/methods/forward_comparison.h"
 
 using namespace irvic;
 
 namespace {
 
-// Sparse 0/1 images (as the one-hot encoding), a one-hot direction, and
-// goal and position entries in the encoder's ranges.
-torch::Tensor observations(const env::ObservationLayout& layout, int64_t n) {
-  auto obs = torch::zeros({n, layout.size});
-  obs.narrow(1, layout.image_offset, layout.image_size).copy_((torch::rand({n, layout.image_size}) < 0.15).to(torch::kFloat32));
-  const auto dir = torch::randint(0, env::kNumDirections, {n}, torch::kLong);
-  obs.narrow(1, layout.direction_offset, env::kNumDirections).scatter_(1, dir.unsqueeze(1), 1.0);
-  obs.narrow(1, layout.position_offset, 2).copy_(torch::randint(1, 25, {n, 2}).to(torch::kFloat32));
-  obs.narrow(1, layout.goal_offset, 2).copy_(torch::rand({n, 2}) * 2 - 1);
-  return obs;
-}
-
-float max_abs_difference(const torch::Tensor& a, const inference::Matrix& b) {
-  const auto bt = torch::from_blob(const_cast<float*>(b.data()), {b.rows(), b.cols()});
-  return (a - bt).abs().max().item<float>();
-}
+using irvic::testing::max_abs_difference;
+using irvic::testing::random_observations;
 
 void expect_same_forward(int view, int hidden, models::GoalPolicyInput input) {
   SCOPED_TRACE("view " + std::to_string(view) + ", hidden " + std::to_string(hidden) +
@@ -38,12 +25,7 @@ void expect_same_forward(int view, int hidden, models::GoalPolicyInput input) {
   const env::ObservationLayout layout(view);
   models::GoalPolicyNet net(layout, hidden, input);
   models::FlatParameters params(*net);
-  {
-    // Away from the init's near-uniform policy (output rows at norm 0.01), so
-    // that every layer's error shows in log pi.
-    torch::NoGradGuard no_grad;
-    params.values().add_(torch::randn_like(params.values()) * 0.1);
-  }
+  irvic::testing::perturb(params);
   inference::GoalPolicyForward forward(layout, hidden, input == models::GoalPolicyInput::ConvTrunk);
   forward.load(params.data(), params.size());
 
@@ -52,7 +34,7 @@ void expect_same_forward(int view, int hidden, models::GoalPolicyInput input) {
   auto state = torch::zeros({n, hidden});
   inference::Matrix h = inference::Matrix::Zero(n, hidden), log_probs;
   for (int t = 0; t < 6; ++t) {
-    const auto obs = observations(layout, n).contiguous();
+    const auto obs = random_observations(layout, n);
     state = net->gru()->step(net->features(obs), state);
     const auto expected = torch::log_softmax(net->logits(state), 1);
     forward.step(obs.data_ptr<float>(), n, h, log_probs);

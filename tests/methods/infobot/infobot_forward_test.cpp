@@ -9,26 +9,14 @@
 #include "common/methods/infobot/infobot_forward.h"
 #include "common/methods/infobot/infobot_net.h"
 #include "common/models/flat_parameters.h"
+#include "tests/methods/forward_comparison.h"
 
 using namespace irvic;
 
 namespace {
 
-torch::Tensor observations(const env::ObservationLayout& layout, int64_t n) {
-  auto obs = torch::zeros({n, layout.size});
-  obs.narrow(1, layout.image_offset, layout.image_size)
-      .copy_((torch::rand({n, layout.image_size}) < 0.15).to(torch::kFloat32));
-  const auto dir = torch::randint(0, env::kNumDirections, {n}, torch::kLong);
-  obs.narrow(1, layout.direction_offset, env::kNumDirections).scatter_(1, dir.unsqueeze(1), 1.0);
-  obs.narrow(1, layout.position_offset, 2).copy_(torch::randint(1, 25, {n, 2}).to(torch::kFloat32));
-  obs.narrow(1, layout.goal_offset, 2).copy_(torch::rand({n, 2}) * 2 - 1);
-  return obs;
-}
-
-float max_abs_difference(const torch::Tensor& a, const inference::Matrix& b) {
-  const auto bt = torch::from_blob(const_cast<float*>(b.data()), {b.rows(), b.cols()});
-  return (a - bt).abs().max().item<float>();
-}
+using irvic::testing::max_abs_difference;
+using irvic::testing::random_observations;
 
 void expect_same_forward(int view, int hidden, int z_dim) {
   SCOPED_TRACE("view " + std::to_string(view) + ", hidden " + std::to_string(hidden) + ", z " + std::to_string(z_dim));
@@ -36,10 +24,7 @@ void expect_same_forward(int view, int hidden, int z_dim) {
   const env::ObservationLayout layout(view);
   models::InfoBotNet net(layout, hidden, z_dim);
   models::FlatParameters params(*net);
-  {
-    torch::NoGradGuard no_grad;
-    params.values().add_(torch::randn_like(params.values()) * 0.1);
-  }
+  irvic::testing::perturb(params);
   inference::InfoBotForward forward(layout, hidden, z_dim);
   forward.load(params.data(), params.size());
 
@@ -48,7 +33,7 @@ void expect_same_forward(int view, int hidden, int z_dim) {
   auto state = torch::zeros({n, hidden});
   inference::Matrix h = inference::Matrix::Zero(n, hidden), log_probs;
   for (int t = 0; t < 6; ++t) {
-    const auto obs = observations(layout, n).contiguous();
+    const auto obs = random_observations(layout, n);
     const auto noise = torch::randn({n, z_dim}).contiguous();
     state = net->gru()->step(net->features(obs), state);
     const models::Gaussian g = net->encode(state, net->goal(obs));

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The runtime's throughput in one command: the learner bound and one actor's
+# sampling (irvic-bench-runtime), then end to end over TCP at 1/2/4/8 actor
+# processes at max_policy_lag 0 (bench_e2e.sh), on one config; with --json one
+# JSON object holding both, plus the CPU model (rates differ between CPUs).
+#   tools/bench/bench_all.sh [--json] [--steps N] [--actors "1 2 4 8"] [CONFIG]
+# IRVIC_BIN picks another build's binaries (default build/bin).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="${IRVIC_BIN:-$root/build/bin}"
+json=0 steps=600000 actors="1 2 4 8" config="$root/configs/goal_multiroom_n2s4.pbtxt"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --json) json=1; shift ;;
+    --steps) steps="$2"; shift 2 ;;
+    --actors) actors="$2"; shift 2 ;;
+    -*) echo "bench_all: unknown option $1 (see the header of $0)" >&2; exit 2 ;;
+    *) config="$1"; shift ;;
+  esac
+done
+cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
+if [ "$json" = 1 ]; then
+  parts="$("$bin/irvic-bench-runtime" --config "$config" --json)"
+  e2e="$(IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --json --steps "$steps" --actors "$actors" "$config")"
+  printf '{"cpu": "%s", "parts": %s, "end_to_end": %s}\n' "$cpu" "$parts" "$e2e"
+else
+  echo "CPU: $cpu"
+  "$bin/irvic-bench-runtime" --config "$config"
+  IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --steps "$steps" --actors "$actors" "$config"
+fi

@@ -22,7 +22,9 @@ TEST(OptionsTest, VicReachesAtLeastThreeOptionsReliablyInASmallRoom) {
   // Over seeds 1-20 (2026-12-18, Intel Xeon) every run reached at least 3 of
   // its 8 options (3 on 10 seeds, 4-6 on the rest) with 0.83-1.53 nats, and
   // only 8 of 20 reached 4 with more than 0.7 log 4, the test's earlier bar;
-  // a VIC that does not learn decodes about 1 option in 8 and has ~0 nats.
+  // with the actors' Eigen forward (same day) again all 20: 3 on 6 seeds,
+  // 4-5 on the rest, 0.88-1.53 nats. A VIC that does not learn decodes about
+  // 1 option in 8 and has ~0 nats.
   const std::string run_dir = (fs::temp_directory_path() / ("irvic_vic_room_" + std::to_string(::getpid()))).string();
   fs::remove_all(run_dir);
   fs::create_directories(run_dir);

@@ -128,10 +128,11 @@ void GruCell::step(const Matrix& x, Matrix& h) {
   input_.forward(x, gi_);
   recurrent_.forward(h, gh_);
   const int64_t H = hidden_;
-  const auto r = ((gi_.leftCols(H) + gh_.leftCols(H)).array()).logistic();
-  const auto z = ((gi_.middleCols(H, H) + gh_.middleCols(H, H)).array()).logistic().eval();
-  const auto n_gate = (gi_.rightCols(H).array() + r * gh_.rightCols(H).array()).tanh().eval();
-  h.array() = n_gate + z * (h.array() - n_gate);
+  const auto r = (gi_.leftCols(H) + gh_.leftCols(H)).array().logistic();
+  // Into members: same shape every step, so no allocation on the actor's step.
+  z_ = (gi_.middleCols(H, H) + gh_.middleCols(H, H)).array().logistic().matrix();
+  n_ = (gi_.rightCols(H).array() + r * gh_.rightCols(H).array()).tanh().matrix();
+  h.array() = n_.array() + z_.array() * (h.array() - n_.array());
 }
 
 void softplus_std(Matrix& x) {

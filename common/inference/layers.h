@@ -86,7 +86,7 @@ class GruCell {
  private:
   int64_t hidden_ = 0;
   Linear input_, recurrent_;
-  Matrix gi_, gh_;
+  Matrix gi_, gh_, z_, n_;  // gate pre-activations, update gate, candidate state
 };
 
 // Row-wise log-softmax in place.

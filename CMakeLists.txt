@@ -30,6 +30,13 @@ find_package(spdlog REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(BLAS REQUIRED)
 find_package(Torch REQUIRED)
+# Data-parallel learners use c10d's ProcessGroupGloo, which Debian's libtorch
+# has built in; its headers need Gloo's (libgloo-dev, from deploy/setup.sh).
+find_path(GLOO_INCLUDE_DIR gloo/algorithm.h)
+find_library(GLOO_LIBRARY gloo)
+if(NOT GLOO_INCLUDE_DIR OR NOT GLOO_LIBRARY)
+  message(FATAL_ERROR "Gloo's headers or library are missing: apt-get install libgloo-dev (deploy/setup.sh does)")
+endif()
 
 add_subdirectory(proto)
 add_subdirectory(common)

@@ -159,8 +159,10 @@ struct Actor::State {
       sampling::SamplerOptions so;
       so.num_envs = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
       so.layouts = config::layout_choice(config);
-      so.env_seed = env::seed_streams::actor_envs(config.seed(), actor_id);
-      so.policy_seed = env::seed_streams::actor_policy(config.seed(), actor_id);
+      const uint64_t seed =
+          env::seed_streams::learner_rank_actors(config.seed(), config.runtime().data_parallel().rank());
+      so.env_seed = env::seed_streams::actor_envs(seed, actor_id);
+      so.policy_seed = env::seed_streams::actor_policy(seed, actor_id);
       so.rollout_steps = config.a2c().rollout_steps();
       // Decoded once: the frozen model never changes during a run.
       std::unique_ptr<bonus::FrozenModel> frozen;

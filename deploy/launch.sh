@@ -198,5 +198,9 @@ if [ "$no_actors_left" = 1 ]; then
   echo "launch: stopped with no actor left (see the actors' logs above and in $run_dir/actors/)" >&2
   exit 3
 fi
-echo "launch: done; metrics in $run_dir/metrics.csv"
+if [ -f "$run_dir/metrics.csv" ]; then
+  echo "launch: done; metrics in $run_dir/metrics.csv"
+else
+  echo "launch: done; this learner writes no metrics (a data-parallel rank other than 0: see rank 0's run dir)"
+fi
 exit 0

@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
-  libtorch-dev libopenblas0-pthread libblas-dev
+  libtorch-dev libopenblas0-pthread libblas-dev libgloo-dev
   libzmq3-dev cppzmq-dev
   libprotobuf-dev protobuf-compiler
   libeigen3-dev libspdlog-dev libcli11-dev nlohmann-json3-dev

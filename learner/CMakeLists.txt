@@ -10,6 +10,8 @@ add_library(irvic_learner STATIC
   actor_service.cpp
   batcher.cpp
   checkpoints.cpp
+  data_parallel/gloo_group.cpp
+  data_parallel/rank_agreement.cpp
   evaluation_schedule.cpp
   evaluator.cpp
   frozen_models.cpp
@@ -20,6 +22,10 @@ add_library(irvic_learner STATIC
 )
 target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_sampling irvic_net irvic_wire spdlog::spdlog
   irvic_system)
+# c10d's Gloo backend is declared only under this definition.
+set_source_files_properties(data_parallel/gloo_group.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
+target_include_directories(irvic_learner PRIVATE ${GLOO_INCLUDE_DIR})
+target_link_libraries(irvic_learner PRIVATE ${GLOO_LIBRARY})
 
 add_executable(irvic-learner main.cpp)
 target_link_libraries(irvic-learner PRIVATE irvic_learner irvic_actor CLI11::CLI11)

@@ -6,15 +6,19 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <tuple>
 
 #include "common/config/run_config.h"
 #include "common/env/random.h"
 #include "common/env/seed_streams.h"
 #include "common/methods/method.h"
 #include "common/system/clock.h"
+#include "common/wire/checkpoint_codec.h"
 #include "common/wire/frozen_model_codec.h"
 #include "learner/actor_service.h"
 #include "learner/batcher.h"
+#include "learner/data_parallel/gloo_group.h"
+#include "learner/data_parallel/rank_agreement.h"
 #include "learner/evaluation_schedule.h"
 #include "learner/frozen_models.h"
 #include "learner/metrics_log.h"
@@ -65,17 +69,19 @@ struct Learner::State {
   LearnerOptions opt;
   proto::RunConfig& config = opt.config;
   std::unique_ptr<RunDirectory> run_dir;  // first made, last released (its lock)
+  std::unique_ptr<GlooGroup> group;       // data-parallel runs only
   std::unique_ptr<methods::LearnerMethod> method;
   std::unique_ptr<ActorService> actors;
   std::unique_ptr<Batcher> batcher;
-  std::unique_ptr<MetricsLog> metrics;
-  std::unique_ptr<EvaluationSchedule> evaluation;  // goal-driven runs with evaluation.interval_env_steps
+  std::unique_ptr<MetricsLog> metrics;             // the writer only
+  std::unique_ptr<EvaluationSchedule> evaluation;  // the writer of goal-driven runs with evaluation.interval_env_steps
   std::string control_endpoint;
   env::Rng rng{0};
 
   uint64_t version = 0;
   uint64_t env_steps = 0;
   uint64_t updates = 0;
+  uint64_t episodes_elsewhere = 0;  // ended in other data-parallel ranks' batches
   double elapsed_before_s = 0.0;  // from earlier runs of this run dir
   double started_s = 0.0;
   double last_checkpoint_s = 0.0;
@@ -92,6 +98,10 @@ struct Learner::State {
   methods::Metrics last_method_metrics;
 
   double elapsed() const { return elapsed_before_s + (system::monotonic_s() - started_s); }
+  uint64_t episodes() const { return actors->episodes() + episodes_elsewhere; }
+  // Checkpoints, metrics, evaluation and the done file: rank 0 of a
+  // data-parallel run, or the one learner.
+  bool writer() const { return !group || group->rank() == 0; }
 
   methods::ParameterView current_parameters() const {
     methods::ParameterView p;
@@ -149,35 +159,47 @@ struct Learner::State {
     }
   }
 
+  enum class Step { Idle, Updated, Stop };
+
   // One A2C update when a batch is queued: the batch, the update, the
-  // credits for the next rollouts, the metrics row.
-  bool try_update() {
+  // credits for the next rollouts, the metrics row. Data-parallel learners
+  // first agree on stopping and on what every rank's batch holds (a rank
+  // asked to stop joins without a batch, and then no rank updates); the
+  // update sums their gradients.
+  Step try_update(bool stop_requested) {
     RolloutQueue& queue = actors->queue();
     // Rollouts sampled too many versions ago are dropped, not trained on.
     if (const int stale = queue.drop_stale(version); stale > 0) {
       actors->count_dropped("stale", static_cast<uint64_t>(stale));
     }
-    const std::vector<const QueuedRollout*> parts = queue.next_batch();
-    if (parts.empty()) return false;
-    int envs = 0;
-    double lag_sum = 0;
+    std::vector<const QueuedRollout*> parts;
+    if (!stop_requested) parts = queue.next_batch();
+    if (parts.empty() && !stop_requested) return Step::Idle;
+    BatchSummary local;
+    local.stop = stop_requested;
     for (const QueuedRollout* q : parts) {
-      envs += q->num_envs;
+      local.envs += q->num_envs;
       const uint64_t lag = version - q->param_version;
-      lag_sum += static_cast<double>(lag) * q->num_envs;
+      local.lag_sum += static_cast<double>(lag) * q->num_envs;
       lags.add(lag);
       for (const auto& ep : q->message->rollout().episodes()) {
-        episode_window.add({ep.episode_return(), ep.length(), ep.success()});
+        local.episodes.push_back({ep.episode_return(), ep.length(), ep.success()});
       }
     }
+    const double collective_before_s = group ? group->collective_s() : 0.0;
+    const BatchSummary all = group ? agree_on_batch(*group, local) : local;
+    if (all.stop) return Step::Stop;
+    for (const auto& e : all.episodes) episode_window.add(e);
+    episodes_elsewhere += all.episodes.size() - local.episodes.size();
     const double t_start = system::monotonic_s();
-    const methods::Metrics m = method->update(batcher->assemble(parts));
+    methods::Metrics m = method->update(batcher->assemble(parts));
+    if (group) average_metrics(*group, m, local.envs / all.envs);
     const double t_updated = system::monotonic_s();
     note_skipped_update(m, parts.size());
     queue.pop_batch(parts.size());
     ++version;
     ++updates;
-    env_steps += static_cast<uint64_t>(envs) * config.a2c().rollout_steps();
+    env_steps += static_cast<uint64_t>(all.envs) * config.a2c().rollout_steps();
     // The next rollouts first: the actors sample while this update is logged.
     actors->set_version(version);
     actors->grant_credits();
@@ -189,26 +211,30 @@ struct Learner::State {
     last_update_end_s = now;
     step_rate.sample(now, env_steps);
     update_rate.sample(now, updates);
+    if (!writer()) return Step::Updated;
 
     MetricRow row{{"version", static_cast<double>(version)},
                   {"env_steps", static_cast<double>(env_steps)},
                   {"elapsed_s", elapsed()},
                   {"steps_per_s", step_rate.rate(10)},
-                  {"policy_lag", lag_sum / envs},
-                  {"batch_envs", static_cast<double>(envs)},
-                  {"episodes", static_cast<double>(actors->episodes())},
+                  {"policy_lag", all.lag_sum / all.envs},
+                  {"batch_envs", all.envs},
+                  {"episodes", static_cast<double>(episodes())},
                   {"success_rate", episode_window.success_rate()},
                   {"episode_return", episode_window.mean_return()},
                   {"episode_length", episode_window.mean_length()},
                   {"actors", static_cast<double>(actors->actors().size())},
                   {"wait_ms", wait_ms},
                   {"update_ms", update_ms}};
+    // Data-parallel: the time this update spent in collectives, waits for
+    // slower ranks included.
+    if (group) row.emplace_back("collective_ms", 1e3 * (group->collective_s() - collective_before_s));
     row.insert(row.end(), m.begin(), m.end());
     metrics->append(row);
     if (method->checkpoint_requested()) checkpoint();
     std::string why;
     if (method->artifact_improved(&why)) run_dir->write_artifact(checkpoint_data(), why);
-    return true;
+    return Step::Updated;
   }
 
   wire::CheckpointData checkpoint_data() const {
@@ -217,7 +243,7 @@ struct Learner::State {
     d.version = version;
     d.env_steps = env_steps;
     d.updates = updates;
-    d.episodes = actors->episodes();
+    d.episodes = episodes();
     d.dropped_rollouts = actors->dropped_rollouts();
     d.elapsed_s = elapsed();
     d.model_signature = method->model_signature();
@@ -275,6 +301,29 @@ struct Learner::State {
     spdlog::info("resumed from {}: version {}, {} env steps", path, version, env_steps);
   }
 
+  // Rank 0's state (fresh or resumed) to every other rank, which starts
+  // from it: the same parameters, optimizer state, counters and clock.
+  void share_state() {
+    std::string bytes;
+    if (group->rank() == 0) bytes = wire::encode_checkpoint(checkpoint_data());
+    group->broadcast(bytes, 0);
+    if (group->rank() == 0) return;
+    const wire::CheckpointData d = wire::decode_checkpoint(bytes);
+    require_same_run(config, config::parse_run_config(d.config_text, "rank 0's config"), group->rank());
+    if (d.model_signature != method->model_signature()) {
+      throw std::runtime_error("data-parallel learner " + std::to_string(group->rank()) +
+                               ": rank 0 trains a different model than this config builds");
+    }
+    method->restore(d.parameters, d.method_state);
+    version = d.version;
+    env_steps = d.env_steps;
+    updates = d.updates;
+    actors->set_version(version);
+    elapsed_before_s = d.elapsed_s;
+    spdlog::info("data-parallel learner {} of {} starts from rank 0's state: version {}, {} env steps",
+                 group->rank(), group->world_size(), version, env_steps);
+  }
+
   void progress_line() {
     const double rate = step_rate.rate(10);
     const double total = static_cast<double>(config.runtime().total_env_steps());
@@ -302,12 +351,23 @@ std::string Learner::start() {
   s.run_dir = std::make_unique<RunDirectory>(s.opt.run_dir);
   s.rng.seed_with(env::seed_streams::learner(s.config.seed()));
   s.episode_window = EpisodeWindow(s.config.runtime().episode_window());
-  s.method = methods::make_learner_method(s.config);
+  if (const auto& dp = s.config.runtime().data_parallel(); dp.world_size() > 1) {
+    GlooGroupOptions go;
+    go.rank = dp.rank();
+    go.world_size = dp.world_size();
+    std::tie(go.store_host, go.store_port) = config::store_host_port(dp.store_address());
+    go.interface_address = dp.interface_address();
+    go.timeout_s = dp.timeout_s();
+    spdlog::info("data-parallel learner {} of {}: joining the others at {}", go.rank, go.world_size,
+                 dp.store_address());
+    s.group = std::make_unique<GlooGroup>(go);
+  }
+  s.method = methods::make_learner_method(s.config, s.group.get());
   auto fields = rollout::common_fields(config::env_spec(s.config).view_size);
   for (auto& f : s.method->extra_fields()) fields.push_back(f);
   s.batcher = std::make_unique<Batcher>(fields, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
   ActorService::require_rollouts_fit(s.config, s.run_dir->run_id(), fields);
-  s.evaluation = EvaluationSchedule::make(s.config, s.run_dir->path(), [&s] { return s.elapsed(); });
+  if (s.writer()) s.evaluation = EvaluationSchedule::make(s.config, s.run_dir->path(), [&s] { return s.elapsed(); });
 
   ActorServiceOptions ao;
   ao.config = &s.config;
@@ -326,17 +386,20 @@ std::string Learner::start() {
   s.actors = std::make_unique<ActorService>(std::move(ao));
   s.actors->on_stats([&s](proto::StatsReply* r) { s.fill_stats(r); });
 
-  s.resume();
+  if (s.writer()) s.resume();
+  if (s.group) s.share_state();
   // Only after the resume check: a refused start must leave the run's config as it was.
   s.run_dir->save_config(s.config);
   s.actors->start_shared_parameters();
-  s.metrics = std::make_unique<MetricsLog>(s.run_dir->path(), s.version);
-  if (const size_t cut = s.metrics->dropped_rows(); cut > 0) {
-    spdlog::warn("metrics.csv: cut {} rows after v{}, the work since that checkpoint that this resume redoes", cut,
-                 s.version);
+  if (s.writer()) {
+    s.metrics = std::make_unique<MetricsLog>(s.run_dir->path(), s.version);
+    if (const size_t cut = s.metrics->dropped_rows(); cut > 0) {
+      spdlog::warn("metrics.csv: cut {} rows after v{}, the work since that checkpoint that this resume redoes",
+                   cut, s.version);
+    }
   }
   if (s.evaluation) s.evaluation->start_at(s.env_steps);
-  if (s.env_steps < s.config.runtime().total_env_steps()) s.run_dir->clear_done();
+  if (s.writer() && s.env_steps < s.config.runtime().total_env_steps()) s.run_dir->clear_done();
 
   s.control_endpoint = s.actors->bind(s.config.runtime().learner_url());
   s.run_dir->write_endpoint(s.control_endpoint);
@@ -354,7 +417,8 @@ int Learner::run() {
   const auto& rt = s.config.runtime();
   std::string reason = "stopped";
   while (true) {
-    if (s.opt.stop && s.opt.stop->load()) {
+    const bool stop_requested = s.opt.stop && s.opt.stop->load();
+    if (stop_requested && !s.group) {
       reason = "the learner was stopped";
       break;
     }
@@ -363,8 +427,13 @@ int Learner::run() {
       if (s.evaluation) s.evaluation->final_test(s.current_parameters(), s.env_steps);
       break;
     }
-    s.actors->poll(s.actors->queue().ready() ? 0 : 20);
-    if (s.try_update()) {
+    s.actors->poll(s.actors->queue().ready() || stop_requested ? 0 : 20);
+    const State::Step step = s.try_update(stop_requested);
+    if (step == State::Step::Stop) {
+      reason = "a learner of the data-parallel run was stopped";
+      break;
+    }
+    if (step == State::Step::Updated) {
       if (s.evaluation) s.evaluation->maybe_validate(s.current_parameters(), s.env_steps);
       s.last_busy_end_s = system::monotonic_s();
     }
@@ -377,12 +446,12 @@ int Learner::run() {
     }
     const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
                              s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
-    if (updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s()) s.periodic_checkpoint();
+    if (s.writer() && (updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s())) s.periodic_checkpoint();
     if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
   }
   if (s.opt.progress) s.progress_line();
-  s.checkpoint();
-  if (s.env_steps >= rt.total_env_steps()) {
+  if (s.writer()) s.checkpoint();
+  if (s.writer() && s.env_steps >= rt.total_env_steps()) {
     char json[256];
     std::snprintf(json, sizeof(json), "{\"version\": %llu, \"env_steps\": %llu, \"elapsed_s\": %.1f}\n",
                   static_cast<unsigned long long>(s.version), static_cast<unsigned long long>(s.env_steps),

@@ -69,6 +69,16 @@ int main(int argc, char** argv) {
 
     std::atomic<bool> actors_stop{false};
     std::vector<std::thread> actors;
+    // However the learner ends (a lost data-parallel peer throws), the
+    // embedded actors stop and are joined before the process exits.
+    struct JoinActors {
+      std::atomic<bool>& stop;
+      std::vector<std::thread>& threads;
+      ~JoinActors() {
+        stop = true;
+        for (auto& t : threads) t.join();
+      }
+    } join_actors{actors_stop, actors};
     for (int i = 0; i < embedded_actors; ++i) {
       actors.emplace_back([&, i] {
         irvic::actor::ActorOptions a;
@@ -84,10 +94,7 @@ int main(int argc, char** argv) {
         }
       });
     }
-    const int rc = learner.run();
-    actors_stop = true;
-    for (auto& t : actors) t.join();
-    return rc;
+    return learner.run();
   } catch (const std::exception& e) {
     spdlog::error("irvic-learner: {}", e.what());
     return 1;

@@ -72,6 +72,7 @@ add_executable(irvic_torch_tests
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/method_resume_test.cpp
+  learner/data_parallel_test.cpp
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
   learner/bad_input_test.cpp

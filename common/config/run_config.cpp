@@ -192,10 +192,41 @@ void validate(const RunConfig& c) {
   require(r.max_actors() >= r.min_actors() && r.max_actors() <= 65536, "runtime.max_actors",
           "must be in [runtime.min_actors, 65536]");
   require(r.max_pending_actors() >= 1, "runtime.max_pending_actors", "must be at least 1");
+  const auto& dp = r.data_parallel();
+  require(dp.world_size() >= 1 && dp.world_size() <= kMaxLearners, "runtime.data_parallel.world_size",
+          "must be in [1, " + std::to_string(kMaxLearners) + "]");
+  require(dp.rank() >= 0 && dp.rank() < dp.world_size(), "runtime.data_parallel.rank",
+          "must be in [0, world_size): each learner of a data-parallel run sets its own");
+  require_finite_positive(dp.timeout_s(), "runtime.data_parallel.timeout_s");
+  if (dp.world_size() > 1) {
+    store_host_port(dp.store_address());
+    require(!dp.interface_address().empty(), "runtime.data_parallel.interface_address",
+            "must name an address of this host that the other learners reach");
+    require(c.method().has_goal() || c.method().has_infobot(), "runtime.data_parallel.world_size",
+            "data-parallel learners train the goal A2C and InfoBot only: option discovery's curriculum and beta "
+            "schedule read per-update statistics of one learner's batch; use world_size 1");
+  }
   require(c.evaluation().episodes() >= 1 && c.evaluation().episodes() <= 4096, "evaluation.episodes",
           "must be in [1, 4096]");
   require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal() || c.method().has_infobot(),
           "evaluation.interval_env_steps", "held-out evaluation needs a goal-driven method (goal or infobot)");
+}
+
+std::pair<std::string, int> store_host_port(const std::string& address) {
+  const size_t colon = address.rfind(':');
+  int port = -1;
+  if (colon != std::string::npos && colon > 0 && colon + 1 < address.size()) {
+    try {
+      size_t used = 0;
+      port = std::stoi(address.substr(colon + 1), &used);
+      if (used != address.size() - colon - 1) port = -1;
+    } catch (const std::exception&) {
+      port = -1;
+    }
+  }
+  require(port >= 1 && port <= 65535, "runtime.data_parallel.store_address",
+          "must be host:port with a port in [1, 65535], got '" + address + "'");
+  return {address.substr(0, colon), port};
 }
 
 std::string to_text(const RunConfig& config) {

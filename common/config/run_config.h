@@ -3,6 +3,7 @@
 // `--set path=value` overrides, validation that names the offending field, and
 // the conversions to the env core's types.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/config/config_error.h"
@@ -14,6 +15,8 @@ namespace irvic::config {
 
 // The most envs one actor may run: the learner refuses bigger hellos.
 inline constexpr int kMaxEnvsPerActor = 4096;
+// The most learners one data-parallel run may have.
+inline constexpr int kMaxLearners = 256;
 
 using proto::RunConfig;
 
@@ -28,6 +31,10 @@ void apply_overrides(RunConfig& config, const std::vector<std::string>& assignme
 
 // Throws ConfigError naming the first field with an invalid value.
 void validate(const RunConfig& config);
+
+// runtime.data_parallel.store_address as (host, port); throws ConfigError
+// naming the field when it is not host:port.
+std::pair<std::string, int> store_host_port(const std::string& address);
 
 // Text format with every field spelled out, defaults included.
 std::string to_text(const RunConfig& config);

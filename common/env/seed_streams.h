@@ -10,6 +10,12 @@
 
 namespace irvic::env::seed_streams {
 
+// The seed the actors of data-parallel learner `rank` derive their streams
+// from (actor ids are per learner): the run's own for rank 0, so a run with
+// one learner samples as before.
+inline uint64_t learner_rank_actors(uint64_t run_seed, int rank) {
+  return rank == 0 ? run_seed : mix_seed(run_seed, 50000 + static_cast<uint64_t>(rank));
+}
 // An actor's VectorEnv (spawns, layouts, random cut-offs).
 inline uint64_t actor_envs(uint64_t run_seed, int actor_id) {
   return mix_seed(run_seed, 1000 + static_cast<uint64_t>(actor_id));

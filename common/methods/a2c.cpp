@@ -23,10 +23,30 @@ torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, con
   return advantages;
 }
 
-torch::Tensor normalize_per_step(const torch::Tensor& x) {
-  const auto mean = x.mean(1, true);
-  const auto std = x.std(1, /*unbiased=*/false, true);
-  return (x - mean) / (std + 1e-8);
+BatchShare batch_share(LearnerGroup* group, int64_t envs) {
+  BatchShare share;
+  share.group = group;
+  share.envs = static_cast<double>(envs);
+  share.global_envs = share.envs;
+  if (group) group->sum(&share.global_envs, 1);
+  return share;
+}
+
+torch::Tensor normalize_per_step(const torch::Tensor& x, const BatchShare& share) {
+  if (!share.group) {
+    const auto mean = x.mean(1, true);
+    const auto std = x.std(1, /*unbiased=*/false, true);
+    return (x - mean) / (std + 1e-8);
+  }
+  torch::NoGradGuard no_grad;
+  // Sums of x and x^2 per step over every rank's envs, in double: the
+  // variance is their difference.
+  const auto xd = x.to(torch::kFloat64);
+  auto sums = torch::stack({xd.sum(1), xd.pow(2).sum(1)}).contiguous();  // [2, T]
+  share.group->sum(sums.data_ptr<double>(), sums.numel());
+  const auto mean = sums[0] / share.global_envs;
+  const auto var = (sums[1] / share.global_envs - mean.pow(2)).clamp_min(0.0);
+  return ((xd - mean.unsqueeze(1)) / (var.sqrt().unsqueeze(1) + 1e-8)).to(x.scalar_type());
 }
 
 torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
@@ -66,7 +86,8 @@ torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, t
 
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
-                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask) {
+                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask,
+                                  const BatchShare& share) {
   const int64_t T = shaped.size(0);
   ActorCriticLoss l;
   torch::Tensor advantages, returns;
@@ -81,7 +102,7 @@ ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tens
     returns = advantages + values.narrow(0, 0, T).detach();
     l.weights = truncated_importance_weights(logp, behaviour_logp, a2c.importance_clip());
   }
-  const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  const auto policy_advantages = a2c.normalize_advantages() ? normalize_per_step(advantages, share) : advantages;
   auto policy_terms = l.weights * policy_advantages * logp;
   auto value_terms = (returns - values.narrow(0, 0, T)).pow(2);
   if (loss_mask.defined()) {
@@ -107,9 +128,18 @@ bool finite_step(const torch::Tensor& loss, const std::vector<float>& grad_norms
 }
 
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
-                 float max_norm) {
+                 float max_norm, const BatchShare& share) {
   params.zero_grad();
   loss.backward();
+  if (share.group) {
+    // A rank whose loss is not finite poisons the sum: every rank skips.
+    if (!std::isfinite(loss.item<double>())) {
+      params.grads().fill_(std::numeric_limits<float>::quiet_NaN());
+    } else {
+      params.grads().mul_(share.weight());
+    }
+    share.group->sum(params.grads().data_ptr<float>(), params.grads().numel());
+  }
   const float grad_norm = params.clip_grad_norm(max_norm);
   if (!finite_step(loss, {grad_norm})) {
     params.zero_grad();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/env/random.h"
+#include "common/methods/learner_group.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
 #include "common/rollout/method_state.h"
@@ -20,6 +21,19 @@ namespace irvic::methods {
 torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,
                            std::vector<int64_t> shape);
 
+// This learner's part in an update. With data-parallel learners a batch
+// mean is the mean over every rank's envs: each rank's mean weighted by
+// envs / global_envs and summed over the ranks. One learner: group nullptr,
+// weight 1.
+struct BatchShare {
+  LearnerGroup* group = nullptr;
+  double envs = 0;
+  double global_envs = 0;
+  double weight() const { return envs / global_envs; }
+};
+// Sums the envs over the group (one collective; none without a group).
+BatchShare batch_share(LearnerGroup* group, int64_t envs);
+
 // Generalized advantage estimation. rewards, dones: [T, B]; values: [T+1, B]
 // (the last row bootstraps). An episode end (done, time limits included) cuts
 // both the bootstrap and the trace. Returns advantages [T, B].
@@ -27,7 +41,8 @@ torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, con
                   double lambda);
 
 // (x - mean) / (std + 1e-8) at each time step across the batch; x: [T, B].
-torch::Tensor normalize_per_step(const torch::Tensor& x);
+// With a group, the mean and std are over every rank's batch.
+torch::Tensor normalize_per_step(const torch::Tensor& x, const BatchShare& share = {});
 
 // min(clip, exp(logp - behaviour_logp)), detached; ones when clip <= 0.
 torch::Tensor truncated_importance_weights(const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
@@ -51,6 +66,7 @@ VTrace vtrace(const torch::Tensor& rewards, const torch::Tensor& values, const t
 // behaviour's, and the value regression to the GAE returns; or, with
 // a2c.off_policy_correction VTRACE, V-trace's advantages, weights and targets. A defined
 // loss_mask [T, B] multiplies both terms per step (the means stay over T * B).
+// `share` makes the normalization span every data-parallel rank's batch.
 struct ActorCriticLoss {
   torch::Tensor policy_loss;
   torch::Tensor value_loss;
@@ -58,7 +74,8 @@ struct ActorCriticLoss {
 };
 ActorCriticLoss actor_critic_loss(const torch::Tensor& shaped, const torch::Tensor& values, const torch::Tensor& dones,
                                   const torch::Tensor& logp, const torch::Tensor& behaviour_logp,
-                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask = {});
+                                  const proto::A2CConfig& a2c, const torch::Tensor& loss_mask = {},
+                                  const BatchShare& share = {});
 
 // The actor-critic part of every method's loss: policy + value_loss_coef *
 // value - entropy_loss_coef * entropy.
@@ -68,9 +85,11 @@ torch::Tensor actor_critic_objective(const torch::Tensor& policy_loss, const tor
 // One optimizer step on `loss`: gradients, their norm clipped to max_norm,
 // RMSprop. Returns the norm before clipping. A non-finite loss or gradient
 // norm skips the step (parameters and optimizer state stay as they were) and
-// returns a non-finite norm: see update_skipped_metric.
+// returns a non-finite norm: see update_skipped_metric. With a group, the
+// gradients are weighted by the share and summed over the ranks before the
+// clip, so every rank applies the same step (or every rank skips it).
 float apply_loss(const torch::Tensor& loss, models::FlatParameters& params, models::FlatRmsProp& optimizer,
-                 float max_norm);
+                 float max_norm, const BatchShare& share = {});
 
 // Whether a step with this loss and these gradient norms may be applied.
 bool finite_step(const torch::Tensor& loss, const std::vector<float>& grad_norms);

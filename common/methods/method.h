@@ -11,6 +11,7 @@
 #include "common/bonus/frozen_model.h"
 #include "common/env/encoding.h"
 #include "common/env/vector_env.h"
+#include "common/methods/learner_group.h"
 #include "common/models/gru_init.h"
 #include "common/rollout/method_state.h"
 #include "common/rollout/rollout.h"
@@ -101,6 +102,7 @@ models::GruInit gru_init(const proto::RunConfig& config);
 // learner served it (nullptr when there is none).
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                const bonus::FrozenModel* frozen = nullptr);
-std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config);
+// `group`: the run's other data-parallel learners (nullptr: one learner).
+std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config, LearnerGroup* group = nullptr);
 
 }  // namespace irvic::methods

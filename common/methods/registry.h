@@ -25,7 +25,7 @@ struct MethodEntry {
   const char* label;  // in messages: "goal", "option-discovery", "InfoBot"
   std::unique_ptr<ActorPolicy> (*make_actor_policy)(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                     const bonus::FrozenModel* frozen);
-  std::unique_ptr<LearnerMethod> (*make_learner)(const proto::RunConfig& config);
+  std::unique_ptr<LearnerMethod> (*make_learner)(const proto::RunConfig& config, LearnerGroup* group);
   // For a method whose artifact serves a transfer bonus (both nullptr
   // otherwise; bonus_source_method names only methods that have them):
   // what the frozen model carries beside the artifact checkpoint's parameters

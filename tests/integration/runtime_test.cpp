@@ -388,3 +388,65 @@ TEST_F(RuntimeTest, ACheckpointIntervalInUpdatesWritesOneEveryNUpdates) {
   ASSERT_GE(versions.size(), 3u);
   for (size_t i = 0; i + 1 < versions.size(); ++i) EXPECT_EQ(versions[i], 40 * (i + 1)) << "checkpoint " << i;
 }
+
+// Two data-parallel learner processes (Gloo over loopback), each with one
+// actor of 32 envs: rank 0 alone writes metrics and checkpoints, whose batches
+// hold both ranks' 64 envs and whose env steps count both; a restart of both
+// resumes rank 1 from rank 0's checkpoint; a signal to one rank stops both,
+// and rank 0 checkpoints where they stopped.
+TEST_F(RuntimeTest, TwoDataParallelLearnersTrainAsOneRunResumeFromRankZeroAndStopTogether) {
+  const int store_port = irvic::testing::free_port_pair();
+  auto rank = [&](int r, uint64_t total_env_steps, const std::string& log) {
+    const std::string dir = run_dir_ + "/rank" + std::to_string(r);
+    return std::make_unique<Process>(
+        std::vector<std::string>{kBin + "/irvic-learner", "--config", kConfig, "--run-dir", dir, "--quiet",
+                                 "--embedded-actors", "1", "--set", "a2c.batch_envs=32", "--set",
+                                 "runtime.learner_url=inproc://rank" + std::to_string(r), "--set",
+                                 "runtime.total_env_steps=" + std::to_string(total_env_steps), "--set",
+                                 "runtime.data_parallel.world_size=2", "--set",
+                                 "runtime.data_parallel.rank=" + std::to_string(r), "--set",
+                                 "runtime.data_parallel.store_address=127.0.0.1:" + std::to_string(store_port)},
+        run_dir_ + "/" + log);
+  };
+  const std::string rank0 = run_dir_ + "/rank0", rank1 = run_dir_ + "/rank1";
+  {
+    auto r0 = rank(0, 32000, "rank0.log");
+    auto r1 = rank(1, 32000, "rank1.log");
+    ASSERT_EQ(r0->wait(120), 0) << read_text(run_dir_ + "/rank0.log");
+    ASSERT_EQ(r1->wait(30), 0) << read_text(run_dir_ + "/rank1.log");
+  }
+  MetricRows m = read_metrics(rank0);
+  ASSERT_EQ(m.rows.size(), 100u) << "32000 steps of 64 envs x 5 steps";
+  EXPECT_EQ(m.rows.back()[m.column("env_steps")], 32000);
+  for (const auto& r : m.rows) EXPECT_EQ(r[m.column("batch_envs")], 64);
+  EXPECT_NE(read_text(rank0 + "/done.json").find("\"env_steps\": 32000"), std::string::npos);
+  EXPECT_FALSE(fs::exists(rank1 + "/metrics.csv")) << "rank 1 writes no metrics";
+  EXPECT_FALSE(fs::exists(rank1 + "/checkpoints")) << "rank 1 writes no checkpoints";
+
+  {
+    auto r0 = rank(0, 48000, "rank0-resumed.log");
+    auto r1 = rank(1, 48000, "rank1-resumed.log");
+    ASSERT_EQ(r0->wait(120), 0) << read_text(run_dir_ + "/rank0-resumed.log");
+    ASSERT_EQ(r1->wait(30), 0) << read_text(run_dir_ + "/rank1-resumed.log");
+  }
+  EXPECT_NE(read_text(run_dir_ + "/rank1-resumed.log").find("starts from rank 0's state: version 100, 32000 env steps"),
+            std::string::npos)
+      << read_text(run_dir_ + "/rank1-resumed.log");
+  m = read_metrics(rank0);
+  ASSERT_EQ(m.rows.size(), 150u);
+  EXPECT_EQ(m.rows[100][m.column("version")], 101);
+  EXPECT_EQ(m.rows.back()[m.column("env_steps")], 48000);
+
+  {
+    auto r0 = rank(0, 100000000, "rank0-stopped.log");
+    auto r1 = rank(1, 100000000, "rank1-stopped.log");
+    ASSERT_TRUE(wait_for([&] { return last_version(rank0) >= 200; }, 120));
+    r1->signal(SIGINT);
+    EXPECT_EQ(r1->wait(30), 0) << read_text(run_dir_ + "/rank1-stopped.log");
+    EXPECT_EQ(r0->wait(30), 0) << read_text(run_dir_ + "/rank0-stopped.log");
+  }
+  const std::string log0 = read_text(run_dir_ + "/rank0-stopped.log");
+  EXPECT_NE(log0.find("a learner of the data-parallel run was stopped"), std::string::npos) << log0;
+  EXPECT_NE(log0.find("checkpoint v" + std::to_string(last_version(rank0))), std::string::npos)
+      << "rank 0 checkpoints the version both stopped at: " << log0;
+}

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The runtime's throughput in one command: the learner bound and one actor's
 # sampling (irvic-bench-runtime), then end to end over TCP at 1/2/4/8 actor
-# processes at max_policy_lag 0 (bench_e2e.sh), on one config; with --json one
-# JSON object holding both, plus the CPU model (rates differ between CPUs).
+# processes at max_policy_lag 0 (bench_e2e.sh), with one learner and with two
+# data-parallel learners (2/4/8 actors, split between them), on one config;
+# with --json one JSON object holding all, plus the CPU model (rates differ
+# between CPUs).
 #   tools/bench/bench_all.sh [--json] [--steps N] [--actors "1 2 4 8"] [CONFIG]
 # IRVIC_BIN picks another build's binaries (default build/bin).
 set -euo pipefail
@@ -18,13 +20,18 @@ while [ $# -gt 0 ]; do
     *) config="$1"; shift ;;
   esac
 done
+# Two learners take the even actor counts, one half each.
+actors2="$(for n in $actors; do if [ $((n % 2)) -eq 0 ]; then printf '%s ' "$n"; fi; done)"
 cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
 if [ "$json" = 1 ]; then
   parts="$("$bin/irvic-bench-runtime" --config "$config" --json)"
   e2e="$(IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --json --steps "$steps" --actors "$actors" "$config")"
-  printf '{"cpu": "%s", "parts": %s, "end_to_end": %s}\n' "$cpu" "$parts" "$e2e"
+  e2e2="$(IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --json --steps "$steps" --actors "$actors2" --learners 2 \
+    "$config")"
+  printf '{"cpu": "%s", "parts": %s, "end_to_end": %s, "end_to_end_2_learners": %s}\n' "$cpu" "$parts" "$e2e" "$e2e2"
 else
   echo "CPU: $cpu"
   "$bin/irvic-bench-runtime" --config "$config"
   IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --steps "$steps" --actors "$actors" "$config"
+  IRVIC_BIN="$bin" "$root/tools/bench/bench_e2e.sh" --steps "$steps" --actors "$actors2" --learners 2 "$config"
 fi

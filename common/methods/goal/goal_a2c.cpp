@@ -78,8 +78,9 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
   }
 }
 
-GoalLearner::GoalLearner(const proto::RunConfig& config)
+GoalLearner::GoalLearner(const proto::RunConfig& config, LearnerGroup* group)
     : seeded_(seed_torch(config.seed())),
+      group_(group),
       a2c_(config.a2c()),
       total_env_steps_(config.runtime().total_env_steps()),
       reward_scale_(config.method().goal().reward_scale()),
@@ -96,6 +97,7 @@ Metrics GoalLearner::update(const Batch& batch) {
   const rollout::Rollout& d = batch.data;
   const int64_t T = d.num_steps();
   const int64_t B = d.num_envs();
+  const BatchShare share = batch_share(group_, B);
   const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
   const auto h0 = field_tensor(d, kInitialState, torch::kFloat32, {B, net_->hidden()});
   const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
@@ -120,14 +122,14 @@ Metrics GoalLearner::update(const Batch& batch) {
     const auto starts = field_tensor(d, kStartsEpisode, torch::kUInt8, {1, B}).to(torch::kFloat32);
     loss_mask = 1.0 - torch::cat({starts, dones.narrow(0, 0, T - 1)}, 0);
   }
-  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_, loss_mask);
+  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_, loss_mask, share);
   const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_);
   if (a2c_.linear_lr_decay()) {
     const double left = 1.0 - static_cast<double>(env_steps_) / static_cast<double>(total_env_steps_);
     optimizer_.set_lr(a2c_.lr() * std::max(0.0, left));
   }
-  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
-  env_steps_ += static_cast<uint64_t>(T * B);
+  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm(), share);
+  env_steps_ += static_cast<uint64_t>(T * share.global_envs);
 
   Metrics m = actor_critic_metrics(ac, entropy, grad_norm, logp, behaviour_logp);
   m.emplace_back("value_mean", values.mean().item<double>());

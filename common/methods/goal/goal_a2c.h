@@ -47,7 +47,8 @@ class GoalActorPolicy final : public ActorPolicy {
 
 class GoalLearner final : public LearnerMethod {
  public:
-  explicit GoalLearner(const proto::RunConfig& config);
+  // `group`: the other data-parallel learners (nullptr: this one alone).
+  explicit GoalLearner(const proto::RunConfig& config, LearnerGroup* group = nullptr);
   std::vector<rollout::FieldSpec> extra_fields() const override;
   std::string model_signature() const override;
   const float* parameters() const override { return params_.data(); }
@@ -60,9 +61,10 @@ class GoalLearner final : public LearnerMethod {
 
  private:
   int seeded_;  // first member: seeds torch before the network is built
+  LearnerGroup* group_;
   proto::A2CConfig a2c_;
   uint64_t total_env_steps_;
-  uint64_t env_steps_ = 0;  // trained on so far (checkpointed): drives the lr decay
+  uint64_t env_steps_ = 0;  // trained on so far by every rank (checkpointed): drives the lr decay
   float reward_scale_;
   env::ObservationLayout layout_;
   models::GoalPolicyNet net_;

@@ -13,8 +13,8 @@ const MethodEntry& goal_entry() {
          const bonus::FrozenModel* frozen) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<GoalActorPolicy>(config, num_envs, seed, frozen);
       },
-      [](const proto::RunConfig& config) -> std::unique_ptr<LearnerMethod> {
-        return std::make_unique<GoalLearner>(config);
+      [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
+        return std::make_unique<GoalLearner>(config, group);
       },
       nullptr,
       nullptr,

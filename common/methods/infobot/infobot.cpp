@@ -74,8 +74,9 @@ void InfoBotActorPolicy::after_step(const env::VectorEnv& envs, int, rollout::Ro
   }
 }
 
-InfoBotLearner::InfoBotLearner(const proto::RunConfig& config)
+InfoBotLearner::InfoBotLearner(const proto::RunConfig& config, LearnerGroup* group)
     : seeded_(seed_torch(config.seed())),
+      group_(group),
       a2c_(config.a2c()),
       config_(config.method().infobot()),
       layout_(observation_layout(config)),
@@ -92,6 +93,7 @@ Metrics InfoBotLearner::update(const Batch& batch) {
   const int64_t T = d.num_steps();
   const int64_t B = d.num_envs();
   const int64_t Z = config_.z_dim();
+  const BatchShare share = batch_share(group_, B);
   const double beta = config_.beta() * infobot_beta_weight(config_, env_steps_);
   const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
   const auto h0 = field_tensor(d, field::kInitialState, torch::kFloat32, {B, config_.hidden()});
@@ -116,11 +118,11 @@ Metrics InfoBotLearner::update(const Batch& batch) {
 
   const auto shaped =
       config_.reward_scale() * rewards - beta * kl.detach() - a2c_.entropy_reward_alpha() * logp.detach();
-  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_);
+  const ActorCriticLoss ac = actor_critic_loss(shaped, values, dones, logp, behaviour_logp, a2c_, {}, share);
   const auto kl_mean = kl.mean();
   const auto loss = actor_critic_objective(ac.policy_loss, ac.value_loss, entropy, a2c_) + beta * kl_mean;
-  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm());
-  env_steps_ += static_cast<uint64_t>(T * B);
+  const float grad_norm = apply_loss(loss, params_, optimizer_, a2c_.max_grad_norm(), share);
+  env_steps_ += static_cast<uint64_t>(T * share.global_envs);
   ++updates_;
   last_kl_ = kl_mean.item<double>();
 

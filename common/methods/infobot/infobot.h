@@ -46,7 +46,8 @@ class InfoBotActorPolicy final : public ActorPolicy {
 
 class InfoBotLearner final : public LearnerMethod {
  public:
-  explicit InfoBotLearner(const proto::RunConfig& config);
+  // `group`: the other data-parallel learners (nullptr: this one alone).
+  explicit InfoBotLearner(const proto::RunConfig& config, LearnerGroup* group = nullptr);
   std::vector<rollout::FieldSpec> extra_fields() const override;
   std::string model_signature() const override;
   const float* parameters() const override { return params_.data(); }
@@ -61,13 +62,14 @@ class InfoBotLearner final : public LearnerMethod {
 
  private:
   int seeded_;  // first member: seeds torch before the network is built
+  LearnerGroup* group_;
   proto::A2CConfig a2c_;
   proto::InfoBotConfig config_;
   env::ObservationLayout layout_;
   models::InfoBotNet net_;
   models::FlatParameters params_;
   models::FlatRmsProp optimizer_;
-  uint64_t env_steps_ = 0;
+  uint64_t env_steps_ = 0;  // by every rank
   uint64_t updates_ = 0;
   double last_kl_ = 0.0;
 };

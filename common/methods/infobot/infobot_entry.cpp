@@ -14,8 +14,8 @@ const MethodEntry& infobot_entry() {
          const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<InfoBotActorPolicy>(config, num_envs, seed);
       },
-      [](const proto::RunConfig& config) -> std::unique_ptr<LearnerMethod> {
-        return std::make_unique<InfoBotLearner>(config);
+      [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
+        return std::make_unique<InfoBotLearner>(config, group);
       },
       [](const proto::RunConfig&, const MethodState&) -> std::vector<NamedArray> { return {}; },
       [](const proto::BonusConfig&, const bonus::FrozenModel& frozen,

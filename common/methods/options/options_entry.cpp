@@ -1,6 +1,8 @@
 // Option discovery (VIC, IR-VIC, DIAYN): its artifact, the option encoder and
 // policy with the learned option count K, serves the IRVIC, DIAYN and
 // RANDOM_NETWORK transfer bonuses.
+#include <stdexcept>
+
 #include "common/methods/options/option_bonus_models.h"
 #include "common/methods/options/option_discovery.h"
 #include "common/methods/options/option_schedules.h"
@@ -16,7 +18,9 @@ const MethodEntry& options_entry() {
          const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<OptionActorPolicy>(config, num_envs, seed);
       },
-      [](const proto::RunConfig& config) -> std::unique_ptr<LearnerMethod> {
+      [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
+        // Config validation refuses world_size > 1 for option discovery first.
+        if (group) throw std::invalid_argument("option discovery has no data-parallel learners: use world_size 1");
         return std::make_unique<OptionLearner>(config);
       },
       [](const proto::RunConfig& source, const MethodState& state) -> std::vector<NamedArray> {

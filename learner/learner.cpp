@@ -187,19 +187,28 @@ struct Learner::State {
       }
     }
     const double collective_before_s = group ? group->collective_s() : 0.0;
-    const BatchSummary all = group ? agree_on_batch(*group, local) : local;
-    if (all.stop) return Step::Stop;
-    for (const auto& e : all.episodes) episode_window.add(e);
-    episodes_elsewhere += all.episodes.size() - local.episodes.size();
+    BatchAgreement agreed;
+    if (group) {
+      agreed = agree_on_batch(*group, local);
+      if (agreed.stop) return Step::Stop;
+    }
+    const double envs = group ? agreed.envs : local.envs;
+    const double lag_sum = group ? agreed.lag_sum : local.lag_sum;
     const double t_start = system::monotonic_s();
-    methods::Metrics m = method->update(batcher->assemble(parts));
-    if (group) average_metrics(*group, m, local.envs / all.envs);
+    methods::Batch& batch = batcher->assemble(parts);
+    batch.global_envs = static_cast<int64_t>(envs);
+    methods::Metrics m = method->update(batch);
+    const size_t local_episodes = local.episodes.size();
+    const std::vector<rollout::EpisodeRecord> ended =
+        group ? combine_after_update(*group, agreed, local, m) : std::move(local.episodes);
+    for (const auto& e : ended) episode_window.add(e);
+    episodes_elsewhere += ended.size() - local_episodes;
     const double t_updated = system::monotonic_s();
     note_skipped_update(m, parts.size());
     queue.pop_batch(parts.size());
     ++version;
     ++updates;
-    env_steps += static_cast<uint64_t>(all.envs) * config.a2c().rollout_steps();
+    env_steps += static_cast<uint64_t>(envs) * config.a2c().rollout_steps();
     // The next rollouts first: the actors sample while this update is logged.
     actors->set_version(version);
     actors->grant_credits();
@@ -217,8 +226,8 @@ struct Learner::State {
                   {"env_steps", static_cast<double>(env_steps)},
                   {"elapsed_s", elapsed()},
                   {"steps_per_s", step_rate.rate(10)},
-                  {"policy_lag", all.lag_sum / all.envs},
-                  {"batch_envs", all.envs},
+                  {"policy_lag", lag_sum / envs},
+                  {"batch_envs", envs},
                   {"episodes", static_cast<double>(episodes())},
                   {"success_rate", episode_window.success_rate()},
                   {"episode_return", episode_window.mean_return()},

@@ -23,12 +23,11 @@ torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, con
   return advantages;
 }
 
-BatchShare batch_share(LearnerGroup* group, int64_t envs) {
+BatchShare batch_share(LearnerGroup* group, const Batch& batch) {
   BatchShare share;
   share.group = group;
-  share.envs = static_cast<double>(envs);
-  share.global_envs = share.envs;
-  if (group) group->sum(&share.global_envs, 1);
+  share.envs = static_cast<double>(batch.data.num_envs());
+  share.global_envs = static_cast<double>(batch.global_envs);
   return share;
 }
 

@@ -31,8 +31,7 @@ struct BatchShare {
   double global_envs = 0;
   double weight() const { return envs / global_envs; }
 };
-// Sums the envs over the group (one collective; none without a group).
-BatchShare batch_share(LearnerGroup* group, int64_t envs);
+BatchShare batch_share(LearnerGroup* group, const Batch& batch);
 
 // Generalized advantage estimation. rewards, dones: [T, B]; values: [T+1, B]
 // (the last row bootstraps). An episode end (done, time limits included) cuts

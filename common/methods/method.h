@@ -57,9 +57,13 @@ class ActorPolicy {
 struct Batch {
   explicit Batch(std::vector<rollout::FieldSpec> specs, int num_steps, int num_envs, int obs_size)
       : data(std::move(specs), num_steps, num_envs),
-        observations(static_cast<size_t>(num_steps + 1) * num_envs * obs_size) {}
+        observations(static_cast<size_t>(num_steps + 1) * num_envs * obs_size),
+        global_envs(num_envs) {}
   rollout::Rollout data;
   std::vector<float> observations;
+  // The envs of this update over every data-parallel rank's batch (B with
+  // one learner): what the batch means are over.
+  int64_t global_envs;
 };
 
 class LearnerMethod {

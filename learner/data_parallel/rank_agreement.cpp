@@ -30,7 +30,7 @@ void require_same_run(const proto::RunConfig& mine, const proto::RunConfig& rank
   if (config::to_text(x) != config::to_text(y)) differs("config (outside runtime)", rank);
 }
 
-BatchSummary agree_on_batch(methods::LearnerGroup& group, const BatchSummary& local) {
+BatchAgreement agree_on_batch(methods::LearnerGroup& group, const BatchSummary& local) {
   const int world = group.world_size();
   // [stop, envs, lag_sum, episodes of rank 0, ..., episodes of rank W-1]
   std::vector<double> head(3 + world, 0.0);
@@ -39,41 +39,45 @@ BatchSummary agree_on_batch(methods::LearnerGroup& group, const BatchSummary& lo
   head[2] = local.lag_sum;
   head[3 + group.rank()] = static_cast<double>(local.episodes.size());
   group.sum(head.data(), static_cast<int64_t>(head.size()));
-
-  BatchSummary all;
-  all.stop = head[0] > 0;
-  all.envs = head[1];
-  all.lag_sum = head[2];
-  size_t total = 0, offset = 0;
-  for (int r = 0; r < world; ++r) {
-    const auto n = static_cast<size_t>(head[3 + r]);
-    if (r < group.rank()) offset += n;
-    total += n;
-  }
-  if (total == 0) return all;
-  // Each rank writes its episodes at its offset; the sum is every rank's.
-  std::vector<double> episodes(3 * total, 0.0);
-  for (size_t i = 0; i < local.episodes.size(); ++i) {
-    const auto& e = local.episodes[i];
-    episodes[3 * (offset + i)] = e.episode_return;
-    episodes[3 * (offset + i) + 1] = e.length;
-    episodes[3 * (offset + i) + 2] = e.success ? 1.0 : 0.0;
-  }
-  group.sum(episodes.data(), static_cast<int64_t>(episodes.size()));
-  all.episodes.resize(total);
-  for (size_t i = 0; i < total; ++i) {
-    all.episodes[i].episode_return = static_cast<float>(episodes[3 * i]);
-    all.episodes[i].length = static_cast<int32_t>(episodes[3 * i + 1]);
-    all.episodes[i].success = episodes[3 * i + 2] > 0.5;
-  }
-  return all;
+  BatchAgreement a;
+  a.stop = head[0] > 0;
+  a.envs = head[1];
+  a.lag_sum = head[2];
+  for (int r = 0; r < world; ++r) a.episodes_per_rank.push_back(static_cast<size_t>(head[3 + r]));
+  return a;
 }
 
-void average_metrics(methods::LearnerGroup& group, methods::Metrics& metrics, double weight) {
-  std::vector<double> values(metrics.size());
-  for (size_t i = 0; i < metrics.size(); ++i) values[i] = weight * metrics[i].second;
+std::vector<rollout::EpisodeRecord> combine_after_update(methods::LearnerGroup& group,
+                                                         const BatchAgreement& agreement,
+                                                         const BatchSummary& local, methods::Metrics& metrics) {
+  size_t total = 0, offset = 0;
+  for (int r = 0; r < group.world_size(); ++r) {
+    if (r < group.rank()) offset += agreement.episodes_per_rank[r];
+    total += agreement.episodes_per_rank[r];
+  }
+  // [metrics weighted by this rank's share, then 3 values per episode]: each
+  // rank writes its episodes at its offset, so the sum holds every rank's.
+  const double weight = local.envs / agreement.envs;
+  const size_t m = metrics.size();
+  std::vector<double> values(m + 3 * total, 0.0);
+  for (size_t i = 0; i < m; ++i) values[i] = weight * metrics[i].second;
+  for (size_t i = 0; i < local.episodes.size(); ++i) {
+    const auto& e = local.episodes[i];
+    double* at = values.data() + m + 3 * (offset + i);
+    at[0] = e.episode_return;
+    at[1] = e.length;
+    at[2] = e.success ? 1.0 : 0.0;
+  }
   group.sum(values.data(), static_cast<int64_t>(values.size()));
-  for (size_t i = 0; i < metrics.size(); ++i) metrics[i].second = values[i];
+  for (size_t i = 0; i < m; ++i) metrics[i].second = values[i];
+  std::vector<rollout::EpisodeRecord> episodes(total);
+  for (size_t i = 0; i < total; ++i) {
+    const double* at = values.data() + m + 3 * i;
+    episodes[i].episode_return = static_cast<float>(at[0]);
+    episodes[i].length = static_cast<int32_t>(at[1]);
+    episodes[i].success = at[2] > 0.5;
+  }
+  return episodes;
 }
 
 }  // namespace irvic::learner

@@ -1,8 +1,9 @@
 #pragma once
 // What the learners of a data-parallel run agree on: that they train the
 // same run, and before each update whether to stop and what every rank's
-// batch held; after it, the metrics over every rank's batch. Torch-free: the
-// collectives are methods::LearnerGroup's.
+// batch held; after it, the episodes and metrics of every rank's batch. Two
+// collectives per update besides the gradient sum, each a round trip between
+// processes. Torch-free: the collectives are methods::LearnerGroup's.
 #include <vector>
 
 #include "common/methods/learner_group.h"
@@ -17,18 +18,29 @@ namespace irvic::learner {
 // the per-rank runtime settings: endpoints, actor counts, checkpoints).
 void require_same_run(const proto::RunConfig& mine, const proto::RunConfig& rank0, int rank);
 
+// One rank's batch as the learner takes it from its queue.
 struct BatchSummary {
-  bool stop = false;  // a rank was asked to stop: no rank updates
+  bool stop = false;  // this rank was asked to stop
   double envs = 0;
   double lag_sum = 0;  // policy lag times envs, over the rollouts
-  std::vector<rollout::EpisodeRecord> episodes;  // ended in the batch, rank by rank
+  std::vector<rollout::EpisodeRecord> episodes;  // ended in the batch
 };
 
-// Every rank's summary combined, the same on every rank (two collectives).
-BatchSummary agree_on_batch(methods::LearnerGroup& group, const BatchSummary& local);
+// Before an update (one collective): whether any rank stops (then none
+// updates), and the envs, lag and episode counts of every rank's batch.
+struct BatchAgreement {
+  bool stop = false;
+  double envs = 0;
+  double lag_sum = 0;
+  std::vector<size_t> episodes_per_rank;
+};
+BatchAgreement agree_on_batch(methods::LearnerGroup& group, const BatchSummary& local);
 
-// In place: each value becomes its mean over the ranks, rank r's weighted by
-// its share of the envs (`weight`: local envs / all ranks' envs).
-void average_metrics(methods::LearnerGroup& group, methods::Metrics& metrics, double weight);
+// After the update (one collective): every rank's episodes, rank by rank,
+// returned; and in place each metric's mean over the ranks, rank r's weighted
+// by its share of the envs.
+std::vector<rollout::EpisodeRecord> combine_after_update(methods::LearnerGroup& group,
+                                                         const BatchAgreement& agreement,
+                                                         const BatchSummary& local, methods::Metrics& metrics);
 
 }  // namespace irvic::learner

@@ -129,11 +129,19 @@ void expect_two_learners_update_as_one(const std::string& text) {
     const learner::QueuedRollout& b = actor_b.next(*one, version);
     const methods::Metrics m_one = one->update(batcher_one.assemble({&a, &b}));
     std::vector<methods::Metrics> m_rank(2);
-    const methods::Batch& batch_0 = batcher_0.assemble({&a});
-    const methods::Batch& batch_1 = batcher_1.assemble({&b});
+    // What the learner does around the update: the batch means span both
+    // ranks' envs, and the metrics are averaged after it.
+    methods::Batch& batch_0 = batcher_0.assemble({&a});
+    methods::Batch& batch_1 = batcher_1.assemble({&b});
+    batch_0.global_envs = batch_1.global_envs = 2 * kEnvsPerRank;
+    learner::BatchSummary local;
+    local.envs = kEnvsPerRank;
+    learner::BatchAgreement agreed;
+    agreed.envs = 2 * kEnvsPerRank;
+    agreed.episodes_per_rank = {0, 0};
     on_both([&](int r) {
       m_rank[r] = ranks[r]->update(r == 0 ? batch_0 : batch_1);
-      learner::average_metrics(*groups[r], m_rank[r], 0.5);
+      learner::combine_after_update(*groups[r], agreed, local, m_rank[r]);
     });
     // The ranks apply the same summed gradient: bit for bit the same.
     ASSERT_EQ(std::memcmp(ranks[0]->parameters(), ranks[1]->parameters(),
@@ -174,9 +182,11 @@ TEST(DataParallelTest, TwoInfoBotLearnersUpdateAsOne) {
       "method { infobot { hidden: 16 z_dim: 4 beta_delay_env_steps: 320 beta_ramp_env_steps: 640 } }");
 }
 
-TEST(DataParallelTest, RanksAgreeOnStoppingAndOnEveryRanksEpisodes) {
+TEST(DataParallelTest, RanksAgreeOnStoppingAndOnEveryRanksEpisodesAndMetrics) {
   auto groups = two_ranks();
-  std::vector<learner::BatchSummary> all(2);
+  std::vector<learner::BatchAgreement> agreed(2);
+  std::vector<std::vector<rollout::EpisodeRecord>> episodes(2);
+  std::vector<methods::Metrics> metrics(2);
   on_both([&](int r) {
     learner::BatchSummary local;
     local.envs = r == 0 ? 32 : 16;
@@ -184,17 +194,22 @@ TEST(DataParallelTest, RanksAgreeOnStoppingAndOnEveryRanksEpisodes) {
     local.stop = r == 1;
     if (r == 0) local.episodes = {{1.5f, 7, true}};
     if (r == 1) local.episodes = {{0.0f, 40, false}, {0.25f, 3, true}};
-    all[r] = learner::agree_on_batch(*groups[r], local);
+    agreed[r] = learner::agree_on_batch(*groups[r], local);
+    metrics[r] = {{"loss", r == 0 ? 3.0 : 6.0}};
+    episodes[r] = learner::combine_after_update(*groups[r], agreed[r], local, metrics[r]);
   });
-  for (const auto& a : all) {
-    EXPECT_TRUE(a.stop);
-    EXPECT_EQ(a.envs, 48);
-    EXPECT_EQ(a.lag_sum, 1);
-    ASSERT_EQ(a.episodes.size(), 3u);
-    EXPECT_EQ(a.episodes[0].length, 7);  // rank 0's first, then rank 1's in order
-    EXPECT_EQ(a.episodes[1].length, 40);
-    EXPECT_FALSE(a.episodes[1].success);
-    EXPECT_FLOAT_EQ(a.episodes[2].episode_return, 0.25f);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_TRUE(agreed[r].stop);
+    EXPECT_EQ(agreed[r].envs, 48);
+    EXPECT_EQ(agreed[r].lag_sum, 1);
+    EXPECT_EQ(agreed[r].episodes_per_rank, (std::vector<size_t>{1, 2}));
+    EXPECT_DOUBLE_EQ(metrics[r][0].second, 4.0) << "weighted by 32 and 16 envs";
+    const auto& e = episodes[r];
+    ASSERT_EQ(e.size(), 3u);
+    EXPECT_EQ(e[0].length, 7);  // rank 0's first, then rank 1's in order
+    EXPECT_EQ(e[1].length, 40);
+    EXPECT_FALSE(e[1].success);
+    EXPECT_FLOAT_EQ(e[2].episode_return, 0.25f);
   }
 }
 

@@ -97,7 +97,7 @@ Metrics GoalLearner::update(const Batch& batch) {
   const rollout::Rollout& d = batch.data;
   const int64_t T = d.num_steps();
   const int64_t B = d.num_envs();
-  const BatchShare share = batch_share(group_, B);
+  const BatchShare share = batch_share(group_, batch);
   const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
   const auto h0 = field_tensor(d, kInitialState, torch::kFloat32, {B, net_->hidden()});
   const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);

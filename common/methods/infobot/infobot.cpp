@@ -93,7 +93,7 @@ Metrics InfoBotLearner::update(const Batch& batch) {
   const int64_t T = d.num_steps();
   const int64_t B = d.num_envs();
   const int64_t Z = config_.z_dim();
-  const BatchShare share = batch_share(group_, B);
+  const BatchShare share = batch_share(group_, batch);
   const double beta = config_.beta() * infobot_beta_weight(config_, env_steps_);
   const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {(T + 1) * B, layout_.size});
   const auto h0 = field_tensor(d, field::kInitialState, torch::kFloat32, {B, config_.hidden()});

@@ -107,11 +107,14 @@ on_interrupt() {
 }
 trap on_interrupt INT TERM
 
-# Wait until the learner has bound its endpoint (or failed).
-for _ in $(seq 1 600); do
-  [ -s "$run_dir/endpoint" ] && break
-  kill -0 "$learner" 2>/dev/null || break
+# Wait until the learner has bound its endpoint (or failed). A data-parallel
+# learner binds only once every rank has joined, which may take a while (it
+# gives up by itself after runtime.data_parallel.timeout_s).
+waited=0
+while [ ! -s "$run_dir/endpoint" ] && kill -0 "$learner" 2>/dev/null; do
   sleep 0.1
+  waited=$((waited + 1))
+  [ $((waited % 300)) -eq 0 ] && echo "launch: still waiting for the learner to bind ($((waited / 10)) s; a data-parallel learner waits for its other ranks)" >&2
 done
 if [ ! -s "$run_dir/endpoint" ]; then
   wait "$learner"; rc=$?

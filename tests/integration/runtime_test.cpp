@@ -450,3 +450,30 @@ TEST_F(RuntimeTest, TwoDataParallelLearnersTrainAsOneRunResumeFromRankZeroAndSto
   EXPECT_NE(log0.find("checkpoint v" + std::to_string(last_version(rank0))), std::string::npos)
       << "rank 0 checkpoints the version both stopped at: " << log0;
 }
+
+// deploy/launch_data_parallel.sh: two ranks of one actor each on this machine
+// as one run (rank 0's metrics over both ranks' 64 envs), and its refusals.
+TEST_F(RuntimeTest, DataParallelLaunchScriptRunsTwoRanksAsOneRun) {
+  const std::string script = kSource + "/deploy/launch_data_parallel.sh";
+  const std::string port = std::to_string(port_);
+  Process refused({"/bin/bash", script, kConfig, "--learners", "1", "--actors", "1"}, run_dir_ + "/refused.log");
+  EXPECT_EQ(refused.wait(30), 2);
+  EXPECT_NE(read_text(run_dir_ + "/refused.log").find("--learners needs a number >= 2"), std::string::npos);
+  Process odd({"/bin/bash", script, kConfig, "--learners", "2", "--actors", "1", "--set", "a2c.batch_envs=33"},
+              run_dir_ + "/odd.log");
+  EXPECT_EQ(odd.wait(30), 2);
+  EXPECT_NE(read_text(run_dir_ + "/odd.log").find("does not split into 2 equal parts"), std::string::npos);
+
+  const std::string dir = run_dir_ + "/dp";
+  Process run({"/bin/bash", script, kConfig, "--learners", "2", "--actors", "1", "--run-dir", dir, "--port", port,
+               "--set", "runtime.total_env_steps=32000"},
+              run_dir_ + "/launch.log");
+  ASSERT_EQ(run.wait(180), 0) << read_text(run_dir_ + "/launch.log");
+  const MetricRows m = read_metrics(dir + "/rank-0");
+  ASSERT_EQ(m.rows.size(), 100u);
+  EXPECT_EQ(m.rows.back()[m.column("batch_envs")], 64);
+  EXPECT_NE(read_text(dir + "/rank-0/done.json").find("\"env_steps\": 32000"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/rank-1/metrics.csv"));
+  EXPECT_NE(read_text(run_dir_ + "/launch.log").find("[rank 1] launch: done"), std::string::npos)
+      << read_text(run_dir_ + "/launch.log");
+}

@@ -198,11 +198,6 @@ struct Learner::State {
     methods::Batch& batch = batcher->assemble(parts);
     batch.global_envs = static_cast<int64_t>(envs);
     methods::Metrics m = method->update(batch);
-    const size_t local_episodes = local.episodes.size();
-    const std::vector<rollout::EpisodeRecord> ended =
-        group ? combine_after_update(*group, agreed, local, m) : std::move(local.episodes);
-    for (const auto& e : ended) episode_window.add(e);
-    episodes_elsewhere += ended.size() - local_episodes;
     const double t_updated = system::monotonic_s();
     note_skipped_update(m, parts.size());
     queue.pop_batch(parts.size());
@@ -212,6 +207,13 @@ struct Learner::State {
     // The next rollouts first: the actors sample while this update is logged.
     actors->set_version(version);
     actors->grant_credits();
+    // After the counters: a rank lost in this sum leaves a state that a
+    // checkpoint can keep.
+    const size_t local_episodes = local.episodes.size();
+    const std::vector<rollout::EpisodeRecord> ended =
+        group ? combine_after_update(*group, agreed, local, m) : std::move(local.episodes);
+    for (const auto& e : ended) episode_window.add(e);
+    episodes_elsewhere += ended.size() - local_episodes;
     last_method_metrics = m;
     const double now = system::monotonic_s();
     // Where the time between updates goes: waiting for rollouts vs updating.
@@ -425,38 +427,53 @@ int Learner::run() {
   s.update_rate.sample(s.started_s, s.updates);
   const auto& rt = s.config.runtime();
   std::string reason = "stopped";
-  while (true) {
-    const bool stop_requested = s.opt.stop && s.opt.stop->load();
-    if (stop_requested && !s.group) {
-      reason = "the learner was stopped";
-      break;
-    }
-    if (s.env_steps >= rt.total_env_steps()) {
-      reason = "the step budget is reached";
-      if (s.evaluation) s.evaluation->final_test(s.current_parameters(), s.env_steps);
-      break;
-    }
-    s.actors->poll(s.actors->queue().ready() || stop_requested ? 0 : 20);
-    const State::Step step = s.try_update(stop_requested);
-    if (step == State::Step::Stop) {
-      reason = "a learner of the data-parallel run was stopped";
-      break;
-    }
-    if (step == State::Step::Updated) {
-      if (s.evaluation) s.evaluation->maybe_validate(s.current_parameters(), s.env_steps);
-      s.last_busy_end_s = system::monotonic_s();
-    }
-    s.actors->grant_credits();
+  try {
+    while (true) {
+      const bool stop_requested = s.opt.stop && s.opt.stop->load();
+      if (stop_requested && !s.group) {
+        reason = "the learner was stopped";
+        break;
+      }
+      if (s.env_steps >= rt.total_env_steps()) {
+        reason = "the step budget is reached";
+        if (s.evaluation) s.evaluation->final_test(s.current_parameters(), s.env_steps);
+        break;
+      }
+      s.actors->poll(s.actors->queue().ready() || stop_requested ? 0 : 20);
+      const State::Step step = s.try_update(stop_requested);
+      if (step == State::Step::Stop) {
+        reason = "a learner of the data-parallel run was stopped";
+        break;
+      }
+      if (step == State::Step::Updated) {
+        if (s.evaluation) s.evaluation->maybe_validate(s.current_parameters(), s.env_steps);
+        s.last_busy_end_s = system::monotonic_s();
+      }
+      s.actors->grant_credits();
 
-    const double now = system::monotonic_s();
-    if (now - s.last_housekeeping_s > 0.5) {
-      s.actors->housekeeping(now, now - s.last_busy_end_s);
-      s.last_housekeeping_s = now;
+      const double now = system::monotonic_s();
+      if (now - s.last_housekeeping_s > 0.5) {
+        s.actors->housekeeping(now, now - s.last_busy_end_s);
+        s.last_housekeeping_s = now;
+      }
+      const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
+                               s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
+      const bool checkpoint_due = updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s();
+      if (s.writer() && checkpoint_due) s.periodic_checkpoint();
+      if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
     }
-    const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
-                             s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
-    if (s.writer() && (updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s())) s.periodic_checkpoint();
-    if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
+  } catch (const methods::LearnerGroupError&) {
+    // Another rank is gone. Every update rank 0 counted was applied in full
+    // (a failed gradient sum leaves the parameters as they were), so its
+    // state is a valid checkpoint: the run resumes from there.
+    if (s.writer()) {
+      try {
+        s.checkpoint();
+      } catch (const std::exception& e) {
+        spdlog::error("{}", e.what());
+      }
+    }
+    throw;
   }
   if (s.opt.progress) s.progress_line();
   if (s.writer()) s.checkpoint();

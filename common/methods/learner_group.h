@@ -4,9 +4,17 @@
 // Gloo). Every call is a collective: all ranks make the same calls, with the
 // same sizes, in the same order, or the run fails with a timeout.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 namespace irvic::methods {
+
+// A collective that failed: another learner died, stalled past the
+// timeout, or never joined.
+class LearnerGroupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class LearnerGroup {
  public:

@@ -31,7 +31,7 @@ struct GlooGroup::Impl {
       work->wait();
       collective_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     } catch (const std::exception& e) {
-      throw std::runtime_error("data-parallel learner " + std::to_string(o.rank) + " of " +
+      throw methods::LearnerGroupError("data-parallel learner " + std::to_string(o.rank) + " of " +
                                std::to_string(o.world_size) + ": " + what + " failed (" + what_of(e) +
                                "): another learner died or stalled for more than runtime.data_parallel.timeout_s; "
                                "the run stops, and restarting every rank resumes it from rank 0's newest checkpoint");
@@ -67,7 +67,7 @@ GlooGroup::GlooGroup(const GlooGroupOptions& options) : options_(options), impl_
     go->devices.push_back(c10d::ProcessGroupGloo::createDeviceForHostname(options.interface_address));
     impl_->group = c10::make_intrusive<c10d::ProcessGroupGloo>(impl_->store, options.rank, options.world_size, go);
   } catch (const std::exception& e) {
-    throw std::runtime_error("data-parallel learner " + std::to_string(options.rank) + " of " +
+    throw methods::LearnerGroupError("data-parallel learner " + std::to_string(options.rank) + " of " +
                              std::to_string(options.world_size) + ": the rendezvous at " + where + " failed (" +
                              what_of(e) + "); start all " + std::to_string(options.world_size) +
                              " learners within runtime.data_parallel.timeout_s with the same store_address and "

@@ -23,8 +23,9 @@ struct GlooGroupOptions {
 
 class GlooGroup final : public methods::LearnerGroup {
  public:
-  // Blocks until every rank has joined; throws std::runtime_error saying
-  // which rendezvous failed and what to check.
+  // Blocks until every rank has joined. Throws methods::LearnerGroupError
+  // saying which rendezvous failed and what to check, as does every
+  // collective that fails.
   explicit GlooGroup(const GlooGroupOptions& options);
   ~GlooGroup() override;
   int rank() const override { return options_.rank; }

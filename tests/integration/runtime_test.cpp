@@ -449,6 +449,24 @@ TEST_F(RuntimeTest, TwoDataParallelLearnersTrainAsOneRunResumeFromRankZeroAndSto
   EXPECT_NE(log0.find("a learner of the data-parallel run was stopped"), std::string::npos) << log0;
   EXPECT_NE(log0.find("checkpoint v" + std::to_string(last_version(rank0))), std::string::npos)
       << "rank 0 checkpoints the version both stopped at: " << log0;
+
+  // Rank 1 killed: rank 0 fails with the cause, after a checkpoint of the
+  // last update it counted.
+  const uint64_t before = last_version(rank0);
+  {
+    auto r0 = rank(0, 100000000, "rank0-lost.log");
+    auto r1 = rank(1, 100000000, "rank1-lost.log");
+    ASSERT_TRUE(wait_for([&] { return last_version(rank0) >= before + 100; }, 120));
+    r1->signal(SIGKILL);
+    EXPECT_EQ(r0->wait(60), 1) << read_text(run_dir_ + "/rank0-lost.log");
+  }
+  const std::string lost = read_text(run_dir_ + "/rank0-lost.log");
+  EXPECT_NE(lost.find("another learner died or stalled"), std::string::npos) << lost;
+  const uint64_t counted = last_version(rank0);
+  EXPECT_TRUE(lost.find("checkpoint v" + std::to_string(counted) + " ") != std::string::npos ||
+              lost.find("checkpoint v" + std::to_string(counted + 1) + " ") != std::string::npos)
+      << "the checkpoint holds the last update rank 0 counted (v" << counted
+      << ", or the next if only its metrics row was lost): " << lost;
 }
 
 // deploy/launch_data_parallel.sh: two ranks of one actor each on this machine

@@ -184,8 +184,12 @@ TEST_F(RuntimeTest, TwoActorProcessesOverTcpLearnTheGoalTaskAndEmbeddedModeLearn
 
 TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
   auto l = learner({"--set", "runtime.total_env_steps=200000", "--set", "runtime.actor_timeout_s=3"});
-  auto a0 = actor(0);
+  // Actor 1 first, and in the run before actor 0 starts: once, under load,
+  // it was still starting when actor 0 alone had trained to the end.
   auto a1 = actor(1);
+  ASSERT_TRUE(wait_for([&] { return read_text(run_dir_ + "/learner.log").find("actor 1 joined") != std::string::npos; },
+                       60));
+  auto a0 = actor(0);
   ASSERT_TRUE(wait_for([&] { return last_version(run_dir_) >= 50; }, 120));
   a1->signal(SIGKILL);
   EXPECT_EQ(a1->wait(10), 128 + SIGKILL);

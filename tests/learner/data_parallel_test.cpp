@@ -5,9 +5,6 @@
 // std must span both ranks) and for InfoBot. The ranks run as two threads of
 // this test, connected through a real TCPStore and Gloo over loopback.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +22,7 @@
 #include "learner/batcher.h"
 #include "learner/data_parallel/gloo_group.h"
 #include "learner/data_parallel/rank_agreement.h"
+#include "tests/integration/process.h"
 
 using namespace irvic;
 
@@ -32,24 +30,11 @@ namespace {
 
 constexpr int kEnvsPerRank = 32, kSteps = 5;
 
-// A port no one listens on now (the kernel's pick, released again).
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) throw std::runtime_error("bind failed");
-  socklen_t len = sizeof(a);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
-
 // Two ranks joined over loopback (the constructors block until both joined).
 std::vector<std::unique_ptr<learner::GlooGroup>> two_ranks(double timeout_s = 60) {
   learner::GlooGroupOptions o;
   o.world_size = 2;
-  o.store_port = free_port();
+  o.store_port = irvic::testing::free_port_pair();
   o.timeout_s = timeout_s;
   std::vector<std::unique_ptr<learner::GlooGroup>> groups(2);
   std::thread other([&] {
@@ -224,7 +209,7 @@ TEST(DataParallelTest, BroadcastCarriesRankZerosBytes) {
 TEST(DataParallelTest, ARendezvousNobodyJoinsFailsWithTheAddressAfterTheTimeout) {
   learner::GlooGroupOptions o;
   o.world_size = 2;
-  o.store_port = free_port();
+  o.store_port = irvic::testing::free_port_pair();
   o.timeout_s = 1;
   try {
     learner::GlooGroup alone(o);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -44,7 +45,11 @@ struct Actor::State {
   proto::RunConfig config;
   std::unique_ptr<sampling::Sampler> sampler;
   bool welcomed = false;
-  uint64_t param_version = 0;
+  uint64_t param_version = 0;  // of the parameters loaded into the policy
+  // The newest parameters the learner sent, loaded into the policy only when
+  // a rollout needs them: an actor without a credit skips the versions it
+  // would never sample with (with 8 actors, 6 of every 8 loads at lag 0).
+  std::optional<proto::Parameters> pending;
   uint32_t credits = 0;
   uint64_t min_version = 0;
   uint64_t sequence = 0;
@@ -62,6 +67,8 @@ struct Actor::State {
 
   bool stopping() const { return opt.stop && opt.stop->load(); }
   std::string tag() const { return "actor " + std::to_string(actor_id); }
+  uint64_t latest_version() const { return pending ? pending->version() : param_version; }
+  bool ready_to_sample() const { return welcomed && credits > 0 && latest_version() >= min_version; }
 
   std::string encode(proto::Envelope& e) const {
     e.set_protocol_version(wire::kProtocolVersion);
@@ -86,6 +93,7 @@ struct Actor::State {
     client.connect(opt.learner_url, opt.curve ? &*opt.curve : nullptr);
     welcomed = false;
     credits = 0;
+    pending.reset();
   }
 
   // Returns false when a shared-memory version could not be read.
@@ -136,6 +144,7 @@ struct Actor::State {
   void hello_again() {
     welcomed = false;
     credits = 0;
+    pending.reset();
     send_hello();
     last_hello_s = system::monotonic_s();
   }
@@ -175,6 +184,7 @@ struct Actor::State {
     // older version than the credits we last saw.
     learner_incarnation = w.learner_incarnation();
     min_version = 0;
+    pending.reset();
     if (!load_parameters(w.parameters())) throw wire::WireError("bad_parameters", "a welcome must carry its parameters");
     welcomed = true;
     credits = 0;
@@ -201,8 +211,9 @@ struct Actor::State {
         break;
       case proto::Envelope::kParameters:
         if (welcomed && inbox.parameters().learner_incarnation() == learner_incarnation &&
-            inbox.parameters().version() > param_version && !load_parameters(inbox.parameters())) {
-          fall_back_to_socket(inbox.parameters().version());
+            inbox.parameters().version() > latest_version()) {
+          if (!pending) pending.emplace();
+          pending->Swap(inbox.mutable_parameters());
         }
         break;
       case proto::Envelope::kCredit:
@@ -235,6 +246,17 @@ struct Actor::State {
     return true;
   }
 
+  // Loads the pending parameters; false (and back to the socket) when their
+  // shared-memory slot could not be read.
+  bool load_pending() {
+    if (!pending) return true;
+    const proto::Parameters p = std::move(*pending);
+    pending.reset();
+    if (load_parameters(p)) return true;
+    fall_back_to_socket(p.version());
+    return false;
+  }
+
   void run_rollout() {
     const rollout::Rollout& rollout = sampler->collect(param_version);
     env_steps += static_cast<uint64_t>(rollout.num_steps()) * rollout.num_envs();
@@ -265,7 +287,7 @@ struct Actor::State {
     h->set_actor_id(actor_id);
     h->set_actor_incarnation(incarnation);
     h->set_env_steps(env_steps);
-    h->set_param_version(param_version);
+    h->set_param_version(latest_version());
     if (shared) h->set_shared_parameters_token(shared->token());
     send(e);
     last_heartbeat_s = system::monotonic_s();
@@ -320,8 +342,7 @@ int Actor::run() {
       }
     }
 
-    const bool can_work = s.welcomed && s.credits > 0 && s.param_version >= s.min_version;
-    if (!can_work) s.client.wait(20);
+    if (!s.ready_to_sample()) s.client.wait(20);
     try {
       for (int i = 0; i < 64 && s.client.receive(0, msg); ++i) {
         if (!s.handle(msg, exit_code)) return exit_code;
@@ -330,7 +351,7 @@ int Actor::run() {
       spdlog::error("{}: {}", s.tag(), e.what());
       return 1;
     }
-    if (s.welcomed && s.credits > 0 && s.param_version >= s.min_version) s.run_rollout();
+    if (s.ready_to_sample() && s.load_pending()) s.run_rollout();
     if (!s.refusal.empty()) {
       spdlog::error("{}: {}", s.tag(), s.refusal);
       return kExitRefused;

@@ -3,7 +3,7 @@
 // and streams rollouts to the learner until it ends the run.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
-#include "common/models/threads.h"
+#include "common/inference/blas_threads.h"
 #include "common/system/allocator.h"
 
 #include <atomic>
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   irvic::system::keep_freed_memory_mapped();
-  irvic::models::use_single_thread();
+  irvic::inference::use_single_blas_thread();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   opt.stop = &g_stop;

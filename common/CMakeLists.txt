@@ -1,6 +1,7 @@
 # Floor 1: env core (plain C++, no torch, no protobuf, no zmq), rollout data,
 # networking (the only zmq). Floor 2: config and wire codecs (protobuf).
-# Floor 3: models and methods (torch; each method's validation is floor 2).
+# Floor 3: the actors' forwards, policies and bonus models (Eigen, no torch),
+# then models and learners (torch; each method's validation is floor 2).
 set(IRVIC_MAZE15_MAP "${PROJECT_SOURCE_DIR}/configs/maps/maze15.txt")
 file(READ "${IRVIC_MAZE15_MAP}" IRVIC_MAZE15_TEXT)
 configure_file(env/maze15.cpp.in "${CMAKE_CURRENT_BINARY_DIR}/maze15.cpp" @ONLY)
@@ -72,9 +73,9 @@ target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 
 # The actors' forward passes in Eigen (torch-free): the layers, and each
 # method's actor network beside its torch module.
-add_library(irvic_inference STATIC inference/action_sampling.cpp inference/conv_trunk.cpp inference/layers.cpp methods/goal/goal_policy_forward.cpp
+add_library(irvic_inference STATIC inference/action_sampling.cpp inference/blas_threads.cpp inference/conv_trunk.cpp inference/layers.cpp methods/goal/goal_policy_forward.cpp
   methods/infobot/infobot_forward.cpp methods/options/option_agent_forward.cpp)
-target_link_libraries(irvic_inference PUBLIC irvic_env Eigen3::Eigen PRIVATE BLAS::BLAS)
+target_link_libraries(irvic_inference PUBLIC irvic_env Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE BLAS::BLAS)
 
 # The network pieces every method builds from (torch).
 add_library(irvic_models STATIC
@@ -86,33 +87,46 @@ add_library(irvic_models STATIC
   models/option_measures.cpp
   models/threads.cpp
 )
-target_link_libraries(irvic_models PUBLIC irvic_env "${TORCH_LIBRARIES}")
+target_link_libraries(irvic_models PUBLIC irvic_env irvic_inference "${TORCH_LIBRARIES}")
 target_precompile_headers(irvic_models PRIVATE <torch/torch.h>)
 
-# The methods: the interface, the registry and the shared A2C pieces, then one
-# folder per method with its networks, actor policy, learner, the transfer
-# bonus its artifact serves, and its registry entry.
-add_library(irvic_methods STATIC
-  methods/a2c.cpp
+# The actors' side of every method, torch-free: the interface, the registry,
+# and in each method folder its actor policy, registry entry and the transfer
+# bonus its artifact serves (on the Eigen forwards above).
+add_library(irvic_method_actors STATIC
   methods/method.cpp
   methods/registry.cpp
-  methods/goal/goal_a2c.cpp
+  methods/goal/goal_actor_policy.cpp
   methods/goal/goal_entry.cpp
-  methods/goal/goal_policy_net.cpp
-  methods/infobot/infobot.cpp
+  methods/infobot/infobot_actor_policy.cpp
   methods/infobot/infobot_bonus.cpp
   methods/infobot/infobot_entry.cpp
-  methods/infobot/infobot_net.cpp
+  methods/options/option_actor_policy.cpp
   methods/options/option_bonus_models.cpp
+  methods/options/options_entry.cpp
+)
+target_link_libraries(irvic_method_actors PUBLIC irvic_inference irvic_config irvic_rollout irvic_bonus)
+
+# The learners' side (torch): the learner registry and the shared A2C pieces,
+# then in each method folder its networks, learner and learner entry.
+add_library(irvic_methods STATIC
+  methods/a2c.cpp
+  methods/learner_registry.cpp
+  methods/goal/goal_a2c.cpp
+  methods/goal/goal_learner_entry.cpp
+  methods/goal/goal_policy_net.cpp
+  methods/infobot/infobot.cpp
+  methods/infobot/infobot_learner_entry.cpp
+  methods/infobot/infobot_net.cpp
   methods/options/option_discovery.cpp
   methods/options/option_nets.cpp
   methods/options/option_schedules.cpp
-  methods/options/options_entry.cpp
+  methods/options/options_learner_entry.cpp
   methods/options/random_network.cpp
 )
-target_link_libraries(irvic_methods PUBLIC irvic_models irvic_config irvic_rollout irvic_bonus irvic_inference)
+target_link_libraries(irvic_methods PUBLIC irvic_models irvic_method_actors)
 target_precompile_headers(irvic_methods PRIVATE <torch/torch.h>)
 
-# Envs + actor policy + rollout: how every process samples (torch only through irvic_methods).
+# Envs + actor policy + rollout: how every process samples (no torch).
 add_library(irvic_sampling STATIC sampling/rollout_recorder.cpp sampling/sampler.cpp)
-target_link_libraries(irvic_sampling PUBLIC irvic_methods irvic_env irvic_rollout irvic_config)
+target_link_libraries(irvic_sampling PUBLIC irvic_method_actors irvic_env irvic_rollout irvic_config)

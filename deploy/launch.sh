@@ -59,12 +59,8 @@ if [ "$slurm" = 1 ]; then
   [ "${#actor_nodes[@]}" -ge 1 ] || actor_nodes=("${nodes[0]}")
   if [ -z "$url" ]; then
     # ZeroMQ binds to an address, not a host name: this node's, as the other
-    # nodes resolve it; not a loopback one (Debian maps the host name to
-    # 127.0.1.1 in /etc/hosts) unless there is nothing else.
-    address="$(getent ahostsv4 "${nodes[0]}" | awk '$1 !~ /^127\./ {print $1; exit}')"
-    [ -n "$address" ] || address="$(hostname -I 2> /dev/null | awk '{print $1}')"
-    [ -n "$address" ] || address="$(getent ahostsv4 "${nodes[0]}" | awk 'NR == 1 {print $1}')"
-    [ -n "$address" ] || { echo "launch.sh: cannot resolve this node's name ${nodes[0]} to an address" >&2; exit 2; }
+    # nodes resolve it.
+    address="$(bash "$root/deploy/node_address.sh" "${nodes[0]}")" || exit 2
     url="tcp://$address:*"
   fi
   [ -n "$curve_dir" ] || curve_dir="$run_dir/keys"

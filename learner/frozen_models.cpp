@@ -8,6 +8,7 @@
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
 #include "common/env/vector_env.h"
+#include "common/methods/learner_registry.h"
 #include "common/methods/options/random_network.h"
 #include "common/methods/registry.h"
 #include "common/sampling/sampler.h"
@@ -65,7 +66,8 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       if (m.source.method().method_case() != source.method) {
         throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " + source.label + " run");
       }
-      if (!source.frozen_state) {
+      const methods::LearnerEntry& learner_side = methods::learner_entry(source.method);
+      if (!learner_side.frozen_state) {
         throw std::logic_error(std::string("the ") + source.label + " method serves no bonus");
       }
       std::string path;
@@ -73,7 +75,7 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       if (!ckpt) throw std::runtime_error("method.goal.bonus.pretrained_run: no readable checkpoint in " + artifact_dir);
       m.signature = ckpt->model_signature;
       m.parameters = std::move(ckpt->parameters);
-      m.state = source.frozen_state(m.source, ckpt->method_state);
+      m.state = learner_side.frozen_state(m.source, ckpt->method_state);
       model = std::move(m);
       break;
     }

@@ -11,6 +11,7 @@
 #include "common/config/run_config.h"
 #include "common/env/random.h"
 #include "common/env/seed_streams.h"
+#include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/system/clock.h"
 #include "common/wire/checkpoint_codec.h"

@@ -118,10 +118,15 @@ add_test(NAME netns.learner_and_actors_in_separate_namespaces
     "${PROJECT_SOURCE_DIR}")
 set_tests_properties(netns.learner_and_actors_in_separate_namespaces PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
-# deploy/slurm/irvic.sbatch on a single-node SLURM the test configures and
+# deploy/slurm/irvic.sbatch and irvic_data_parallel.sbatch on a single-node SLURM the test configures and
 # starts itself. Needs root and Debian's SLURM + munge: skipped (77) without.
-add_test(NAME slurm.sbatch_runs_learner_and_actors_and_restarts_a_dead_one
+add_test(NAME slurm.sbatch_runs_learner_and_actors_restarts_a_dead_one_and_runs_data_parallel_learners
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/integration/slurm_test.sh" "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
     "${PROJECT_SOURCE_DIR}")
-set_tests_properties(slurm.sbatch_runs_learner_and_actors_and_restarts_a_dead_one PROPERTIES
+set_tests_properties(slurm.sbatch_runs_learner_and_actors_restarts_a_dead_one_and_runs_data_parallel_learners PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Actors run without LibTorch (small, quick to start): the actor binary must
+# not link it, nor Gloo.
+add_test(NAME ActorBinaryLinksNoTorch
+  COMMAND sh -c "ldd \"$1\" > /dev/null && ! ldd \"$1\" | grep -E 'libtorch|libc10|libgloo'" sh $<TARGET_FILE:irvic-actor>)

@@ -1,5 +1,7 @@
 #include "common/inference/conv_trunk.h"
 
+#include <utility>
+
 namespace irvic::inference {
 
 ConvTrunk::ConvTrunk(int in_channels, int view_size, int out_features)
@@ -21,6 +23,13 @@ void ConvTrunk::read(ParameterReader& reader) {
     for (int64_t p = 0; p < P; ++p) fc_.weight.col(p * C + c) = fc.weight.col(c * P + p);
   }
   fc_.bias = fc.bias;
+}
+
+void ConvTrunk::describe(SignatureBuilder& signature, const std::string& name) const {
+  for (const auto& [conv, label] : {std::pair{&conv1_, ".conv1"}, {&conv2_, ".conv2"}, {&conv3_, ".conv3"}}) {
+    signature.conv(name + label, conv->in_channels(), conv->out_channels(), conv->kernel());
+  }
+  signature.linear(name + ".fc", static_cast<int64_t>(conv3_.out_channels()) * conv3_.positions(), out_features_);
 }
 
 void ConvTrunk::forward(const float* image, int64_t n, int64_t stride, Matrix& y) {

@@ -2,6 +2,7 @@
 // models::ConvTrunk's forward in Eigen: conv 3x3 (16, pad 1) -> ReLU -> conv
 // 2x2 (32) -> ReLU -> conv 2x2 (64) -> ReLU -> flatten -> Linear(out).
 #include <cstdint>
+#include <string>
 
 #include "common/inference/layers.h"
 
@@ -12,6 +13,8 @@ class ConvTrunk {
   ConvTrunk() = default;
   ConvTrunk(int in_channels, int view_size, int out_features);
   void read(ParameterReader& reader);
+  // Its parameters as models::ConvTrunk registers them under `name`.
+  void describe(SignatureBuilder& signature, const std::string& name) const;
   // N images [in_channels, V, V] channel-major, env b's at image + b * stride
   // -> y [N, out_features]
   void forward(const float* image, int64_t n, int64_t stride, Matrix& y);

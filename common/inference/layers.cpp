@@ -7,6 +7,29 @@
 
 namespace irvic::inference {
 
+void SignatureBuilder::parameter(const std::string& name, const std::vector<int64_t>& shape) {
+  signature_ += name + "[";
+  for (size_t i = 0; i < shape.size(); ++i) signature_ += (i ? ", " : "") + std::to_string(shape[i]);
+  signature_ += "];";
+}
+
+void SignatureBuilder::linear(const std::string& name, int64_t in, int64_t out) {
+  parameter(name + ".weight", {out, in});
+  parameter(name + ".bias", {out});
+}
+
+void SignatureBuilder::conv(const std::string& name, int64_t in, int64_t out, int64_t kernel) {
+  parameter(name + ".weight", {out, in, kernel, kernel});
+  parameter(name + ".bias", {out});
+}
+
+void SignatureBuilder::gru(const std::string& name, int64_t in, int64_t hidden) {
+  parameter(name + ".weight_ih", {3 * hidden, in});
+  parameter(name + ".weight_hh", {3 * hidden, hidden});
+  parameter(name + ".bias_ih", {3 * hidden});
+  parameter(name + ".bias_hh", {3 * hidden});
+}
+
 const float* ParameterReader::take(int64_t n) {
   if (offset_ + n > size_) {
     throw std::invalid_argument(network_ + ": the parameter vector has " + std::to_string(size_) +
@@ -137,6 +160,11 @@ void GruCell::step(const Matrix& x, Matrix& h) {
 
 void softplus_std(Matrix& x) {
   x = x.unaryExpr([](float v) { return (v > 20.0f ? v : std::log1p(std::exp(v))) + 1e-6f; });
+}
+
+Eigen::VectorXf kl_to_standard_normal(const Matrix& mu, const Matrix& sigma) {
+  const auto var = sigma.array().square();
+  return (0.5f * (mu.array().square() + var - 1.0f - var.log())).rowwise().sum();
 }
 
 void log_softmax_rows(Matrix& x) {

@@ -16,6 +16,24 @@ using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMa
 using RowVector = Eigen::Matrix<float, 1, Eigen::Dynamic>;
 using ConstMatrixMap = Eigen::Map<const Matrix>;
 
+// FlatParameters' signature of a torch module ("name[d0, d1];" for every
+// parameter in registration order), written without torch, so that an actor
+// checks the learner's layout against the network it runs.
+class SignatureBuilder {
+ public:
+  void parameter(const std::string& name, const std::vector<int64_t>& shape);
+  // torch::nn::Linear: weight [out, in], bias [out].
+  void linear(const std::string& name, int64_t in, int64_t out);
+  // torch::nn::Conv2d: weight [out, in, kernel, kernel], bias [out].
+  void conv(const std::string& name, int64_t in, int64_t out, int64_t kernel);
+  // models::Gru: weight_ih [3H, in], weight_hh [3H, H], bias_ih, bias_hh [3H].
+  void gru(const std::string& name, int64_t in, int64_t hidden);
+  const std::string& str() const { return signature_; }
+
+ private:
+  std::string signature_;
+};
+
 // Reads consecutive tensors out of a flat parameter vector in the order a
 // torch module registered them (FlatParameters' order).
 class ParameterReader {
@@ -64,6 +82,8 @@ class Conv2d {
   void forward(const float* x, int64_t n, int64_t stride, Matrix& y);
   int out_side() const { return out_side_; }
   int out_channels() const { return out_channels_; }
+  int in_channels() const { return in_channels_; }
+  int kernel() const { return kernel_; }
   int positions() const { return out_side_ * out_side_; }
 
  private:
@@ -88,6 +108,9 @@ class GruCell {
   Linear input_, recurrent_;
   Matrix gi_, gh_, z_, n_;  // gate pre-activations, update gate, candidate state
 };
+
+// Row i: KL(N(mu_i, diag sigma_i^2) || N(0, I)), summed over the columns.
+Eigen::VectorXf kl_to_standard_normal(const Matrix& mu, const Matrix& sigma);
 
 // Row-wise log-softmax in place.
 void log_softmax_rows(Matrix& x);

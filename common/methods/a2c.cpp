@@ -8,6 +8,11 @@
 
 namespace irvic::methods {
 
+int seed_torch(uint64_t seed) {
+  torch::manual_seed(seed);
+  return 0;
+}
+
 torch::Tensor gae(const torch::Tensor& rewards, const torch::Tensor& values, const torch::Tensor& dones, double gamma,
                   double lambda) {
   torch::NoGradGuard no_grad;

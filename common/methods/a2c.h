@@ -16,6 +16,10 @@
 
 namespace irvic::methods {
 
+// Seeds torch (returns 0, so that a learner's first member can seed before
+// its networks are built).
+int seed_torch(uint64_t seed);
+
 // A rollout field as a tensor of `shape`, without a copy (the rollout must
 // outlive it).
 torch::Tensor field_tensor(const rollout::Rollout& r, const std::string& name, torch::ScalarType type,

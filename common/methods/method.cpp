@@ -1,7 +1,5 @@
 #include "common/methods/method.h"
 
-#include <torch/torch.h>
-
 #include "common/config/run_config.h"
 
 namespace irvic::methods {
@@ -13,11 +11,6 @@ env::ObservationLayout observation_layout(const proto::RunConfig& config) {
 models::GruInit gru_init(const proto::RunConfig& config) {
   return config.networks().gru_init() == proto::NetworksConfig::ORTHOGONAL ? models::GruInit::Orthogonal
                                                                           : models::GruInit::Uniform;
-}
-
-int seed_torch(uint64_t seed) {
-  torch::manual_seed(seed);
-  return 0;
 }
 
 }  // namespace irvic::methods

@@ -93,20 +93,16 @@ class LearnerMethod {
   }
 };
 
-// For method implementations: the observation layout of a run's env, and
-// torch's seed (returns 0, so that a first member can seed before the
-// networks are built).
+// For method implementations: the observation layout of a run's env.
 env::ObservationLayout observation_layout(const proto::RunConfig& config);
-int seed_torch(uint64_t seed);
 // networks.gru_init: how a learner initializes its GRUs (actors load theirs).
 models::GruInit gru_init(const proto::RunConfig& config);
 
 // Through the method's registry entry (common/methods/registry.h).
 // `frozen`: the model behind a transfer run's exploration bonus, as the
-// learner served it (nullptr when there is none).
+// learner served it (nullptr when there is none). Torch-free; the learner's
+// make_learner_method is in common/methods/learner_registry.h.
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                const bonus::FrozenModel* frozen = nullptr);
-// `group`: the run's other data-parallel learners (nullptr: one learner).
-std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config, LearnerGroup* group = nullptr);
 
 }  // namespace irvic::methods

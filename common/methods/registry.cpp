@@ -24,10 +24,6 @@ std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, i
   return method_entry(config.method().method_case()).make_actor_policy(config, num_envs, seed, frozen);
 }
 
-std::unique_ptr<LearnerMethod> make_learner_method(const proto::RunConfig& config, LearnerGroup* group) {
-  return method_entry(config.method().method_case()).make_learner(config, group);
-}
-
 proto::MethodConfig::MethodCase bonus_source_method(proto::BonusConfig::Kind kind) {
   switch (kind) {
     case proto::BonusConfig::IRVIC:

@@ -1,13 +1,15 @@
 #pragma once
 // The method registry: the only list of the methods. Each folder under
-// common/methods/ (goal/, options/, infobot/) defines its entry in
-// <folder>/<name>_entry.cpp; its torch-free config validation is beside it
-// (<folder>/<name>_config.cpp, declared in method_configs.h and dispatched by
-// validate_method_config). Adding a method: a oneof case in
-// proto/irvic/config.proto, a folder with its networks, actor policy, learner,
-// validation and entry, the entry's declaration here and a case in
-// method_entry (ARCHITECTURE.md section 4, "A method"). The bonus models stay
-// in namespace irvic::bonus, wherever their folder.
+// common/methods/ (goal/, options/, infobot/) defines two entries: what an
+// actor builds, torch-free, in <folder>/<name>_entry.cpp (here), and what a
+// learner builds, in <folder>/<name>_learner_entry.cpp (learner_registry.h).
+// Its torch-free config validation is beside them (<folder>/<name>_config.cpp,
+// declared in method_configs.h and dispatched by validate_method_config).
+// Adding a method: a oneof case in proto/irvic/config.proto, a folder with its
+// networks, actor policy, learner, validation and entries, the entries'
+// declarations and a case in method_entry and learner_entry (ARCHITECTURE.md
+// section 4, "A method"). The bonus models stay in namespace irvic::bonus,
+// wherever their folder.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -20,19 +22,17 @@
 
 namespace irvic::methods {
 
+// The actor's side of a method: no torch, so actor processes run without it.
 struct MethodEntry {
   proto::MethodConfig::MethodCase method;
   const char* label;  // in messages: "goal", "option-discovery", "InfoBot"
   std::unique_ptr<ActorPolicy> (*make_actor_policy)(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                     const bonus::FrozenModel* frozen);
-  std::unique_ptr<LearnerMethod> (*make_learner)(const proto::RunConfig& config, LearnerGroup* group);
-  // For a method whose artifact serves a transfer bonus (both nullptr
-  // otherwise; bonus_source_method names only methods that have them):
-  // what the frozen model carries beside the artifact checkpoint's parameters
-  // (e.g. the option count K), from that checkpoint's method state...
-  std::vector<NamedArray> (*frozen_state)(const proto::RunConfig& source, const MethodState& state);
-  // ...and b(s) of the bonus `config` from such a frozen model; the model's
-  // constructor refuses a model of another method or view.
+  // For a method whose artifact serves a transfer bonus (nullptr otherwise;
+  // bonus_source_method names only methods that have one): b(s) of the bonus
+  // `config` from the frozen model the learner made of that artifact
+  // (LearnerEntry::frozen_state); the model's constructor refuses a model of
+  // another method or view.
   std::unique_ptr<bonus::StateBonusModel> (*make_state_bonus)(const proto::BonusConfig& config,
                                                               const bonus::FrozenModel& frozen,
                                                               const env::ObservationLayout& layout);

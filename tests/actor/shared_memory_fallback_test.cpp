@@ -1,7 +1,7 @@
 // An actor facing a scripted learner: it reads parameters from the learner's
-// shared memory when it can, and when a notice names a version it cannot
-// read there, it falls back to the socket for good instead of sampling with
-// values it could not check.
+// shared memory when it can, once a rollout needs them (a credit), and when a
+// notice names a version it cannot read there, it falls back to the socket for
+// good instead of sampling with values it could not check.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,6 +9,7 @@
 
 #include "actor/actor.h"
 #include "common/config/run_config.h"
+#include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
@@ -86,6 +87,13 @@ class ScriptedLearner {
     server_.send(peer_, wire::encode_envelope(e));
   }
 
+  void credit(uint32_t count, uint64_t min_version) {
+    proto::Envelope e = wire::make_envelope(kRunId);
+    e.mutable_credit()->set_count(count);
+    e.mutable_credit()->set_min_version(min_version);
+    server_.send(peer_, wire::encode_envelope(e));
+  }
+
   // A message from another run (its run id), which the actor must drop.
   void foreign_heartbeat() {
     proto::Envelope e = wire::make_envelope("another-run");
@@ -117,19 +125,20 @@ TEST(ActorSharedMemoryTest, ReadsNoticesFromTheSegmentAndFallsBackToTheSocketWhe
   const proto::Envelope hb = learner.next(proto::Envelope::kHeartbeat);
   EXPECT_EQ(hb.heartbeat().shared_parameters_token(), learner.shared().token()) << "it opened the segment";
 
-  // A version that is in the segment is taken from there: the heartbeat reports it.
+  // A version that is in the segment is taken from there when a credit asks
+  // for it: the rollout is sampled with it.
   learner.shared().publish(1, learner.parameters());
   learner.notice(1);
-  bool loaded = false;
-  for (int i = 0; i < 50 && !loaded; ++i) {
-    const proto::Envelope h = learner.next(proto::Envelope::kHeartbeat);
-    loaded = h.heartbeat().param_version() == 1;
-  }
-  EXPECT_TRUE(loaded) << "version 1 was loaded from shared memory";
+  learner.credit(1, 1);
+  EXPECT_EQ(learner.next(proto::Envelope::kRollout).rollout().param_version(), 1u)
+      << "version 1 was loaded from shared memory";
 
-  // Version 3 was never written: the actor says hello again, and after the
-  // new welcome it no longer claims the segment.
+  // Version 3 was never written. Without a credit the actor does not read it;
+  // with one it says hello again, and after the new welcome it no longer
+  // claims the segment.
   learner.notice(3);
+  EXPECT_FALSE(learner.poll_for(proto::Envelope::kHello, 300)) << "a notice is read only when a rollout needs it";
+  learner.credit(1, 3);
   learner.next(proto::Envelope::kHello);
   learner.welcome();
   const proto::Envelope after = learner.next(proto::Envelope::kHeartbeat);

@@ -3,7 +3,9 @@
 # a slurm.conf of its own (its own ports and state dir), starts munged if it
 # is not running, slurmctld and slurmd, submits the job (learner + 2 actors
 # with srun, CURVE keys in the run dir), kills an actor mid-run and checks
-# that the launcher restarted it and the run finished. Needs root and
+# that the launcher restarted it and the run finished; then runs two
+# data-parallel learners as one job (deploy/slurm/irvic_data_parallel.sbatch,
+# one task each) to the end of their budget. Needs root and
 # Debian's slurmctld, slurmd, slurm-client and munge (deploy/setup.sh
 # installs them): exits 77 (skipped) without.
 #   slurm_test.sh BIN_DIR SOURCE_DIR
@@ -14,7 +16,8 @@ skip() { echo "SKIPPED: $*"; rm -rf "${dir:-}"; exit 77; }
 dir="$(mktemp -d)"
 fail() {
   echo "FAILED: $*"
-  for f in "$dir/job.out" "$dir/run/learner.log" "$dir/slurmctld.log" "$dir/slurmd.log"; do
+  for f in "$dir/job.out" "$dir/run/learner.log" "$dir/dp.out" "$dir/dp/rank-0/learner.log" "$dir/dp/rank-1/learner.log" \
+    "$dir/slurmctld.log" "$dir/slurmd.log"; do
     [ -f "$f" ] && { echo "--- $f"; tail -n 15 "$f"; }
   done
   exit 1
@@ -102,4 +105,17 @@ grep -q "SLURM job $job: learner on $node" "$dir/job.out" || fail "the job did n
 grep -q "actor 1 died (exit .*); restarting it" "$dir/job.out" || fail "the killed actor was not restarted"
 joins=$(grep -c "joined from" "$run/learner.log")
 [ "$joins" -ge 3 ] || fail "$joins actor joins (2 and the restarted one expected)"
-echo "PASSED: job $job, learner at $endpoint with CURVE, actor 1 killed and restarted ($joins joins), run finished"
+
+dp="$dir/dp"
+IRVIC_BIN="$bin" IRVIC_ROOT="$src" sbatch --parsable --wait --nodes=1 --ntasks=2 --output="$dir/dp.out" \
+  "$src/deploy/slurm/irvic_data_parallel.sbatch" configs/goal_multiroom_n2s4.pbtxt --actors 1 --run-dir "$dp" \
+  --port $((port + 10)) --set runtime.total_env_steps=100000 > "$dir/dp_sbatch.out" 2>&1 ||
+  fail "the data-parallel job failed: $(cat "$dir/dp_sbatch.out")"
+dp_job="$(head -n 1 "$dir/dp_sbatch.out")"
+grep -q "SLURM job $dp_job: 2 learners x 1 actors" "$dir/dp.out" || fail "the data-parallel job did not start its two learners"
+[ -f "$dp/rank-0/done.json" ] || fail "no done.json in rank 0's run dir: the data-parallel run did not finish"
+head -n 1 "$dp/rank-0/metrics.csv" | grep -q collective_ms || fail "rank 0's metrics have no collective_ms: not a data-parallel run"
+[ ! -f "$dp/rank-1/metrics.csv" ] || fail "rank 1 wrote metrics.csv: rank 0 is the run's one writer"
+grep -q "^1: " "$dir/dp.out" || fail "no output from task 1 of the data-parallel job"
+echo "PASSED: job $job, learner at $endpoint with CURVE, actor 1 killed and restarted ($joins joins), run finished;" \
+  "data-parallel job $dp_job: 2 learners, one task each, finished"

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/config/run_config.h"
+#include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/sampling/sampler.h"
 #include "common/wire/rollout_codec.h"

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/wire/checkpoint_codec.h"
 #include "tests/learner/goal_rollouts.h"

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "common/methods/learner_registry.h"
 #include "common/methods/registry.h"
 
 using namespace irvic;
@@ -12,9 +13,11 @@ TEST(MethodRegistryTest, EveryMethodCaseHasItsOwnEntryAndNoneChosenIsAnError) {
   for (const auto method : {proto::MethodConfig::kGoal, proto::MethodConfig::kOptions, proto::MethodConfig::kInfobot}) {
     EXPECT_EQ(methods::method_entry(method).method, method);
     EXPECT_NE(methods::method_entry(method).make_actor_policy, nullptr);
-    EXPECT_NE(methods::method_entry(method).make_learner, nullptr);
+    EXPECT_EQ(methods::learner_entry(method).method, method);
+    EXPECT_NE(methods::learner_entry(method).make_learner, nullptr);
   }
   EXPECT_THROW(methods::method_entry(proto::MethodConfig::METHOD_NOT_SET), std::invalid_argument);
+  EXPECT_THROW(methods::learner_entry(proto::MethodConfig::METHOD_NOT_SET), std::invalid_argument);
 }
 
 TEST(MethodRegistryTest, EachModelBonusKindNamesAMethodThatServesIt) {
@@ -28,10 +31,11 @@ TEST(MethodRegistryTest, EachModelBonusKindNamesAMethodThatServesIt) {
     const auto source = methods::bonus_source_method(static_cast<BonusConfig::Kind>(k));
     if (source == proto::MethodConfig::METHOD_NOT_SET) continue;
     const auto& entry = methods::method_entry(source);
-    EXPECT_NE(entry.frozen_state, nullptr) << entry.label;
+    EXPECT_NE(methods::learner_entry(source).frozen_state, nullptr) << entry.label;
     EXPECT_NE(entry.make_state_bonus, nullptr) << entry.label;
   }
   EXPECT_EQ(methods::method_entry(proto::MethodConfig::kGoal).make_state_bonus, nullptr);
+  EXPECT_EQ(methods::learner_entry(proto::MethodConfig::kGoal).frozen_state, nullptr);
 }
 
 TEST(MethodRegistryTest, AKindWithoutAModelNeedsNoFrozenModelAndAModelKindRefusesNone) {

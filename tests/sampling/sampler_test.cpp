@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "common/config/run_config.h"
+#include "common/methods/learner_registry.h"
 
 using namespace irvic;
 namespace field = rollout::field;

@@ -2,8 +2,10 @@
 //   learner: A2C updates of the goal policy on synthetic batches, alone and
 //            with the per-update intake work (rollout decode + validation,
 //            batch assembly with observation encoding, parameter encoding);
-//   actor:   sampling (envs + batched inference + rollout recording) and the
-//            rollout encoding, without the network.
+//   actor:   sampling (envs + batched inference + rollout recording, and the
+//            exploration bonus: a transfer config's frozen model is loaded as
+//            the learner serves it) and the rollout encoding, without the
+//            network.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "common/config/run_config.h"
+#include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/models/threads.h"
 #include "common/sampling/sampler.h"
@@ -20,6 +23,7 @@
 #include "common/wire/parameters_codec.h"
 #include "common/wire/rollout_codec.h"
 #include "learner/batcher.h"
+#include "learner/frozen_models.h"
 
 using namespace irvic;
 using Clock = std::chrono::steady_clock;
@@ -28,13 +32,15 @@ namespace {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-sampling::Sampler make_sampler(const proto::RunConfig& cfg, int envs, uint64_t seed) {
+sampling::Sampler make_sampler(const proto::RunConfig& cfg, int envs, uint64_t seed,
+                               const bonus::FrozenModel* frozen) {
   sampling::SamplerOptions so;
   so.num_envs = envs;
   so.layouts = config::layout_choice(cfg);
   so.env_seed = seed;
   so.policy_seed = seed;
   so.rollout_steps = cfg.a2c().rollout_steps();
+  so.frozen_model = frozen;
   return sampling::Sampler(cfg, so);
 }
 
@@ -74,7 +80,8 @@ int run(int argc, char** argv) {
   const int rollouts_per_batch = (B + M - 1) / M;
 
   // Real rollouts from an actor form the synthetic batches.
-  sampling::Sampler a = make_sampler(cfg, M, 1);
+  const auto frozen = learner::load_frozen_model(cfg);
+  sampling::Sampler a = make_sampler(cfg, M, 1, frozen ? &*frozen : nullptr);
   auto learner_method = methods::make_learner_method(cfg);
   a.policy().set_parameters(
       {0, learner_method->parameters(), learner_method->parameter_count(), learner_method->actor_state()});

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "common/config/run_config.h"
+#include "common/methods/learner_registry.h"
 #include "common/models/threads.h"
 #include "learner/checkpoints.h"
 #include "learner/evaluator.h"

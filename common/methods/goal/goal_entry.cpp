@@ -1,6 +1,7 @@
-// The goal-conditioned A2C of transfer (shared/design/algorithm.md section 4):
-// its artifact is the transfer policy itself, no bonus source.
-#include "common/methods/goal/goal_a2c.h"
+// The goal-conditioned A2C of transfer (shared/design/algorithm.md section 4),
+// the actor's side: its artifact is the transfer policy itself, no bonus
+// source.
+#include "common/methods/goal/goal_actor_policy.h"
 #include "common/methods/registry.h"
 
 namespace irvic::methods {
@@ -13,10 +14,6 @@ const MethodEntry& goal_entry() {
          const bonus::FrozenModel* frozen) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<GoalActorPolicy>(config, num_envs, seed, frozen);
       },
-      [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
-        return std::make_unique<GoalLearner>(config, group);
-      },
-      nullptr,
       nullptr,
   };
   return entry;

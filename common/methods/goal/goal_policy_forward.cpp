@@ -13,6 +13,17 @@ GoalPolicyForward::GoalPolicyForward(const env::ObservationLayout& layout, int h
   if (conv_trunk) trunk_ = ConvTrunk(env::kCellChannels, layout.view_size, hidden);
 }
 
+std::string GoalPolicyForward::signature() const {
+  SignatureBuilder s;
+  if (conv_trunk_) trunk_.describe(s, "trunk");
+  s.gru("gru", view_features_ + env::kNumDirections + 2, hidden_);
+  s.linear("actor_hidden", hidden_, kActorHidden);
+  s.linear("actor_out", kActorHidden, env::kNumActions);
+  s.linear("critic_hidden", hidden_, kActorHidden);
+  s.linear("critic_out", kActorHidden, 1);
+  return s.str();
+}
+
 void GoalPolicyForward::load(const float* flat, int64_t n) {
   ParameterReader reader(flat, n, "goal policy");
   if (conv_trunk_) trunk_.read(reader);

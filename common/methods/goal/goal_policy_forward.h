@@ -4,6 +4,7 @@
 // log pi, in Eigen, from the same flat parameters the learner sends. The
 // critic is the learner's alone; its parameters are skipped.
 #include <cstdint>
+#include <string>
 
 #include "common/env/encoding.h"
 #include "common/inference/conv_trunk.h"
@@ -15,6 +16,8 @@ class GoalPolicyForward {
  public:
   // conv_trunk: GoalPolicyInput::ConvTrunk (else Flat).
   GoalPolicyForward(const env::ObservationLayout& layout, int hidden, bool conv_trunk);
+  // GoalPolicyNet's FlatParameters signature (its critic included).
+  std::string signature() const;
   // flat: GoalPolicyNet's FlatParameters values (n floats, checked).
   void load(const float* flat, int64_t n);
   // obs [N, layout.size]; h [N, hidden], advanced one step in place;

@@ -3,46 +3,20 @@
 // the paper's Table 1): recurrent, goal through the bottleneck z only,
 // r_t = reward_scale * R_e - beta * KL_t - alpha * log pi, beta * KL_t also in
 // the loss, beta on a schedule of env steps. Its artifact is the frozen
-// encoder of the INFOBOT transfer bonus.
+// encoder of the INFOBOT transfer bonus. The learner's half; the actor's is
+// infobot_actor_policy.h.
 #include <torch/torch.h>
 
-#include "common/env/random.h"
-#include "common/methods/infobot/infobot_forward.h"
+#include "common/methods/infobot/infobot_actor_policy.h"
 #include "common/methods/infobot/infobot_net.h"
 #include "common/methods/method.h"
 #include "common/models/flat_parameters.h"
 
 namespace irvic::methods {
 
-namespace infobot_field {
-constexpr const char* kInitialState = "h0";  // f32 [M][hidden]: GRU state before step 0
-constexpr const char* kNoise = "eps";        // f32 [T][M][z]: reparameterization noise of z_t
-}  // namespace infobot_field
 
 // beta's weight after `env_steps` steps: 0 for the delay, then a linear ramp to 1.
 double infobot_beta_weight(const proto::InfoBotConfig& config, uint64_t env_steps);
-
-class InfoBotActorPolicy final : public ActorPolicy {
- public:
-  InfoBotActorPolicy(const proto::RunConfig& config, int num_envs, uint64_t seed);
-  std::vector<rollout::FieldSpec> extra_fields() const override;
-  std::string model_signature() const override;
-  void set_parameters(const ParameterView& params) override;
-  void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) override;
-  void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
-  void after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) override;
-
- private:
-  env::ObservationLayout layout_;
-  int num_envs_;
-  std::string signature_;
-  // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
-  // infobot_forward_test).
-  inference::InfoBotForward forward_;
-  inference::Matrix state_;      // [M, hidden]
-  inference::Matrix log_probs_;  // [M, kNumActions] of the last step
-  env::Rng rng_;
-};
 
 class InfoBotLearner final : public LearnerMethod {
  public:

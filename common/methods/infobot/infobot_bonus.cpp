@@ -1,72 +1,80 @@
 #include "common/methods/infobot/infobot_bonus.h"
 
-#include <cstring>
+#include <algorithm>
 #include <stdexcept>
 
 #include "common/config/run_config.h"
-#include "common/models/option_measures.h"
 
 namespace irvic::bonus {
-
-InfoBotBonus::InfoBotBonus(const FrozenModel& frozen, const env::ObservationLayout& layout) : layout_(layout) {
+namespace {
+const proto::InfoBotConfig& infobot_config(const FrozenModel& frozen) {
   if (!frozen.source.method().has_infobot()) {
     throw std::invalid_argument("the INFOBOT bonus needs an InfoBot pretraining run (its method is not infobot)");
   }
+  return frozen.source.method().infobot();
+}
+}  // namespace
+
+InfoBotBonus::InfoBotBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
+    : layout_(layout), forward_(layout, infobot_config(frozen).hidden(), infobot_config(frozen).z_dim()) {
   const int source_view = config::env_spec(frozen.source).view_size;
   if (source_view != layout.view_size) {
     throw std::invalid_argument("the frozen InfoBot was trained on a " + std::to_string(source_view) + "x" +
                                 std::to_string(source_view) + " view, this run uses " +
                                 std::to_string(layout.view_size) + "x" + std::to_string(layout.view_size));
   }
-  const auto& c = frozen.source.method().infobot();
-  net_ = models::InfoBotNet(layout, c.hidden(), c.z_dim());
-  params_ = std::make_unique<models::FlatParameters>(*net_);
-  if ("infobot:" + params_->signature() != frozen.signature) {
+  if ("infobot:" + forward_.signature() != frozen.signature) {
     throw std::invalid_argument("the frozen InfoBot's parameters do not match the network its config builds");
   }
-  params_->load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
-  for (auto& p : net_->parameters()) p.set_requires_grad(false);
+  forward_.load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
+}
+
+void InfoBotBonus::ensure_envs(int n) {
+  if (state_.rows() != n) state_ = inference::Matrix::Zero(n, forward_.hidden());
+}
+
+void InfoBotBonus::score(const float* obs, int k, const inference::Matrix& h, float* out) {
+  forward_.code(obs, k, h, mu_, sigma_);
+  const Eigen::VectorXf kl = inference::kl_to_standard_normal(mu_, sigma_);
+  std::copy(kl.data(), kl.data() + k, out);
 }
 
 void InfoBotBonus::start_episodes(const float* obs, const uint8_t* starting, int n) {
-  torch::InferenceMode inference;
-  if (!state_.defined() || state_.size(0) != n) state_ = torch::zeros({n, net_->hidden()});
-  std::vector<int64_t> rows;
+  ensure_envs(n);
+  std::vector<int> rows;
   for (int i = 0; i < n; ++i) {
     if (starting[i]) rows.push_back(i);
   }
   if (rows.empty()) return;
-  const auto index = torch::tensor(rows);
-  const auto x = torch::from_blob(const_cast<float*>(obs), {n, layout_.size}).index_select(0, index);
-  const auto h = net_->gru()->step(net_->features(x), torch::zeros({static_cast<int64_t>(rows.size()), net_->hidden()}));
-  state_.index_copy_(0, index, h);
+  const auto k = static_cast<int64_t>(rows.size());
+  rows_obs_.resize(static_cast<size_t>(k * layout_.size));
+  for (int64_t r = 0; r < k; ++r) {
+    std::copy_n(obs + static_cast<size_t>(rows[r]) * layout_.size, layout_.size, rows_obs_.data() + r * layout_.size);
+  }
+  rows_state_.setZero(k, forward_.hidden());
+  forward_.advance(rows_obs_.data(), k, rows_state_);
+  for (int64_t r = 0; r < k; ++r) state_.row(rows[r]) = rows_state_.row(r);
 }
 
 void InfoBotBonus::score_final(const float* obs, const int* env_index, int k, float* out) {
-  torch::InferenceMode inference;
   if (k == 0) return;
-  const auto rows = torch::from_blob(const_cast<int*>(env_index), {k}, torch::kInt32).to(torch::kLong);
-  const auto x = torch::from_blob(const_cast<float*>(obs), {k, layout_.size});
-  const auto h = net_->gru()->step(net_->features(x), state_.index_select(0, rows));
-  const auto kl = models::kl_to_standard_normal(net_->encode(h, net_->goal(x))).contiguous();
-  std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(k));
+  rows_state_.resize(k, forward_.hidden());
+  for (int r = 0; r < k; ++r) rows_state_.row(r) = state_.row(env_index[r]);
+  forward_.advance(obs, k, rows_state_);
+  score(obs, k, rows_state_, out);
 }
 
 void InfoBotBonus::reset_episodes(const uint8_t* starting, int n) {
-  torch::InferenceMode inference;
-  if (!state_.defined() || state_.size(0) != n) state_ = torch::zeros({n, net_->hidden()});
+  ensure_envs(n);
   for (int i = 0; i < n; ++i) {
-    if (starting[i]) state_[i].zero_();
+    if (starting[i]) state_.row(i).setZero();
   }
 }
 
 void InfoBotBonus::compute(const float* obs, int n, float* out) {
-  torch::InferenceMode inference;
-  if (!state_.defined() || state_.size(0) != n) state_ = torch::zeros({n, net_->hidden()});
-  const auto x = torch::from_blob(const_cast<float*>(obs), {n, layout_.size});
-  state_ = net_->gru()->step(net_->features(x), state_);
-  const auto kl = models::kl_to_standard_normal(net_->encode(state_, net_->goal(x))).contiguous();
-  std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
+  ensure_envs(n);
+  forward_.advance(obs, n, state_);
+  score(obs, n, state_, out);
 }
 
 }  // namespace irvic::bonus

@@ -1,13 +1,12 @@
 #pragma once
 // The InfoBot transfer bonus: KL(p(z | h_t, goal) || N(0, I)) of a frozen
-// InfoBot, whose recurrent state h_t runs over each env's episode.
-#include <torch/torch.h>
-
-#include <memory>
+// InfoBot, whose recurrent state h_t runs over each env's episode. In Eigen, on
+// the actors' InfoBot forward (torch-free; the LibTorch module's values within
+// 1e-5, pinned by infobot_bonus_test).
+#include <vector>
 
 #include "common/bonus/state_bonus.h"
-#include "common/methods/infobot/infobot_net.h"
-#include "common/models/flat_parameters.h"
+#include "common/methods/infobot/infobot_forward.h"
 
 namespace irvic::bonus {
 
@@ -20,10 +19,15 @@ class InfoBotBonus final : public StateBonusModel {
   void reset_episodes(const uint8_t* starting, int n) override;
 
  private:
+  void ensure_envs(int n);  // a zero state for each of n envs, once
+  // KL of the code of h [k, hidden] and obs [k][layout size] into out [k].
+  void score(const float* obs, int k, const inference::Matrix& h, float* out);
+
   env::ObservationLayout layout_;
-  models::InfoBotNet net_{nullptr};
-  std::unique_ptr<models::FlatParameters> params_;
-  torch::Tensor state_;  // [n, hidden]
+  inference::InfoBotForward forward_;
+  inference::Matrix state_;  // [n, hidden]
+  inference::Matrix rows_state_, mu_, sigma_;
+  std::vector<float> rows_obs_;
 };
 
 }  // namespace irvic::bonus

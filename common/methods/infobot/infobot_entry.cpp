@@ -1,6 +1,6 @@
-// InfoBot (Goyal et al. 2019): a goal policy with a goal bottleneck, whose
-// artifact serves the INFOBOT transfer bonus.
-#include "common/methods/infobot/infobot.h"
+// InfoBot (Goyal et al. 2019), the actor's side: a goal policy with a goal
+// bottleneck, whose artifact serves the INFOBOT transfer bonus.
+#include "common/methods/infobot/infobot_actor_policy.h"
 #include "common/methods/infobot/infobot_bonus.h"
 #include "common/methods/registry.h"
 
@@ -14,10 +14,6 @@ const MethodEntry& infobot_entry() {
          const bonus::FrozenModel*) -> std::unique_ptr<ActorPolicy> {
         return std::make_unique<InfoBotActorPolicy>(config, num_envs, seed);
       },
-      [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
-        return std::make_unique<InfoBotLearner>(config, group);
-      },
-      [](const proto::RunConfig&, const MethodState&) -> std::vector<NamedArray> { return {}; },
       [](const proto::BonusConfig&, const bonus::FrozenModel& frozen,
          const env::ObservationLayout& layout) -> std::unique_ptr<bonus::StateBonusModel> {
         return std::make_unique<bonus::InfoBotBonus>(frozen, layout);

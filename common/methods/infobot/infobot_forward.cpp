@@ -10,6 +10,20 @@ constexpr int kHeadWidth = 128;  // infobot_net.cpp's z-encoder and actor layers
 InfoBotForward::InfoBotForward(const env::ObservationLayout& layout, int hidden, int z_dim)
     : layout_(layout), hidden_(hidden), z_dim_(z_dim), trunk_(env::kCellChannels, layout.view_size, hidden) {}
 
+std::string InfoBotForward::signature() const {
+  SignatureBuilder s;
+  trunk_.describe(s, "trunk");
+  s.gru("gru", hidden_ + env::kNumDirections, hidden_);
+  s.linear("z_hidden", hidden_ + 2, kHeadWidth);
+  s.linear("mu", kHeadWidth, z_dim_);
+  s.linear("std", kHeadWidth, z_dim_);
+  s.linear("actor_hidden", hidden_ + z_dim_, kHeadWidth);
+  s.linear("actor_out", kHeadWidth, env::kNumActions);
+  s.linear("critic_hidden", hidden_ + z_dim_, kHeadWidth);
+  s.linear("critic_out", kHeadWidth, 1);
+  return s.str();
+}
+
 void InfoBotForward::load(const float* flat, int64_t n) {
   ParameterReader reader(flat, n, "InfoBot");
   trunk_.read(reader);
@@ -23,19 +37,27 @@ void InfoBotForward::load(const float* flat, int64_t n) {
   reader.finish();
 }
 
-void InfoBotForward::step(const float* obs, int64_t n, Matrix& h, const float* noise, Matrix& log_probs) {
+void InfoBotForward::advance(const float* obs, int64_t n, Matrix& h) {
   const ConstMatrixMap x(obs, n, layout_.size);
   trunk_.forward(obs + layout_.image_offset, n, layout_.size, trunk_out_);
   gru_in_.resize(n, hidden_ + env::kNumDirections);
   gru_in_ << trunk_out_, x.middleCols(layout_.direction_offset, env::kNumDirections);
   gru_.step(gru_in_, h);
+}
+
+void InfoBotForward::code(const float* obs, int64_t n, const Matrix& h, Matrix& mu, Matrix& sigma) {
   z_in_.resize(n, hidden_ + 2);
-  z_in_ << h, x.middleCols(layout_.goal_offset, 2);
+  z_in_ << h, ConstMatrixMap(obs, n, layout_.size).middleCols(layout_.goal_offset, 2);
   z_hidden_.forward(z_in_, u_);
   u_ = u_.array().tanh();
-  mu_.forward(u_, mu_out_);
-  std_.forward(u_, std_out_);
-  softplus_std(std_out_);
+  mu_.forward(u_, mu);
+  std_.forward(u_, sigma);
+  softplus_std(sigma);
+}
+
+void InfoBotForward::step(const float* obs, int64_t n, Matrix& h, const float* noise, Matrix& log_probs) {
+  advance(obs, n, h);
+  code(obs, n, h, mu_out_, std_out_);
   actor_in_.resize(n, hidden_ + z_dim_);
   actor_in_.leftCols(hidden_) = h;
   actor_in_.rightCols(z_dim_) = mu_out_.array() + std_out_.array() * ConstMatrixMap(noise, n, z_dim_).array();

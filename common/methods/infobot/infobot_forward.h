@@ -4,6 +4,7 @@
 // std) -> actor on [h_t, z_t], in Eigen, from the parameters the learner
 // broadcasts. The critic is the learner's alone; its parameters are skipped.
 #include <cstdint>
+#include <string>
 
 #include "common/env/encoding.h"
 #include "common/inference/conv_trunk.h"
@@ -14,11 +15,17 @@ namespace irvic::inference {
 class InfoBotForward {
  public:
   InfoBotForward(const env::ObservationLayout& layout, int hidden, int z_dim);
+  // InfoBotNet's FlatParameters signature (the critic included).
+  std::string signature() const;
   // flat: InfoBotNet's FlatParameters values (n floats, checked).
   void load(const float* flat, int64_t n);
   // obs [N, layout.size]; h [N, hidden], advanced one step in place; noise
   // [N, z_dim] (z = mu + sigma * noise); log_probs <- [N, kNumActions].
   void step(const float* obs, int64_t n, Matrix& h, const float* noise, Matrix& log_probs);
+  // The recurrent half of step(): h [N, hidden] advanced by obs in place.
+  void advance(const float* obs, int64_t n, Matrix& h);
+  // p(z | h, goal of obs): mu, sigma [N, z_dim].
+  void code(const float* obs, int64_t n, const Matrix& h, Matrix& mu, Matrix& sigma);
   int hidden() const { return hidden_; }
   int z_dim() const { return z_dim_; }
 

@@ -1,74 +1,72 @@
 #include "common/methods/options/option_bonus_models.h"
 
-#include <cstring>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "common/bonus/memoized_bonus.h"
 #include "common/config/run_config.h"
-#include "common/models/option_measures.h"
+#include "common/env/geometry.h"
 
 namespace irvic::bonus {
-
-OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
-    : layout_(layout) {
+namespace {
+const proto::OptionConfig& option_config(const FrozenModel& frozen) {
   if (!frozen.source.method().has_options()) {
     throw std::invalid_argument("the frozen model is not an option-discovery model (its run's method is not options)");
   }
-  const auto& oc = frozen.source.method().options();
+  return frozen.source.method().options();
+}
+}  // namespace
+
+OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
+    : layout_(layout),
+      num_options_(frozen_option_count(frozen)),
+      forward_(layout, option_config(frozen).hidden(), option_config(frozen).z_dim(),
+               option_config(frozen).max_options()) {
   const int source_view = config::env_spec(frozen.source).view_size;
   if (source_view != layout.view_size) {
     throw std::invalid_argument("the frozen encoder was trained on a " + std::to_string(source_view) + "x" +
                                 std::to_string(source_view) + " view, this run uses " +
                                 std::to_string(layout.view_size) + "x" + std::to_string(layout.view_size));
   }
-  max_options_ = oc.max_options();
-  num_options_ = frozen_option_count(frozen);
-  if (num_options_ > max_options_) throw std::invalid_argument("frozen model: more options than slots");
-  agent_ = models::OptionAgent(layout, oc.hidden(), oc.z_dim(), oc.max_options(), oc.policy_init_scale());
-  params_ = std::make_unique<models::FlatParameters>(*agent_);
-  if ("options:" + params_->signature() != frozen.signature) {
+  if (num_options_ > forward_.max_options()) throw std::invalid_argument("frozen model: more options than slots");
+  if ("options:" + forward_.signature() != frozen.signature) {
     throw std::invalid_argument("the frozen model's parameters (" + frozen.signature.substr(0, 60) +
                                 "...) do not match the network its config builds");
   }
-  params_->load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
-  for (auto& p : agent_->parameters()) p.set_requires_grad(false);
-  option_one_hots_ = torch::eye(num_options_);
+  forward_.load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
   for (const auto& a : frozen.state) {
     if (a.name == "bonus_scale" && a.values.size() == 1) scale_ = a.values[0];
   }
 }
 
-models::Gaussian OptionModelBonus::option_codes(const torch::Tensor& obs) {
-  const int64_t n = obs.size(0);
-  // The GRU input is [trunk(x), direction, one-hot omega]: the trunk runs once
-  // per observation and only the option slots differ.
-  const auto base = agent_->encoder->inputs(obs, torch::zeros({n, max_options_}));
-  const int64_t width = base.size(1);
-  auto inputs = base.unsqueeze(1).expand({n, num_options_, width}).clone();
-  inputs.narrow(2, width - max_options_, num_options_).add_(option_one_hots_);
-  const auto flat = inputs.view({n * num_options_, width});
-  const auto state = agent_->encoder->gru()->step(flat, torch::zeros({n * num_options_, agent_->encoder->hidden()}));
-  const models::Gaussian g = agent_->encoder->head(state);
-  return {g.mu.view({n, num_options_, -1}), g.sigma.view({n, num_options_, -1})};
-}
+void OptionModelBonus::option_codes(const float* obs, int n) { forward_.first_step_codes(obs, n, num_options_, mu_, sigma_); }
 
 void OptionInformationBonus::compute(const float* obs, int n, float* out) {
-  torch::InferenceMode inference;
-  const auto x = torch::from_blob(const_cast<float*>(obs), {n, layout_.size});
-  const auto kl = (scale_ * models::kl_to_standard_normal(option_codes(x)).mean(1)).contiguous();  // [n]
-  std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
+  option_codes(obs, n);
+  const Eigen::VectorXf kl = inference::kl_to_standard_normal(mu_, sigma_);  // [n * K]
+  for (int i = 0; i < n; ++i) out[i] = scale_ * kl.segment(static_cast<int64_t>(i) * num_options_, num_options_).mean();
 }
 
 void DiaynBonus::compute(const float* obs, int n, float* out) {
-  torch::InferenceMode inference;
-  const auto x = torch::from_blob(const_cast<float*>(obs), {n, layout_.size});
-  const auto z = option_codes(x).mu;  // [n, K, z]: DIAYN's z is deterministic
-  const auto features = agent_->policy->features(x);
-  const auto f = features.unsqueeze(1).expand({n, num_options_, features.size(1)}).reshape({n * num_options_, -1});
-  const auto log_pi =
-      torch::log_softmax(agent_->policy->logits(f, z.reshape({n * num_options_, -1})), -1).view({n, num_options_, -1});
-  const auto kl = (scale_ * models::kl_to_option_mixture(log_pi).mean(1)).contiguous();
-  std::memcpy(out, kl.data_ptr<float>(), sizeof(float) * static_cast<size_t>(n));
+  option_codes(obs, n);
+  forward_.policy_log_probs(obs, n, num_options_, mu_, log_pi_);  // DIAYN's z is deterministic: z = mu
+  const int K = num_options_;
+  const float log_k = std::log(static_cast<float>(K));
+  for (int i = 0; i < n; ++i) {
+    const auto log_pi = log_pi_.middleRows(static_cast<int64_t>(i) * K, K);  // [K, A]
+    // log of the mixture over options, (1/K) sum_omega pi(a | x, omega), per action.
+    Eigen::Matrix<float, 1, Eigen::Dynamic> log_mixture(log_pi.cols());
+    for (int64_t a = 0; a < log_pi.cols(); ++a) {
+      const float m = log_pi.col(a).maxCoeff();
+      log_mixture(a) = m + std::log((log_pi.col(a).array() - m).exp().sum()) - log_k;
+    }
+    double kl_sum = 0.0;
+    for (int omega = 0; omega < K; ++omega) {
+      kl_sum += (log_pi.row(omega).array().exp() * (log_pi.row(omega).array() - log_mixture.array())).sum();
+    }
+    out[i] = scale_ * static_cast<float>(kl_sum / K);
+  }
 }
 
 std::unique_ptr<StateBonusModel> make_option_bonus_model(const proto::BonusConfig& config, const FrozenModel& frozen,

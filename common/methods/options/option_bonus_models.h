@@ -5,29 +5,28 @@
 //   OptionInformationBonus  IR-VIC (and the random network): mean over the K
 //                           options of KL(p(z | omega, x) || N(0, I))
 //   DiaynBonus              mean over omega of KL(pi(. | x, omega) || mixture)
-#include <torch/torch.h>
-
+// In Eigen, on the actors' forward of the option agent (torch-free; the
+// LibTorch modules' values within 1e-5, pinned by option_bonus_models_test).
 #include <memory>
 
 #include "common/bonus/state_bonus.h"
-#include "common/methods/options/option_nets.h"
-#include "common/models/flat_parameters.h"
+#include "common/methods/options/option_agent_forward.h"
+#include "irvic/config.pb.h"
 
 namespace irvic::bonus {
 
 class OptionModelBonus : public StateBonusModel {
  protected:
   OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout);
-  // Encoder outputs for every (observation, option): Gaussian [n, K, z].
-  models::Gaussian option_codes(const torch::Tensor& obs);
+  // The encoder's Gaussian for every (observation, option) into mu_, sigma_:
+  // row i * K + omega, [n * K, z].
+  void option_codes(const float* obs, int n);
 
   env::ObservationLayout layout_;
-  int max_options_;
   int num_options_;
   float scale_ = 1.0f;  // the frozen model's "bonus_scale", 1 when it has none
-  torch::Tensor option_one_hots_;  // [K, K]: added to the option slots of the GRU input
-  models::OptionAgent agent_{nullptr};
-  std::unique_ptr<models::FlatParameters> params_;
+  inference::OptionAgentForward forward_;
+  inference::Matrix mu_, sigma_;
 };
 
 class OptionInformationBonus final : public OptionModelBonus {
@@ -41,6 +40,9 @@ class DiaynBonus final : public OptionModelBonus {
  public:
   DiaynBonus(const FrozenModel& frozen, const env::ObservationLayout& layout) : OptionModelBonus(frozen, layout) {}
   void compute(const float* obs, int n, float* out) override;
+
+ private:
+  inference::Matrix log_pi_;  // [n * K, kNumActions]
 };
 
 // The IRVIC, DIAYN or RANDOM_NETWORK bonus (config.kind()) from a frozen

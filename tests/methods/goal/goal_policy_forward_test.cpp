@@ -69,3 +69,14 @@ TEST(GoalPolicyForwardTest, ParametersOfAnotherSizeAreRefused) {
   EXPECT_NO_THROW(same.load(params.data(), params.size()));
   EXPECT_THROW(same.load(params.data(), params.size() - 1), std::invalid_argument);
 }
+
+TEST(GoalPolicyForwardTest, SignatureIsTheLibTorchModulesWithoutTorch) {
+  for (const int view : {3, 7}) {
+    for (const auto input : {models::GoalPolicyInput::ConvTrunk, models::GoalPolicyInput::Flat}) {
+      const env::ObservationLayout layout(view);
+      models::GoalPolicyNet net(layout, 64, input);
+      const inference::GoalPolicyForward forward(layout, 64, input == models::GoalPolicyInput::ConvTrunk);
+      EXPECT_EQ(forward.signature(), models::FlatParameters(*net).signature()) << "view " << view;
+    }
+  }
+}

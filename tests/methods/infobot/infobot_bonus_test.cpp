@@ -1,11 +1,15 @@
 // InfoBot: its beta schedule, and the transfer bonus of a frozen InfoBot whose
-// recurrent state runs over each episode and restarts with the next.
+// recurrent state runs over each episode and restarts with the next, in Eigen
+// against the LibTorch module.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/methods/infobot/infobot.h"
 #include "common/methods/infobot/infobot_bonus.h"
+#include "common/models/option_measures.h"
+#include "tests/methods/forward_comparison.h"
 
 using namespace irvic;
 
@@ -81,4 +85,61 @@ TEST(InfoBotBonus, RecurrentStateRestartsWithEachEpisode) {
   b.compute(second.data(), 2, fresh.data());
   EXPECT_FLOAT_EQ(used[1], fresh[1]) << "env 1 forgot its previous episode";
   EXPECT_NE(used[0], fresh[0]) << "env 0 carries its history on";
+}
+
+TEST(InfoBotBonus, EigenMatchesTheLibTorchModuleOverEpisodes) {
+  for (const int view : {3, 7}) {
+    SCOPED_TRACE("view " + std::to_string(view));
+    const env::ObservationLayout layout(view);
+    torch::manual_seed(6);
+    models::InfoBotNet net(layout, 16, 4);
+    models::FlatParameters flat(*net);
+    irvic::testing::perturb(flat);
+    bonus::FrozenModel frozen;
+    auto* c = frozen.source.mutable_method()->mutable_infobot();
+    c->set_hidden(16);
+    c->set_z_dim(4);
+    frozen.source.mutable_env()->set_view_size(view);
+    frozen.signature = "infobot:" + flat.signature();
+    frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+    bonus::InfoBotBonus b(frozen, layout);
+
+    torch::InferenceMode inference;
+    const int n = 5;
+    const auto kl = [&](const torch::Tensor& h, const torch::Tensor& x) {
+      return models::kl_to_standard_normal(net->encode(h, net->goal(x)));
+    };
+    auto x = irvic::testing::random_observations(layout, n);
+    const std::vector<uint8_t> all(n, 1);
+    b.start_episodes(x.data_ptr<float>(), all.data(), n);
+    auto h = net->gru()->step(net->features(x), torch::zeros({n, 16}));
+    std::vector<float> out(n);
+    for (int t = 0; t < 4; ++t) {
+      x = irvic::testing::random_observations(layout, n);
+      if (t == 2) {
+        // Envs 1 and 3 end their episodes at x and start the next at a fresh observation.
+        const std::vector<int> ending{1, 3};
+        const auto rows = torch::tensor({1, 3}, torch::kLong);
+        const auto final_obs = x.index_select(0, rows).contiguous();
+        std::vector<float> final_out(2);
+        b.score_final(final_obs.data_ptr<float>(), ending.data(), 2, final_out.data());
+        const auto expected_final =
+            kl(net->gru()->step(net->features(final_obs), h.index_select(0, rows)), final_obs);
+        for (int r = 0; r < 2; ++r) EXPECT_NEAR(final_out[r], expected_final[r].item<float>(), 1e-5f) << "final " << r;
+        const std::vector<uint8_t> restarting{0, 1, 0, 1, 0};
+        b.start_episodes(x.data_ptr<float>(), restarting.data(), n);
+        const auto started = net->gru()->step(net->features(x.index_select(0, rows)), torch::zeros({2, 16}));
+        h.index_copy_(0, rows, started);
+        x = irvic::testing::random_observations(layout, n);
+      }
+      b.compute(x.data_ptr<float>(), n, out.data());
+      h = net->gru()->step(net->features(x), h);
+      const auto expected = kl(h, x);
+      for (int i = 0; i < n; ++i) {
+        EXPECT_NEAR(out[i], expected[i].item<float>(), 1e-5f * std::max(1.0f, expected[i].item<float>()))
+            << "step " << t << ", env " << i;
+      }
+    }
+    EXPECT_GT(h.abs().max().item<float>(), 0.1f) << "a state far from 0, so the comparison means something";
+  }
 }

@@ -61,3 +61,12 @@ TEST(InfoBotForwardTest, ParametersOfAnotherSizeAreRefused) {
   inference::InfoBotForward same(layout, 64, 16);
   EXPECT_NO_THROW(same.load(params.data(), params.size()));
 }
+
+TEST(InfoBotForwardTest, SignatureIsTheLibTorchModulesWithoutTorch) {
+  for (const int view : {3, 7}) {
+    const env::ObservationLayout layout(view);
+    models::InfoBotNet net(layout, 32, 8);
+    EXPECT_EQ(inference::InfoBotForward(layout, 32, 8).signature(), models::FlatParameters(*net).signature())
+        << "view " << view;
+  }
+}

@@ -67,3 +67,12 @@ TEST(OptionAgentForwardTest, ParametersOfAnotherSizeAreRefused) {
   inference::OptionAgentForward same(layout, 64, 16, 32);
   EXPECT_NO_THROW(same.load(params.data(), params.size()));
 }
+
+TEST(OptionAgentForwardTest, SignatureIsTheLibTorchModulesWithoutTorch) {
+  for (const int view : {3, 7}) {
+    const env::ObservationLayout layout(view);
+    models::OptionAgent agent(layout, 32, 8, 12);
+    EXPECT_EQ(inference::OptionAgentForward(layout, 32, 8, 12).signature(), models::FlatParameters(*agent).signature())
+        << "view " << view;
+  }
+}

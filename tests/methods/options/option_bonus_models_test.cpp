@@ -1,13 +1,18 @@
-// The frozen-model bonuses: IR-VIC's from an encoder with known weights,
-// DIAYN's KL on known action distributions, the random network's init.
+// The frozen-model bonuses: IR-VIC's from an encoder with known weights, the
+// Eigen bonuses against the LibTorch modules they mirror, the random
+// network's init.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/methods/options/option_bonus_models.h"
 #include "common/methods/options/random_network.h"
 #include "common/methods/registry.h"
+#include "common/methods/options/option_nets.h"
 #include "common/models/flat_parameters.h"
+#include "common/models/option_measures.h"
+#include "tests/methods/forward_comparison.h"
 
 using namespace irvic;
 
@@ -143,4 +148,109 @@ TEST(FrozenModelBonus, IsMemoizedPerObservationAndKeepsTheModelsValues) {
     EXPECT_EQ(again[n - 1 - r], first[r]) << "a seen observation gets its stored value";
   }
   EXPECT_NE(first[0], first[1]) << "the rows differ, so the check above compares different values";
+}
+
+namespace {
+
+// A frozen option model of random (perturbed) weights for `view`, and what the
+// learner's LibTorch modules make of it: the encoder's Gaussian for every
+// (observation, option) from a zero state, [n, K, z].
+struct TorchOptionModel {
+  TorchOptionModel(int view, int k, proto::OptionConfig::Objective objective)
+      : layout(view), agent(layout, 32, 6, 8, 1.0) {
+    torch::manual_seed(21);
+    models::FlatParameters flat(*agent);
+    irvic::testing::perturb(flat);
+    if (objective == proto::OptionConfig::DIAYN) {
+      // A sharper policy, so that the options' action distributions differ
+      // well beyond the tolerance.
+      torch::NoGradGuard no_grad;
+      for (auto& p : agent->named_parameters()) {
+        if (p.key().rfind("policy.actor", 0) == 0) p.value().mul_(5.0);
+      }
+    }
+    auto* oc = frozen.source.mutable_method()->mutable_options();
+    oc->set_hidden(32);
+    oc->set_z_dim(6);
+    oc->set_max_options(8);
+    oc->set_objective(objective);
+    frozen.source.mutable_env()->set_view_size(view);
+    frozen.source.mutable_env()->set_goal(false);
+    frozen.signature = "options:" + flat.signature();
+    frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+    frozen.state.push_back({"options", {1}, {static_cast<float>(k)}});
+    options = k;
+  }
+  models::Gaussian codes(const torch::Tensor& obs) {
+    const int64_t n = obs.size(0);
+    const auto base = agent->encoder->inputs(obs, torch::zeros({n, 8}));
+    const int64_t width = base.size(1);
+    auto inputs = base.unsqueeze(1).expand({n, options, width}).clone();
+    inputs.narrow(2, width - 8, options).add_(torch::eye(options));
+    const auto state = agent->encoder->gru()->step(inputs.view({n * options, width}), torch::zeros({n * options, 32}));
+    const models::Gaussian g = agent->encoder->head(state);
+    return {g.mu.view({n, options, -1}), g.sigma.view({n, options, -1})};
+  }
+  env::ObservationLayout layout;
+  models::OptionAgent agent;
+  bonus::FrozenModel frozen;
+  int options = 0;
+};
+
+void expect_close(const torch::Tensor& expected, const std::vector<float>& actual, const char* what) {
+  ASSERT_EQ(expected.numel(), static_cast<int64_t>(actual.size()));
+  for (size_t i = 0; i < actual.size(); ++i) {
+    const float e = expected[static_cast<int64_t>(i)].item<float>();
+    EXPECT_NEAR(actual[i], e, 1e-5f * std::max(1.0f, std::abs(e))) << what << ", observation " << i;
+  }
+}
+
+}  // namespace
+
+TEST(OptionInformationBonus, EigenMatchesTheLibTorchEncoderOn3And7Views) {
+  for (const int view : {3, 7}) {
+    SCOPED_TRACE("view " + std::to_string(view));
+    TorchOptionModel model(view, 5, proto::OptionConfig::IRVIC);
+    proto::BonusConfig config;
+    config.set_kind(proto::BonusConfig::IRVIC);
+    auto bonus = methods::make_state_bonus_model(config, &model.frozen, model.layout);
+    torch::InferenceMode inference;
+    const auto obs = irvic::testing::random_observations(model.layout, 11);
+    std::vector<float> b(11);
+    bonus->compute(obs.data_ptr<float>(), 11, b.data());
+    const auto expected = models::kl_to_standard_normal(model.codes(obs)).mean(1);
+    EXPECT_GT(expected.std().item<float>(), 1e-3f) << "observations score differently, so every row is checked";
+    expect_close(expected, b, "IR-VIC bonus");
+  }
+}
+
+TEST(DiaynBonus, EigenMatchesTheLibTorchPolicyOn3And7Views) {
+  for (const int view : {3, 7}) {
+    SCOPED_TRACE("view " + std::to_string(view));
+    TorchOptionModel model(view, 4, proto::OptionConfig::DIAYN);
+    proto::BonusConfig config;
+    config.set_kind(proto::BonusConfig::DIAYN);
+    auto bonus = methods::make_state_bonus_model(config, &model.frozen, model.layout);
+    torch::InferenceMode inference;
+    const int64_t n = 9;
+    const auto obs = irvic::testing::random_observations(model.layout, n);
+    std::vector<float> b(n);
+    bonus->compute(obs.data_ptr<float>(), static_cast<int>(n), b.data());
+    const auto z = model.codes(obs).mu;
+    const auto features = model.agent->policy->features(obs);
+    const auto f = features.unsqueeze(1).expand({n, 4, features.size(1)}).reshape({n * 4, -1});
+    const auto log_pi =
+        torch::log_softmax(model.agent->policy->logits(f, z.reshape({n * 4, -1})), -1).view({n, 4, -1});
+    const auto expected = models::kl_to_option_mixture(log_pi).mean(1);
+    EXPECT_GT(expected.max().item<float>(), 1e-3f) << "the options act differently, so the KL is not trivially 0";
+    expect_close(expected, b, "DIAYN bonus");
+  }
+}
+
+TEST(FrozenModelBonus, RefusesParametersOfAnotherNetwork) {
+  TorchOptionModel model(3, 2, proto::OptionConfig::IRVIC);
+  model.frozen.source.mutable_method()->mutable_options()->set_z_dim(4);
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::IRVIC);
+  EXPECT_THROW(methods::make_state_bonus_model(config, &model.frozen, model.layout), std::invalid_argument);
 }

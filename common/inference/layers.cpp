@@ -162,9 +162,9 @@ void softplus_std(Matrix& x) {
   x = x.unaryExpr([](float v) { return (v > 20.0f ? v : std::log1p(std::exp(v))) + 1e-6f; });
 }
 
-Eigen::VectorXf kl_to_standard_normal(const Matrix& mu, const Matrix& sigma) {
+void kl_to_standard_normal(const Matrix& mu, const Matrix& sigma, float* out) {
   const auto var = sigma.array().square();
-  return (0.5f * (mu.array().square() + var - 1.0f - var.log())).rowwise().sum();
+  Eigen::Map<Eigen::VectorXf>(out, mu.rows()) = (0.5f * (mu.array().square() + var - 1.0f - var.log())).rowwise().sum();
 }
 
 void log_softmax_rows(Matrix& x) {

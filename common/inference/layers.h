@@ -109,8 +109,9 @@ class GruCell {
   Matrix gi_, gh_, z_, n_;  // gate pre-activations, update gate, candidate state
 };
 
-// Row i: KL(N(mu_i, diag sigma_i^2) || N(0, I)), summed over the columns.
-Eigen::VectorXf kl_to_standard_normal(const Matrix& mu, const Matrix& sigma);
+// out[i] = KL(N(mu_i, diag sigma_i^2) || N(0, I)) of row i, summed over the
+// columns (out holds mu.rows() floats).
+void kl_to_standard_normal(const Matrix& mu, const Matrix& sigma, float* out);
 
 // Row-wise log-softmax in place.
 void log_softmax_rows(Matrix& x);

@@ -23,6 +23,7 @@ GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, u
     : layout_(observation_layout(config)),
       num_envs_(num_envs),
       forward_(layout_, config.method().goal().hidden(), config.method().goal().input() != proto::GoalPolicyConfig::FLAT),
+      signature_("goal_a2c:" + forward_.signature()),
       state_(inference::Matrix::Zero(num_envs, config.method().goal().hidden())),
       starts_episode_(static_cast<size_t>(num_envs), 1),
       rng_(seed) {
@@ -34,7 +35,7 @@ GoalActorPolicy::GoalActorPolicy(const proto::RunConfig& config, int num_envs, u
 
 std::vector<rollout::FieldSpec> GoalActorPolicy::extra_fields() const { return goal_fields(forward_.hidden()); }
 
-std::string GoalActorPolicy::model_signature() const { return "goal_a2c:" + forward_.signature(); }
+std::string GoalActorPolicy::model_signature() const { return signature_; }
 
 void GoalActorPolicy::set_parameters(const ParameterView& params) { forward_.load(params.flat, params.size); }
 

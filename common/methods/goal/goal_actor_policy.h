@@ -38,6 +38,7 @@ class GoalActorPolicy final : public ActorPolicy {
   // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
   // goal_policy_forward_test): no dispatch or autograd per step.
   inference::GoalPolicyForward forward_;
+  std::string signature_;  // model_signature(), written once (the actor checks every version against it)
   inference::Matrix state_;  // [M, hidden]
   inference::Matrix log_probs_;  // [M, kNumActions] of the last step
   std::vector<uint8_t> starts_episode_;  // [M]: the next step is an episode's first

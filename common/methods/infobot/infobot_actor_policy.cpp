@@ -18,6 +18,7 @@ InfoBotActorPolicy::InfoBotActorPolicy(const proto::RunConfig& config, int num_e
     : layout_(observation_layout(config)),
       num_envs_(num_envs),
       forward_(layout_, config.method().infobot().hidden(), config.method().infobot().z_dim()),
+      signature_("infobot:" + forward_.signature()),
       state_(inference::Matrix::Zero(num_envs, config.method().infobot().hidden())),
       rng_(seed) {}
 
@@ -28,7 +29,7 @@ std::vector<rollout::FieldSpec> InfoBotActorPolicy::extra_fields() const {
   return infobot_fields(c);
 }
 
-std::string InfoBotActorPolicy::model_signature() const { return "infobot:" + forward_.signature(); }
+std::string InfoBotActorPolicy::model_signature() const { return signature_; }
 
 void InfoBotActorPolicy::set_parameters(const ParameterView& params) { forward_.load(params.flat, params.size); }
 

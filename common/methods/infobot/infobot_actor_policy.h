@@ -34,6 +34,7 @@ class InfoBotActorPolicy final : public ActorPolicy {
   // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
   // infobot_forward_test).
   inference::InfoBotForward forward_;
+  std::string signature_;  // model_signature(), written once (the actor checks every version against it)
   inference::Matrix state_;      // [M, hidden]
   inference::Matrix log_probs_;  // [M, kNumActions] of the last step
   env::Rng rng_;

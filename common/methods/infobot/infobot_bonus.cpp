@@ -35,25 +35,24 @@ void InfoBotBonus::ensure_envs(int n) {
 
 void InfoBotBonus::score(const float* obs, int k, const inference::Matrix& h, float* out) {
   forward_.code(obs, k, h, mu_, sigma_);
-  const Eigen::VectorXf kl = inference::kl_to_standard_normal(mu_, sigma_);
-  std::copy(kl.data(), kl.data() + k, out);
+  inference::kl_to_standard_normal(mu_, sigma_, out);
 }
 
 void InfoBotBonus::start_episodes(const float* obs, const uint8_t* starting, int n) {
   ensure_envs(n);
-  std::vector<int> rows;
+  rows_.clear();
   for (int i = 0; i < n; ++i) {
-    if (starting[i]) rows.push_back(i);
+    if (starting[i]) rows_.push_back(i);
   }
-  if (rows.empty()) return;
-  const auto k = static_cast<int64_t>(rows.size());
+  if (rows_.empty()) return;
+  const auto k = static_cast<int64_t>(rows_.size());
   rows_obs_.resize(static_cast<size_t>(k * layout_.size));
   for (int64_t r = 0; r < k; ++r) {
-    std::copy_n(obs + static_cast<size_t>(rows[r]) * layout_.size, layout_.size, rows_obs_.data() + r * layout_.size);
+    std::copy_n(obs + static_cast<size_t>(rows_[r]) * layout_.size, layout_.size, rows_obs_.data() + r * layout_.size);
   }
   rows_state_.setZero(k, forward_.hidden());
   forward_.advance(rows_obs_.data(), k, rows_state_);
-  for (int64_t r = 0; r < k; ++r) state_.row(rows[r]) = rows_state_.row(r);
+  for (int64_t r = 0; r < k; ++r) state_.row(rows_[r]) = rows_state_.row(r);
 }
 
 void InfoBotBonus::score_final(const float* obs, const int* env_index, int k, float* out) {

@@ -27,6 +27,7 @@ class InfoBotBonus final : public StateBonusModel {
   inference::InfoBotForward forward_;
   inference::Matrix state_;  // [n, hidden]
   inference::Matrix rows_state_, mu_, sigma_;
+  std::vector<int> rows_;  // the envs starting an episode
   std::vector<float> rows_obs_;
 };
 

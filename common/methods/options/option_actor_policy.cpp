@@ -21,12 +21,13 @@ OptionActorPolicy::OptionActorPolicy(const proto::RunConfig& config, int num_env
       layout_(observation_layout(config)),
       num_envs_(num_envs),
       forward_(layout_, config_.hidden(), config_.z_dim(), config_.max_options()),
+      signature_("options:" + forward_.signature()),
       num_options_(config_.initial_options()),
       state_(inference::Matrix::Zero(num_envs, config_.hidden())),
       one_hot_(inference::Matrix::Zero(num_envs, config_.max_options())),
       rng_(seed) {}
 
-std::string OptionActorPolicy::model_signature() const { return "options:" + forward_.signature(); }
+std::string OptionActorPolicy::model_signature() const { return signature_; }
 
 void OptionActorPolicy::set_parameters(const ParameterView& params) {
   forward_.load(params.flat, params.size);

@@ -39,6 +39,7 @@ class OptionActorPolicy final : public ActorPolicy {
   // The forward in Eigen (the LibTorch module's within 1e-5, pinned by
   // option_agent_forward_test).
   inference::OptionAgentForward forward_;
+  std::string signature_;  // model_signature(), written once (the actor checks every version against it)
   int num_options_;
   bool noise_ = false;
   inference::Matrix state_;    // encoder GRU state [M, hidden]

@@ -44,8 +44,12 @@ void OptionModelBonus::option_codes(const float* obs, int n) { forward_.first_st
 
 void OptionInformationBonus::compute(const float* obs, int n, float* out) {
   option_codes(obs, n);
-  const Eigen::VectorXf kl = inference::kl_to_standard_normal(mu_, sigma_);  // [n * K]
-  for (int i = 0; i < n; ++i) out[i] = scale_ * kl.segment(static_cast<int64_t>(i) * num_options_, num_options_).mean();
+  kl_.resize(static_cast<size_t>(n) * num_options_);
+  inference::kl_to_standard_normal(mu_, sigma_, kl_.data());  // [n * K]
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::VectorXf> per_option(kl_.data() + static_cast<size_t>(i) * num_options_, num_options_);
+    out[i] = scale_ * per_option.mean();
+  }
 }
 
 void DiaynBonus::compute(const float* obs, int n, float* out) {
@@ -56,8 +60,8 @@ void DiaynBonus::compute(const float* obs, int n, float* out) {
   for (int i = 0; i < n; ++i) {
     const auto log_pi = log_pi_.middleRows(static_cast<int64_t>(i) * K, K);  // [K, A]
     // log of the mixture over options, (1/K) sum_omega pi(a | x, omega), per action.
-    Eigen::Matrix<float, 1, Eigen::Dynamic> log_mixture(log_pi.cols());
-    for (int64_t a = 0; a < log_pi.cols(); ++a) {
+    Eigen::Matrix<float, 1, env::kNumActions> log_mixture;
+    for (int64_t a = 0; a < env::kNumActions; ++a) {
       const float m = log_pi.col(a).maxCoeff();
       log_mixture(a) = m + std::log((log_pi.col(a).array() - m).exp().sum()) - log_k;
     }

@@ -8,6 +8,7 @@
 // In Eigen, on the actors' forward of the option agent (torch-free; the
 // LibTorch modules' values within 1e-5, pinned by option_bonus_models_test).
 #include <memory>
+#include <vector>
 
 #include "common/bonus/state_bonus.h"
 #include "common/methods/options/option_agent_forward.h"
@@ -34,6 +35,9 @@ class OptionInformationBonus final : public OptionModelBonus {
   OptionInformationBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
       : OptionModelBonus(frozen, layout) {}
   void compute(const float* obs, int n, float* out) override;
+
+ private:
+  std::vector<float> kl_;  // [n * K]
 };
 
 class DiaynBonus final : public OptionModelBonus {

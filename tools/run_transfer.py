@@ -45,9 +45,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXPERIMENT = os.path.join(ROOT, "configs", "experiments", "paper.pbtxt")
 
 
+def experiment_tool():
+    return os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), "irvic-experiment")
+
+
 def load_experiment(path=EXPERIMENT):
     """The manifest at path, checked by irvic-experiment ($IRVIC_BIN, default build/bin)."""
-    tool = os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), "irvic-experiment")
+    tool = experiment_tool()
     if not os.path.exists(tool):
         sys.exit(f"{tool} is missing: build first (deploy/build.sh)")
     r = subprocess.run([tool, "--manifest", path, "--root", ROOT, "--json"], capture_output=True, text=True)
@@ -195,12 +199,24 @@ def archive_encoder(name):
 
 
 def sweep_encoder(beta):
-    """The pretraining run behind one point of the beta sweep (b0 is VIC)."""
-    return f"{BETA_SWEEP['name_prefix']}{beta}"
+    """The pretraining run behind one point of the beta sweep (b0 is VIC): the
+    sweep's name at that beta, or the listed run that trains the same config
+    (irvic-experiment says which; beta 1e-2 is Table 1's N6S25 encoder)."""
+    name = f"{BETA_SWEEP['name_prefix']}{beta}"
+    r = subprocess.run([experiment_tool(), "--manifest", EXPERIMENT, "--root", ROOT, "--pretraining", name],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(r.stderr.strip() or f"irvic-experiment failed on {name}")
+    return r.stdout.split("\t", 1)[0]
 
 
-def sweep_dir(root, beta, seed):
-    return os.path.join(root, f"{BETA_SWEEP['transfer_env']}-beta-sweep", f"b{beta}", f"seed-{seed}")
+def sweep_dir(root, beta, seed, overrides):
+    """A sweep job's run dir: the Table 1 cell's job where the point is that
+    cell (its encoder, no extra overrides: the same config), else its own."""
+    env, method = BETA_SWEEP["transfer_env"], BETA_SWEEP["method"]
+    if not overrides and sweep_encoder(beta) == PRETRAINED.get(method, {}).get(env):
+        return job_dir(root, env, method, seed)
+    return os.path.join(root, f"{env}-beta-sweep", f"b{beta}", f"seed-{seed}")
 
 
 def pretraining_missing(names):
@@ -456,10 +472,10 @@ def sweep_point(d):
     return validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
 
 
-def write_beta_sweep(root, betas, seeds, results, command):
+def write_beta_sweep(root, betas, seeds, overrides, results, command):
     points = []
     for beta in betas:
-        done = [d for d in (result_dir(sweep_dir(root, beta, s)) for s in seeds) if d]
+        done = [d for d in (result_dir(sweep_dir(root, beta, s, overrides)) for s in seeds) if d]
         vals = [sweep_point(d) for d in done]
         points.append((beta, [v[0] for v in vals], [v[1] for v in vals]))
     os.makedirs(results, exist_ok=True)
@@ -550,9 +566,9 @@ def main():
         if not a.report_only:
             pretrain([sweep_encoder(b) for b in betas])
             run_all([(root, BETA_SWEEP["transfer_env"], BETA_SWEEP["method"], s, a.scale, a.set, sweep_encoder(b),
-                      sweep_dir(root, b, s))
+                      sweep_dir(root, b, s, a.set))
                      for b in betas for s in seeds], a)
-        write_beta_sweep(root, betas, seeds, results, command)
+        write_beta_sweep(root, betas, seeds, a.set, results, command)
         return
     if not a.report_only:
         ensure_pretrained(methods, envs)

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include <google/protobuf/util/message_differencer.h>
+
 #include "common/config/run_config.h"
 #include "common/config/text_format.h"
 
@@ -64,6 +66,24 @@ std::optional<proto::Pretraining> find_pretraining(const proto::Experiment& expe
   for (const auto& s : sweep.set()) p.add_set(s);
   p.add_set(sweep.beta_field() + "=" + beta);
   return p;
+}
+
+std::optional<proto::Pretraining> listed_run_training_the_same(const proto::Experiment& experiment,
+                                                                const proto::Pretraining& run,
+                                                                const std::string& repo_root) {
+  const auto resolved = [&](const proto::Pretraining& p) {
+    RunConfig c = load_run_config((std::filesystem::path(repo_root) / p.config()).string());
+    apply_overrides(c, sets_of(p));
+    return c;
+  };
+  for (const auto& p : experiment.pretraining()) {
+    if (p.name() == run.name()) return std::nullopt;
+  }
+  const RunConfig wanted = resolved(run);
+  for (const auto& p : experiment.pretraining()) {
+    if (google::protobuf::util::MessageDifferencer::Equals(resolved(p), wanted)) return p;
+  }
+  return std::nullopt;
 }
 
 std::vector<std::string> experiment_problems(const proto::Experiment& experiment, const std::string& repo_root) {

@@ -80,3 +80,18 @@ TEST(ExperimentTest, BetaSweepNamesAreTheSweepConfigAtThatBeta) {
   EXPECT_FALSE(config::find_pretraining(e, "multiroom-n2s10-irvic-h128-bhigh"));
   EXPECT_FALSE(config::find_pretraining(e, "fourrooms-vic"));
 }
+
+TEST(ExperimentTest, ASweepPointThatTrainsWhatAListedRunTrainsIsThatRun) {
+  const auto e = committed();
+  const auto table_point = config::find_pretraining(e, "multiroom-n2s10-irvic-h128-b1e-2");
+  ASSERT_TRUE(table_point);
+  const auto same = config::listed_run_training_the_same(e, *table_point, kRoot);
+  ASSERT_TRUE(same) << "the sweep at beta 1e-2 trains Table 1's N6S25 encoder";
+  EXPECT_EQ(same->name(), "multiroom-n2s10-irvic-b1e-2-h128-orth");
+  const auto other_point = config::find_pretraining(e, "multiroom-n2s10-irvic-h128-b1e-4");
+  ASSERT_TRUE(other_point);
+  EXPECT_FALSE(config::listed_run_training_the_same(e, *other_point, kRoot)) << "no listed run has beta 1e-4 at 128";
+  const auto listed = config::find_pretraining(e, "multiroom-n2s10-irvic-b1e-2");
+  ASSERT_TRUE(listed);
+  EXPECT_FALSE(config::listed_run_training_the_same(e, *listed, kRoot)) << "a listed run stands for itself";
+}

@@ -6,7 +6,8 @@
 //       one line per pretraining run (all, or the NAMEs; beta-sweep names
 //       too): NAME <tab> CONFIG <tab> HEATMAP_EPISODES <tab> FIELD=VALUE ...,
 //       HEATMAP_EPISODES -1 for a run without options (no heatmap), 0 for
-//       irvic-heatmap's default
+//       irvic-heatmap's default; a beta-sweep name whose config is a listed
+//       run's prints that run (so it is trained once)
 // Every mode checks the manifest first and exits 1 naming its problems.
 #include <CLI/CLI.hpp>
 
@@ -102,7 +103,8 @@ int main(int argc, char** argv) {
                        manifest.c_str(), n.c_str(), known.c_str(), e.beta_sweep().name_prefix().c_str());
           return 1;
         }
-        runs.push_back(*p);
+        // A sweep point that trains what a listed run trains is that run.
+        runs.push_back(config::listed_run_training_the_same(e, *p, root).value_or(*p));
       }
       for (const auto& p : runs) {
         auto c = config::load_run_config(root + "/" + p.config());

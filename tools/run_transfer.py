@@ -8,6 +8,7 @@ and learning curves from the runs' held-out evaluations.
                           [--scale 1.0] [--jobs 2] [--root runs/transfer] [--results DIR]
     tools/run_transfer.py --report-only          # tables and plots from finished runs
     tools/run_transfer.py --beta-sweep 0,1e-6,1e-4,1e-3,1e-2 --seeds 3   # N6S25 success vs beta
+    tools/run_transfer.py --beta-sweep ... --sweep-kappa matched         # kappa per encoder: the same mean bonus
 
 Every job is `deploy/launch.sh` (a learner and 2 actor processes over TCP) on
 its env's config with the method's bonus, kappa and encoder, as the experiment
@@ -23,7 +24,8 @@ budgets and validation intervals (quick checks; such runs go to their own
 root). `--set FIELD=VALUE` overrides a config field in every job. Writes
 <results>/table1.csv, table1.md and curves/<env>.png; the beta sweep pretrains
 an N2S10 encoder per beta (tools/run_option_results.sh
-multiroom-n2s10-irvic-h128-b<BETA>) and writes beta_sweep.csv and beta_sweep.png.
+multiroom-n2s10-irvic-h128-b<BETA>; beta 1e-2 is Table 1's encoder and cell) and
+writes beta_sweep.csv and .png (beta_sweep_matched_bonus.* with --sweep-kappa matched).
 """
 import argparse
 import concurrent.futures
@@ -210,13 +212,52 @@ def sweep_encoder(beta):
     return r.stdout.split("\t", 1)[0]
 
 
-def sweep_dir(root, beta, seed, overrides):
+def sweep_dir(root, beta, seed, overrides, kappa_rule):
     """A sweep job's run dir: the Table 1 cell's job where the point is that
     cell (its encoder, no extra overrides: the same config), else its own."""
     env, method = BETA_SWEEP["transfer_env"], BETA_SWEEP["method"]
     if not overrides and sweep_encoder(beta) == PRETRAINED.get(method, {}).get(env):
         return job_dir(root, env, method, seed)
-    return os.path.join(root, f"{env}-beta-sweep", f"b{beta}", f"seed-{seed}")
+    suffix = "" if kappa_rule == "fixed" else "-matched-bonus"
+    return os.path.join(root, f"{env}-beta-sweep{suffix}", f"b{beta}", f"seed-{seed}")
+
+
+def mean_bonus(encoder):
+    """The mean frozen-model bonus b of an IR-VIC encoder over every standable
+    state of 64 validation layouts of the sweep's env (irvic-bonus-map), kept
+    beside the archived encoder so it is measured once."""
+    cache = os.path.join(ENCODER_ARCHIVE, encoder, "bonus_map.json")
+    if not os.path.exists(cache):
+        run = encoder_run(encoder)
+        if run is None:
+            sys.exit(f"run_transfer.py: encoder {encoder} is not pretrained")
+        tool = os.path.join(os.path.dirname(experiment_tool()), "irvic-bonus-map")
+        cmd = [tool, "--config", os.path.join(ROOT, ENVS[BETA_SWEEP["transfer_env"]][0]),
+               "--set", "method.goal.bonus.kind=IRVIC", "--set", f"method.goal.bonus.pretrained_run={run}",
+               "--layouts", "64"]
+        r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+        if r.returncode != 0:
+            sys.exit(f"run_transfer.py: {' '.join(cmd)} failed: {r.stderr.strip()}")
+        measured = json.loads(r.stdout.strip().splitlines()[-1])
+        os.makedirs(os.path.dirname(cache), exist_ok=True)
+        with open(cache, "w") as f:
+            json.dump(measured, f)
+            f.write("\n")
+    with open(cache) as f:
+        return json.load(f)["mean_b"]
+
+
+def sweep_kappa(beta, kappa_rule):
+    """Kappa for one sweep point: the method's (fixed), or scaled so that the
+    encoder's mean bonus times kappa is the Table 1 encoder's (matched): the
+    KL to N(0, I) grows as beta falls (mean b 1.6 at 1e-2, 166 at 0 on N6S25),
+    and the matched sweep compares where the bonus is, not how large."""
+    env, method = BETA_SWEEP["transfer_env"], BETA_SWEEP["method"]
+    kappa = METHODS[method][1][env]
+    table, encoder = PRETRAINED[method][env], sweep_encoder(beta)
+    if kappa_rule == "fixed" or encoder == table:
+        return kappa
+    return float(f"{kappa * mean_bonus(table) / mean_bonus(encoder):.3g}")
 
 
 def pretraining_missing(names):
@@ -472,36 +513,42 @@ def sweep_point(d):
     return validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
 
 
-def write_beta_sweep(root, betas, seeds, overrides, results, command):
+def write_beta_sweep(root, betas, seeds, overrides, kappa_rule, results, command):
     points = []
     for beta in betas:
-        done = [d for d in (result_dir(sweep_dir(root, beta, s, overrides)) for s in seeds) if d]
+        done = [d for d in (result_dir(sweep_dir(root, beta, s, overrides, kappa_rule)) for s in seeds) if d]
         vals = [sweep_point(d) for d in done]
-        points.append((beta, [v[0] for v in vals], [v[1] for v in vals]))
+        points.append((beta, sweep_kappa(beta, kappa_rule), [v[0] for v in vals], [v[1] for v in vals]))
     os.makedirs(results, exist_ok=True)
-    with open(os.path.join(results, "beta_sweep.csv"), "w", newline="") as f:
+    stem = "beta_sweep" if kappa_rule == "fixed" else "beta_sweep_matched_bonus"
+    with open(os.path.join(results, f"{stem}.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["beta", "seeds", "final_validation_success_mean", "final_validation_success_se",
+        w.writerow(["beta", "kappa", "seeds", "final_validation_success_mean", "final_validation_success_se",
                     "best_by_validation_test_success_mean", "best_by_validation_test_success_se"])
-        for beta, succ, ret in points:
-            w.writerow([beta, len(succ), *mean_se(succ), *mean_se(ret)])
-    print(f"wrote {results}/beta_sweep.csv")
+        for beta, kappa, succ, ret in points:
+            w.writerow([beta, kappa, len(succ), *mean_se(succ), *mean_se(ret)])
+    print(f"wrote {results}/{stem}.csv")
+    finished_points = [(b, v) for b, _, v, _ in points if v]
+    if finished_points:
+        picked = max(finished_points, key=lambda p: mean_se(p[1])[0])
+        print(f"beta picked on validation (final validation success): {picked[0]}")
     plt = pyplot()
     if plt is None:
         return
-    drawn = [(b, r) for b, _, r in points if r]
+    drawn = [(b, k, r) for b, k, _, r in points if r]
     if not drawn:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
-    stats = [mean_se(r) for _, r in drawn]
+    stats = [mean_se(r) for _, _, r in drawn]
     ax.errorbar(range(len(drawn)), [m for m, _ in stats], yerr=[se if math.isfinite(se) else 0.0 for _, se in stats],
                 marker="o", capsize=4)
     ax.set_xticks(range(len(drawn)))
-    ax.set_xticklabels([f"{b}\n(n={len(r)})" for b, r in drawn])
+    ax.set_xticklabels([f"{b}\nkappa {k:g}\n(n={len(r)})" for b, k, r in drawn])
     ax.set_xlabel("beta of the N2-S10 IR-VIC encoder (0: VIC)")
     ax.set_ylabel("test success, best-by-validation parameters")
-    ax.set_title("IR-VIC bonus on MultiRoom-N6-S25: beta sweep")
-    path = os.path.join(results, "beta_sweep.png")
+    ax.set_title("IR-VIC bonus on MultiRoom-N6-S25: beta sweep, " +
+                 ("one kappa" if kappa_rule == "fixed" else "kappa matching the mean bonus"))
+    path = os.path.join(results, f"{stem}.png")
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
     print(f"wrote {path} ({command})")
@@ -535,6 +582,10 @@ def main():
     p.add_argument("--beta-sweep", default=None, metavar="BETAS",
                    help="instead of the table: IR-VIC on N6S25 with an N2S10 encoder per beta, e.g. 0,1e-6,1e-4,1e-2; "
                         "writes <results>/beta_sweep.csv and .png")
+    p.add_argument("--sweep-kappa", choices=("fixed", "matched"), default="fixed",
+                   help="the beta sweep's kappa: the method's for every beta (fixed), or scaled per encoder so its "
+                        "mean N6S25 bonus (irvic-bonus-map) is the Table 1 encoder's (matched); "
+                        "writes beta_sweep.* or beta_sweep_matched_bonus.*")
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="config override for every job (repeatable; use a separate --root for such runs)")
     a = p.parse_args()
@@ -565,10 +616,12 @@ def main():
                 sys.exit(f"run_transfer.py: --beta-sweep takes numbers, got {b!r}")
         if not a.report_only:
             pretrain([sweep_encoder(b) for b in betas])
-            run_all([(root, BETA_SWEEP["transfer_env"], BETA_SWEEP["method"], s, a.scale, a.set, sweep_encoder(b),
-                      sweep_dir(root, b, s, a.set))
+            run_all([(root, BETA_SWEEP["transfer_env"], BETA_SWEEP["method"], s, a.scale,
+                      a.set + ([f"method.goal.bonus.kappa={sweep_kappa(b, 'matched')}"] if a.sweep_kappa == "matched"
+                               else []),
+                      sweep_encoder(b), sweep_dir(root, b, s, a.set, a.sweep_kappa))
                      for b in betas for s in seeds], a)
-        write_beta_sweep(root, betas, seeds, a.set, results, command)
+        write_beta_sweep(root, betas, seeds, a.set, a.sweep_kappa, results, command)
         return
     if not a.report_only:
         ensure_pretrained(methods, envs)

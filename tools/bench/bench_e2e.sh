@@ -8,6 +8,8 @@
 # makes; actor counts that L does not divide are skipped.
 # Steady-state rate: env steps between 20% of the budget and its end, over the
 # learner's elapsed time in between (metrics.csv), so start-up is excluded.
+# Beside it the CPU (user + system, every process of the run) per million env
+# steps, which host load moves less than the rate.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 json=0 steps=600000 actors_list="1 2 4" learners=1 scheme=tcp curve=0 config="$root/configs/goal_multiroom_n2s4.pbtxt"
@@ -48,9 +50,16 @@ for n in $actors_list; do
         --set "a2c.batch_envs=$((batch_envs / learners))")
     fi
     if [ "$scheme" = ipc ]; then url="ipc://$tmp/learner-$n-$r"; else url="tcp://127.0.0.1:$((5700 + 40 * r + 2 * n))"; fi
-    bash "$root/deploy/launch.sh" "$config" --actors "$((n / learners))" --run-dir "$rank_dir" --url "$url" "${auth[@]}" \
-      --set "runtime.total_env_steps=$steps" --set runtime.progress_interval_s=1000 "${data_parallel[@]}" \
-      > "$tmp/launch-$n-$r.log" 2>&1 &
+    # `times` after launch.sh: the CPU of every process of the run (launch.sh's
+    # bash reaps its learner and actors, so theirs is in its children's).
+    (
+      rc=0
+      bash "$root/deploy/launch.sh" "$config" --actors "$((n / learners))" --run-dir "$rank_dir" --url "$url" "${auth[@]}" \
+        --set "runtime.total_env_steps=$steps" --set runtime.progress_interval_s=1000 "${data_parallel[@]}" \
+        > "$tmp/launch-$n-$r.log" 2>&1 || rc=$?
+      times > "$tmp/times-$n-$r"
+      exit "$rc"
+    ) &
     pids+=($!)
   done
   for r in "${!pids[@]}"; do
@@ -61,17 +70,27 @@ for n in $actors_list; do
     { s = $col["env_steps"]; t = $col["elapsed_s"] }
     s >= from && !started { s0 = s; t0 = t; started = 1 }
     END { printf "%.0f", (s - s0) / (t - t0) }' "$dir/metrics.csv")
-  results+=("$n:$rate")
+  # User + system CPU seconds per million env steps, start-up included: steadier
+  # than the rate on a shared host, and what more actors must not raise.
+  cpu=$(cat "$tmp"/times-"$n"-* | awk -v steps="$steps" '
+    function s(t) { split(t, p, "m"); return p[1] * 60 + substr(p[2], 1, length(p[2]) - 1) }
+    NR % 2 == 0 { total += s($1) + s($2) }
+    END { printf "%.1f", total / steps * 1e6 }')
+  results+=("$n:$rate:$cpu")
 done
 if [ "$json" = 1 ]; then
   printf '{"config": "%s", "transport": "%s", "curve": %s, "learners": %s, "env_steps": %s, "steps_per_s": {' \
     "$(basename "$config")" "$scheme" "$([ "$curve" = 1 ] && echo true || echo false)" "$learners" "$steps"
   sep=""
-  for r in "${results[@]}"; do printf '%s"%s": %s' "$sep" "${r%%:*}" "${r##*:}"; sep=", "; done
+  for r in "${results[@]}"; do IFS=: read -r n rate cpu <<< "$r"; printf '%s"%s": %s' "$sep" "$n" "$rate"; sep=", "; done
+  printf '}, "cpu_s_per_million_steps": {'
+  sep=""
+  for r in "${results[@]}"; do IFS=: read -r n rate cpu <<< "$r"; printf '%s"%s": %s' "$sep" "$n" "$cpu"; sep=", "; done
   printf '}}\n'
 else
   for r in "${results[@]}"; do
-    printf '%s actors: %s env steps/s (%s learner(s), %s%s)\n' "${r%%:*}" "${r##*:}" "$learners" "$scheme" \
-      "$([ "$curve" = 1 ] && echo ", curve")"
+    IFS=: read -r n rate cpu <<< "$r"
+    printf '%s actors: %s env steps/s, %s CPU s per million env steps (%s learner(s), %s%s)\n' "$n" "$rate" "$cpu" \
+      "$learners" "$scheme" "$([ "$curve" = 1 ] && echo ", curve")"
   done
 fi

@@ -30,6 +30,7 @@ writes beta_sweep.csv and .png (beta_sweep_matched_bonus.* with --sweep-kappa ma
 import argparse
 import concurrent.futures
 import csv
+import functools
 import json
 import math
 import os
@@ -47,8 +48,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 EXPERIMENT = os.path.join(ROOT, "configs", "experiments", "paper.pbtxt")
 
 
+def irvic_tool(name):
+    """A binary of the build the runner uses ($IRVIC_BIN, default build/bin)."""
+    return os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), name)
+
+
 def experiment_tool():
-    return os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), "irvic-experiment")
+    return irvic_tool("irvic-experiment")
 
 
 def load_experiment(path=EXPERIMENT):
@@ -200,6 +206,7 @@ def archive_encoder(name):
         f.write(cpu_model() + "\n")
 
 
+@functools.lru_cache(maxsize=None)
 def sweep_encoder(beta):
     """The pretraining run behind one point of the beta sweep (b0 is VIC): the
     sweep's name at that beta, or the listed run that trains the same config
@@ -231,8 +238,7 @@ def mean_bonus(encoder):
         run = encoder_run(encoder)
         if run is None:
             sys.exit(f"run_transfer.py: encoder {encoder} is not pretrained")
-        tool = os.path.join(os.path.dirname(experiment_tool()), "irvic-bonus-map")
-        cmd = [tool, "--config", os.path.join(ROOT, ENVS[BETA_SWEEP["transfer_env"]][0]),
+        cmd = [irvic_tool("irvic-bonus-map"), "--config", os.path.join(ROOT, ENVS[BETA_SWEEP["transfer_env"]][0]),
                "--set", "method.goal.bonus.kind=IRVIC", "--set", f"method.goal.bonus.pretrained_run={run}",
                "--layouts", "64"]
         r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
@@ -617,8 +623,7 @@ def main():
         if not a.report_only:
             pretrain([sweep_encoder(b) for b in betas])
             run_all([(root, BETA_SWEEP["transfer_env"], BETA_SWEEP["method"], s, a.scale,
-                      a.set + ([f"method.goal.bonus.kappa={sweep_kappa(b, 'matched')}"] if a.sweep_kappa == "matched"
-                               else []),
+                      a.set + [f"method.goal.bonus.kappa={sweep_kappa(b, a.sweep_kappa)}"],
                       sweep_encoder(b), sweep_dir(root, b, s, a.set, a.sweep_kappa))
                      for b in betas for s in seeds], a)
         write_beta_sweep(root, betas, seeds, a.set, a.sweep_kappa, results, command)

@@ -110,6 +110,14 @@ add_test(NAME runners.transfer_report_from_the_archived_jobs
     --results "${CMAKE_CURRENT_BINARY_DIR}/transfer_report")
 set_tests_properties(runners.transfer_report_from_the_archived_jobs PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*table1.md")
+# A sweep run naming one beta and one seed still reports every beta and seed
+# that has archived jobs (it once rewrote the CSV with the betas named only).
+add_test(NAME runners.beta_sweep_report_keeps_every_finished_beta
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_transfer.py" --report-only --beta-sweep 1e-4 --seeds 1
+    --results "${CMAKE_CURRENT_BINARY_DIR}/beta_sweep_report")
+set_tests_properties(runners.beta_sweep_report_keeps_every_finished_beta PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  PASS_REGULAR_EXPRESSION "betas 0, 1e-6, 1e-4, 1e-3, seeds 1-3")
 
 # The learner and its actors in separate network namespaces over a veth pair,
 # CURVE on, the link cut for 10 s mid-run. Needs root: skipped (77) without.

@@ -225,8 +225,12 @@ def sweep_dir(root, beta, seed, overrides, kappa_rule):
     env, method = BETA_SWEEP["transfer_env"], BETA_SWEEP["method"]
     if not overrides and sweep_encoder(beta) == PRETRAINED.get(method, {}).get(env):
         return job_dir(root, env, method, seed)
+    return os.path.join(sweep_root(root, kappa_rule), f"b{beta}", f"seed-{seed}")
+
+
+def sweep_root(root, kappa_rule):
     suffix = "" if kappa_rule == "fixed" else "-matched-bonus"
-    return os.path.join(root, f"{env}-beta-sweep{suffix}", f"b{beta}", f"seed-{seed}")
+    return os.path.join(root, f"{BETA_SWEEP['transfer_env']}-beta-sweep{suffix}")
 
 
 def mean_bonus(encoder):
@@ -519,14 +523,41 @@ def sweep_point(d):
     return validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
 
 
+def sweep_runs_known(root, kappa_rule, csv_path):
+    """The betas that have a sweep run dir of this kappa rule (in the run root
+    or its archive) or were in the sweep's last report (beta 1e-2's point is
+    Table 1's cell, not a sweep dir), and the most seeds any of them has, so
+    that a run naming only some betas or fewer seeds still reports them all."""
+    betas, most_seeds = set(), 0
+    if os.path.exists(csv_path):
+        with open(csv_path, newline="") as f:
+            for row in csv.DictReader(f):
+                betas.add(row["beta"])
+                most_seeds = max(most_seeds, int(row["seeds"]))
+    for top in (sweep_root(root, kappa_rule), archive_dir(sweep_root(root, kappa_rule))):
+        if not top or not os.path.isdir(top):
+            continue
+        for b in os.listdir(top):
+            if not b.startswith("b"):
+                continue
+            betas.add(b[1:])
+            most_seeds = max([most_seeds] + [int(s[5:]) for s in os.listdir(os.path.join(top, b))
+                                             if s.startswith("seed-") and s[5:].isdigit()])
+    return betas, most_seeds
+
+
 def write_beta_sweep(root, betas, seeds, overrides, kappa_rule, results, command):
+    stem = "beta_sweep" if kappa_rule == "fixed" else "beta_sweep_matched_bonus"
+    known_betas, most_seeds = sweep_runs_known(root, kappa_rule, os.path.join(results, f"{stem}.csv"))
+    betas = sorted(set(betas) | known_betas, key=float)
+    seeds = list(range(1, max([most_seeds] + seeds) + 1))
+    print(f"beta sweep ({kappa_rule} kappa): betas {', '.join(betas)}, seeds 1-{seeds[-1]}")
     points = []
     for beta in betas:
         done = [d for d in (result_dir(sweep_dir(root, beta, s, overrides, kappa_rule)) for s in seeds) if d]
         vals = [sweep_point(d) for d in done]
         points.append((beta, sweep_kappa(beta, kappa_rule), [v[0] for v in vals], [v[1] for v in vals]))
     os.makedirs(results, exist_ok=True)
-    stem = "beta_sweep" if kappa_rule == "fixed" else "beta_sweep_matched_bonus"
     with open(os.path.join(results, f"{stem}.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["beta", "kappa", "seeds", "final_validation_success_mean", "final_validation_success_se",
@@ -587,7 +618,8 @@ def main():
     p.add_argument("--report-only", action="store_true")
     p.add_argument("--beta-sweep", default=None, metavar="BETAS",
                    help="instead of the table: IR-VIC on N6S25 with an N2S10 encoder per beta, e.g. 0,1e-6,1e-4,1e-2; "
-                        "writes <results>/beta_sweep.csv and .png")
+                        "writes <results>/beta_sweep.csv and .png with every beta and seed that has finished jobs or was "
+                        "in the last report")
     p.add_argument("--sweep-kappa", choices=("fixed", "matched"), default="fixed",
                    help="the beta sweep's kappa: the method's for every beta (fixed), or scaled per encoder so its "
                         "mean N6S25 bonus (irvic-bonus-map) is the Table 1 encoder's (matched); "

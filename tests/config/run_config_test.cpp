@@ -98,6 +98,20 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
     EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "a2c.off_policy_correction"));
   }
   {
+    // The entropy loss after the gate needs the gate: the REFERENCE schedule, not DIAYN.
+    const std::string options = "env { goal: false max_steps: 30 } a2c { rollout_steps: 30 } method { options { ";
+    auto c = config::parse_run_config(options + "entropy_loss_after_gate: -0.01 } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.entropy_loss_after_gate"));
+    c = config::parse_run_config(options + "entropy_loss_after_gate: 0.003 beta_schedule { kind: CONSTANT } } }",
+                                 "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.entropy_loss_after_gate"));
+    c = config::parse_run_config(options + "entropy_loss_after_gate: 0.003 objective: DIAYN } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.entropy_loss_after_gate"));
+    c = config::parse_run_config(options + "entropy_loss_after_gate: 0.003 beta_schedule { kind: REFERENCE } } }",
+                                 "test");
+    EXPECT_NO_THROW(config::validate(c)) << "IR-VIC with the reference schedule";
+  }
+  {
     auto c = config::parse_run_config("env { layouts { fixed: true fresh_train_layouts: true } }", "test");
     EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "env.layouts.fresh_train_layouts"));
   }

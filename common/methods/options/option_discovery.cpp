@@ -145,7 +145,9 @@ Metrics OptionLearner::update(const Batch& batch) {
   const auto policy_loss = -(weights * policy_advantages * logp).mean();
   const auto value_loss = (returns - values).pow(2).mean();
   const auto kl_loss = beta * kl.mean();
-  const auto loss = actor_critic_objective(policy_loss, value_loss, entropy, a2c_) + kl_loss;
+  proto::A2CConfig a2c = a2c_;
+  if (beta_.noise_on()) a2c.set_entropy_loss_coef(a2c_.entropy_loss_coef() + config_.entropy_loss_after_gate());
+  const auto loss = actor_critic_objective(policy_loss, value_loss, entropy, a2c) + kl_loss;
   const auto inference_loss = -log_q_taken.mean();
 
   params_.zero_grad();

@@ -24,6 +24,13 @@ void validate_options_config(const proto::RunConfig& c) {
           "must be positive");
   require(o.beta_schedule().gate_check_interval() > 0, "method.options.beta_schedule.gate_check_interval",
           "must be positive");
+  require(std::isfinite(o.entropy_loss_after_gate()) && o.entropy_loss_after_gate() >= 0,
+          "method.options.entropy_loss_after_gate", "must be >= 0");
+  require(o.entropy_loss_after_gate() == 0 || (o.objective() != proto::OptionConfig::DIAYN &&
+                                               o.beta_schedule().kind() == proto::BetaScheduleConfig::REFERENCE),
+          "method.options.entropy_loss_after_gate",
+          "starts at the gate of the REFERENCE beta schedule, which DIAYN and the other schedules do not have; "
+          "use a2c.entropy_loss_coef for an entropy loss from the start");
   require(c.a2c().off_policy_correction() != proto::A2CConfig::VTRACE, "a2c.off_policy_correction",
           "VTRACE is for goal-driven runs (goal, InfoBot): option discovery's VIC reward is one per-episode return "
           "added undiscounted to every step, outside V-trace's per-step recursion; use TRUNCATED_IS");

@@ -534,7 +534,8 @@ def sweep_runs_known(root, kappa_rule, csv_path):
             for row in csv.DictReader(f):
                 betas.add(row["beta"])
                 most_seeds = max(most_seeds, int(row["seeds"]))
-    for top in (sweep_root(root, kappa_rule), archive_dir(sweep_root(root, kappa_rule))):
+    runs = sweep_root(root, kappa_rule)
+    for top in (runs, archive_dir(runs)):
         if not top or not os.path.isdir(top):
             continue
         for b in os.listdir(top):

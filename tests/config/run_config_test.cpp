@@ -110,6 +110,14 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
     c = config::parse_run_config(options + "entropy_loss_after_gate: 0.003 beta_schedule { kind: REFERENCE } } }",
                                  "test");
     EXPECT_NO_THROW(config::validate(c)) << "IR-VIC with the reference schedule";
+    c = config::parse_run_config(options + "curriculum_patience_updates: -1 } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_patience_updates"));
+    c = config::parse_run_config(options + "curriculum_max_options: 33 } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_max_options"));
+    c = config::parse_run_config(options + "curriculum_max_options: 1 } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_max_options"));
+    c = config::parse_run_config(options + "curriculum_max_options: 11 curriculum_patience_updates: 1000 } }", "test");
+    EXPECT_NO_THROW(config::validate(c));
   }
   {
     auto c = config::parse_run_config("env { layouts { fixed: true fresh_train_layouts: true } }", "test");

@@ -170,7 +170,7 @@ Metrics OptionLearner::update(const Batch& batch) {
   episodes_ += static_cast<uint64_t>(B);
   record_decoding(options, decoded);
   const double mean_log_q = log_q_final.mean().item<double>();
-  if (curriculum_.after_update(updates_, mean_log_q)) checkpoint_requested_ = true;
+  if (curriculum_.after_update(updates_, mean_log_q, options_reached())) checkpoint_requested_ = true;
   beta_.after_update(updates_, empowerment);
   recent_empowerment_.push_back(empowerment);
   while (recent_empowerment_.size() > 100) recent_empowerment_.pop_front();

@@ -15,21 +15,33 @@ double mean(const std::deque<double>& v) { return std::accumulate(v.begin(), v.e
 OptionCurriculum::OptionCurriculum(const proto::OptionConfig& config)
     : config_(config), options_(config.initial_options()) {}
 
-bool OptionCurriculum::after_update(uint64_t update, double mean_log_q) {
+int OptionCurriculum::ceiling() const {
+  return config_.curriculum_max_options() > 0 ? std::min(config_.curriculum_max_options(), config_.max_options())
+                                              : config_.max_options();
+}
+
+bool OptionCurriculum::after_update(uint64_t update, double mean_log_q, int options_reached) {
   history_.push_back(mean_log_q);
+  ++updates_at_k_;
   const auto window = static_cast<size_t>(config_.curriculum_window());
   while (history_.size() > window) history_.pop_front();
-  if (!config_.curriculum() || options_ >= config_.max_options()) return false;
+  if (!config_.curriculum() || options_ >= ceiling()) return false;
   if (update % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || history_.size() < window) return false;
-  if (mean(history_) <= std::log(config_.curriculum_threshold())) return false;
-  options_ = std::min(static_cast<int>(1.5 * options_ + 1), config_.max_options());
+  const bool decoded = mean(history_) > std::log(config_.curriculum_threshold());
+  const auto patience = static_cast<uint64_t>(config_.curriculum_patience_updates());
+  const bool stalled_one_short =
+      patience > 0 && updates_at_k_ >= patience && options_ >= 3 && options_reached >= options_ - 1;
+  if (!decoded && !stalled_one_short) return false;
+  options_ = std::min(static_cast<int>(1.5 * options_ + 1), ceiling());
   history_.clear();  // the next decision judges the new K only
+  updates_at_k_ = 0;
   return true;
 }
 
 void OptionCurriculum::save(rollout::MethodState& state) const {
   state.add_count("curriculum.options", static_cast<uint64_t>(options_));
   state.add_values("curriculum.history", history_);
+  state.add_count("curriculum.updates_at_k", updates_at_k_);
 }
 
 void OptionCurriculum::restore(const rollout::MethodState& state) {
@@ -37,6 +49,7 @@ void OptionCurriculum::restore(const rollout::MethodState& state) {
     options_ = static_cast<int>(state.count("curriculum.options"));
     const auto& h = state.values_of("curriculum.history");
     history_.assign(h.begin(), h.end());
+    updates_at_k_ = state.find_count("curriculum.updates_at_k") ? state.count("curriculum.updates_at_k") : 0;
     return;
   }
   const auto& s = state.array("curriculum").values;  // [K, history...]

@@ -15,12 +15,16 @@ class OptionCurriculum {
  public:
   explicit OptionCurriculum(const proto::OptionConfig& config);
   int num_options() const { return options_; }
-  // After update number `update` (1, 2, ...) with its batch-mean log q.
-  // Returns true when K grew.
-  bool after_update(uint64_t update, double mean_log_q);
+  // The K it stops at: curriculum_max_options, or max_options without it.
+  int ceiling() const;
+  // After update number `update` (1, 2, ...) with its batch-mean log q and
+  // the number of options reached reliably. Returns true when K grew.
+  bool after_update(uint64_t update, double mean_log_q, int options_reached);
 
-  // As "curriculum.options" and "curriculum.history" (checkpoints from before
-  // typed state: one float array "curriculum", read too).
+  // As "curriculum.options", "curriculum.history" and
+  // "curriculum.updates_at_k" (checkpoints from before typed state: one float
+  // array "curriculum", read too; from before the patience rule: the updates
+  // at K count from the resume).
   void save(rollout::MethodState& state) const;
   void restore(const rollout::MethodState& state);
 
@@ -28,6 +32,7 @@ class OptionCurriculum {
   proto::OptionConfig config_;
   int options_;
   std::deque<double> history_;  // since the last change, at most `window` values
+  uint64_t updates_at_k_ = 0;    // since the last change
 };
 
 class BetaSchedule {

@@ -19,6 +19,11 @@ void validate_options_config(const proto::RunConfig& c) {
           "must be in (0, 1)");
   require(o.curriculum_interval() > 0, "method.options.curriculum_interval", "must be positive");
   require(o.curriculum_window() > 0, "method.options.curriculum_window", "must be positive");
+  require(o.curriculum_patience_updates() >= 0, "method.options.curriculum_patience_updates",
+          "must be >= 0 (0: the VALOR rule only)");
+  require(o.curriculum_max_options() == 0 ||
+              (o.curriculum_max_options() >= o.initial_options() && o.curriculum_max_options() <= o.max_options()),
+          "method.options.curriculum_max_options", "must be 0 (max_options) or in [initial_options, max_options]");
   require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
   require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
           "must be positive");
@@ -29,8 +34,8 @@ void validate_options_config(const proto::RunConfig& c) {
   require(o.entropy_loss_after_gate() == 0 || (o.objective() != proto::OptionConfig::DIAYN &&
                                                o.beta_schedule().kind() == proto::BetaScheduleConfig::REFERENCE),
           "method.options.entropy_loss_after_gate",
-          "starts at the gate of the REFERENCE beta schedule, which DIAYN and the other schedules do not have; "
-          "use a2c.entropy_loss_coef for an entropy loss from the start");
+          "starts at the gate of the REFERENCE beta schedule, which DIAYN and the other schedules do not have: "
+          "set it to 0 there (a2c.entropy_loss_coef gives an entropy loss from the start)");
   require(c.a2c().off_policy_correction() != proto::A2CConfig::VTRACE, "a2c.off_policy_correction",
           "VTRACE is for goal-driven runs (goal, InfoBot): option discovery's VIC reward is one per-episode return "
           "added undiscounted to every step, outside V-trace's per-step recursion; use TRUNCATED_IS");

@@ -36,18 +36,18 @@ TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
   OptionCurriculum c(small_config());
   const double good = std::log(0.9), bad = std::log(0.7);
   uint64_t u = 0;
-  for (; u < 19; ++u) EXPECT_FALSE(c.after_update(u + 1, good)) << "window not full at " << u + 1;
-  EXPECT_TRUE(c.after_update(++u, good));  // update 20: interval, full window, mean log q > log 0.8
+  for (; u < 19; ++u) EXPECT_FALSE(c.after_update(u + 1, good, 0)) << "window not full at " << u + 1;
+  EXPECT_TRUE(c.after_update(++u, good, 0));  // update 20: interval, full window, mean log q > log 0.8
   EXPECT_EQ(c.num_options(), 4);          // int(1.5 * 2 + 1)
   // The window restarts for the new K: update 30 is a check but holds only
   // 10 fresh values; 40 holds 20.
-  for (int i = 0; i < 19; ++i) EXPECT_FALSE(c.after_update(++u, good)) << "update " << u;
+  for (int i = 0; i < 19; ++i) EXPECT_FALSE(c.after_update(++u, good, 0)) << "update " << u;
   EXPECT_EQ(c.num_options(), 4);
-  EXPECT_TRUE(c.after_update(++u, good));
+  EXPECT_TRUE(c.after_update(++u, good, 0));
   EXPECT_EQ(u, 40u);
   EXPECT_EQ(c.num_options(), 7);
   // Update 60 holds a full window again, but its mean is below log 0.8.
-  for (int i = 0; i < 20; ++i) EXPECT_FALSE(c.after_update(++u, bad)) << "update " << u;
+  for (int i = 0; i < 20; ++i) EXPECT_FALSE(c.after_update(++u, bad, 0)) << "update " << u;
   EXPECT_EQ(c.num_options(), 7);
 }
 
@@ -58,29 +58,92 @@ TEST(OptionCurriculumTest, FollowsTheVALORSequenceAndStopsAtTheMaximum) {
   OptionCurriculum c(cfg);
   const int expected[] = {4, 7, 11, 17, 26, 32, 32};
   for (int i = 0; i < 7; ++i) {
-    c.after_update(i + 1, std::log(0.95));
+    c.after_update(i + 1, std::log(0.95), 0);
     EXPECT_EQ(c.num_options(), expected[i]) << i;
   }
 }
 
 TEST(OptionCurriculumTest, StaysAtKWhenBelowThresholdOrDisabledAndRestoresItsState) {
   OptionCurriculum below(small_config());
-  for (uint64_t u = 1; u <= 100; ++u) below.after_update(u, std::log(0.79));
+  for (uint64_t u = 1; u <= 100; ++u) below.after_update(u, std::log(0.79), 0);
   EXPECT_EQ(below.num_options(), 2);
   auto cfg = small_config();
   cfg.set_curriculum(false);
   OptionCurriculum off(cfg);
-  for (uint64_t u = 1; u <= 100; ++u) off.after_update(u, 0.0);
+  for (uint64_t u = 1; u <= 100; ++u) off.after_update(u, 0.0, 0);
   EXPECT_EQ(off.num_options(), 2);
 
   OptionCurriculum a(small_config());
-  for (uint64_t u = 1; u <= 25; ++u) a.after_update(u, std::log(0.95));
+  for (uint64_t u = 1; u <= 25; ++u) a.after_update(u, std::log(0.95), 0);
   OptionCurriculum b(small_config());
   rollout::MethodState saved;
   a.save(saved);
   b.restore(saved);
   EXPECT_EQ(b.num_options(), a.num_options());
-  for (uint64_t u = 26; u <= 60; ++u) EXPECT_EQ(a.after_update(u, std::log(0.95)), b.after_update(u, std::log(0.95)));
+  for (uint64_t u = 26; u <= 60; ++u) {
+    EXPECT_EQ(a.after_update(u, std::log(0.95), 0), b.after_update(u, std::log(0.95), 0));
+  }
+}
+
+TEST(OptionCurriculumTest, PatienceGrowsKOnlyWhenItHasStoodLongEnoughWithAllButOneOptionReached) {
+  auto cfg = small_config();
+  cfg.set_initial_options(4);
+  cfg.set_curriculum_patience_updates(50);
+  const double merged = std::log(0.6);  // a pair at ~0.5 each keeps the mean under log 0.8
+  OptionCurriculum one_short(cfg);
+  for (uint64_t u = 1; u < 50; ++u) EXPECT_FALSE(one_short.after_update(u, merged, 3)) << "update " << u;
+  EXPECT_TRUE(one_short.after_update(50, merged, 3)) << "K 4 stood 50 updates with 3 of 4 reached";
+  EXPECT_EQ(one_short.num_options(), 7);
+  for (uint64_t u = 51; u < 100; ++u) EXPECT_FALSE(one_short.after_update(u, merged, 6)) << "patience restarts";
+  EXPECT_TRUE(one_short.after_update(100, merged, 6));
+  EXPECT_EQ(one_short.num_options(), 11);
+
+  OptionCurriculum two_short(cfg);
+  for (uint64_t u = 1; u <= 200; ++u) EXPECT_FALSE(two_short.after_update(u, merged, 2)) << "update " << u;
+  EXPECT_EQ(two_short.num_options(), 4);
+
+  cfg.set_initial_options(2);
+  OptionCurriculum at_two(cfg);  // at K 2 one short is no option told apart at all
+  for (uint64_t u = 1; u <= 200; ++u) EXPECT_FALSE(at_two.after_update(u, merged, 1)) << "update " << u;
+  EXPECT_EQ(at_two.num_options(), 2);
+
+  cfg.set_initial_options(4);
+  cfg.set_curriculum_patience_updates(0);
+  OptionCurriculum off(cfg);
+  for (uint64_t u = 1; u <= 200; ++u) EXPECT_FALSE(off.after_update(u, merged, 3)) << "update " << u;
+  EXPECT_EQ(off.num_options(), 4);
+}
+
+TEST(OptionCurriculumTest, MaxOptionsOfTheCurriculumStopsKBelowTheNetworksSlots) {
+  auto cfg = small_config();
+  cfg.set_curriculum_window(1);
+  cfg.set_curriculum_interval(1);
+  cfg.set_curriculum_max_options(11);
+  OptionCurriculum c(cfg);
+  EXPECT_EQ(c.ceiling(), 11);
+  const int expected[] = {4, 7, 11, 11, 11};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(c.after_update(i + 1, std::log(0.95), 0), i < 3) << i;
+    EXPECT_EQ(c.num_options(), expected[i]) << i;
+  }
+  cfg.set_curriculum_max_options(0);
+  EXPECT_EQ(OptionCurriculum(cfg).ceiling(), 32) << "0: max_options";
+}
+
+TEST(OptionCurriculumTest, RestoredCurriculumKeepsItsPatience) {
+  auto cfg = small_config();
+  cfg.set_initial_options(4);
+  cfg.set_curriculum_patience_updates(50);
+  OptionCurriculum a(cfg);
+  for (uint64_t u = 1; u <= 45; ++u) a.after_update(u, std::log(0.6), 3);
+  rollout::MethodState saved;
+  a.save(saved);
+  OptionCurriculum b(cfg);
+  b.restore(saved);
+  for (uint64_t u = 46; u <= 60; ++u) {
+    EXPECT_EQ(a.after_update(u, std::log(0.6), 3), b.after_update(u, std::log(0.6), 3)) << "update " << u;
+  }
+  EXPECT_EQ(b.num_options(), 7) << "grew at update 50, not 95";
 }
 
 TEST(BetaScheduleTest, ReferenceGateThenDelayThenLinearRampWithFloor) {

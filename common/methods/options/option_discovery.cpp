@@ -170,7 +170,9 @@ Metrics OptionLearner::update(const Batch& batch) {
   episodes_ += static_cast<uint64_t>(B);
   record_decoding(options, decoded);
   const double mean_log_q = log_q_final.mean().item<double>();
-  if (curriculum_.after_update(updates_, mean_log_q, options_reached())) checkpoint_requested_ = true;
+  // Options a growth adds have no decoding outcomes yet: the count holds after it too.
+  const int reached = options_reached();
+  if (curriculum_.after_update(updates_, mean_log_q, reached)) checkpoint_requested_ = true;
   beta_.after_update(updates_, empowerment);
   recent_empowerment_.push_back(empowerment);
   while (recent_empowerment_.size() > 100) recent_empowerment_.pop_front();
@@ -178,7 +180,7 @@ Metrics OptionLearner::update(const Batch& batch) {
   Metrics m{{"empowerment", empowerment},
             {"log_K", std::log(static_cast<double>(k_sampled))},
             {"K", static_cast<double>(curriculum_.num_options())},
-            {"options_reached", static_cast<double>(options_reached())},
+            {"options_reached", static_cast<double>(reached)},
             {"mean_log_q", mean_log_q},
             {"kl_mean", kl.mean().item<double>()},
             {"beta", beta},

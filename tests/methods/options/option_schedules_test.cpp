@@ -38,7 +38,7 @@ TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
   uint64_t u = 0;
   for (; u < 19; ++u) EXPECT_FALSE(c.after_update(u + 1, good, 0)) << "window not full at " << u + 1;
   EXPECT_TRUE(c.after_update(++u, good, 0));  // update 20: interval, full window, mean log q > log 0.8
-  EXPECT_EQ(c.num_options(), 4);          // int(1.5 * 2 + 1)
+  EXPECT_EQ(c.num_options(), 4);             // int(1.5 * 2 + 1)
   // The window restarts for the new K: update 30 is a check but holds only
   // 10 fresh values; 40 holds 20.
   for (int i = 0; i < 19; ++i) EXPECT_FALSE(c.after_update(++u, good, 0)) << "update " << u;

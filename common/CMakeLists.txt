@@ -82,6 +82,7 @@ add_library(irvic_models STATIC
   models/conv_trunk.cpp
   models/flat_parameters.cpp
   models/gru.cpp
+  models/gru_sequence.cpp
   models/init.cpp
   models/observation.cpp
   models/option_measures.cpp

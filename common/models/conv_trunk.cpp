@@ -44,21 +44,30 @@ void store_bytes(const torch::Tensor& t, std::vector<float>& copy) {
 
 }  // namespace
 
+DenseConv::Matrix DenseConv::build() const {
+  const torch::Tensor& w = conv_->weight;
+  return {torch::zeros({matrix_sizes_[0] * matrix_sizes_[1]})
+              .index_put({matrix_positions_}, w.reshape(-1).index_select(0, weight_indices_))
+              .view(matrix_sizes_),
+          conv_->bias.index_select(0, bias_indices_)};
+}
+
 torch::Tensor DenseConv::forward(const torch::Tensor& x) {
+  if (torch::GradMode::is_enabled()) {
+    // Built in the graph on every call, so the gradients reach the conv's weights.
+    const Matrix m = build();
+    return torch::nn::functional::linear(x, m.weight, m.bias);
+  }
   const torch::Tensor& w = conv_->weight;
   const torch::Tensor& b = conv_->bias;
-  if (!matrix_.defined() || !same_bytes(w, built_weight_) || !same_bytes(b, built_bias_)) {
+  if (!cached_.weight.defined() || !same_bytes(w, built_weight_) || !same_bytes(b, built_bias_)) {
     // A fresh matrix, not an update in place: it must be usable whatever the
     // grad/inference mode it was last built in.
-    matrix_ = torch::zeros(matrix_sizes_)
-                  .view(-1)
-                  .index_put_({matrix_positions_}, w.reshape(-1).index_select(0, weight_indices_))
-                  .view(matrix_sizes_);
-    bias_ = b.index_select(0, bias_indices_);
+    cached_ = build();
     store_bytes(w, built_weight_);
     store_bytes(b, built_bias_);
   }
-  return torch::nn::functional::linear(x, matrix_, bias_);
+  return torch::nn::functional::linear(x, cached_.weight, cached_.bias);
 }
 
 ConvTrunkImpl::ConvTrunkImpl(int in_channels, int view_size, int out_features) : out_features_(out_features) {
@@ -72,17 +81,17 @@ ConvTrunkImpl::ConvTrunkImpl(int in_channels, int view_size, int out_features) :
   init_conv_orthogonal(conv2_);
   init_conv_orthogonal(conv3_);
   init_linear_normalized_rows(fc_);
-  dense_inference_ = view_size == 3;
-  if (dense_inference_) {
-    dense_ = {DenseConv(conv1_, view_size, 1), DenseConv(conv2_, view_size, 0), DenseConv(conv3_, view_size - 1, 0)};
+  dense_ = view_size == 3;
+  if (dense_) {
+    dense_convs_ = {DenseConv(conv1_, view_size, 1), DenseConv(conv2_, view_size, 0), DenseConv(conv3_, view_size - 1, 0)};
   }
 }
 
 torch::Tensor ConvTrunkImpl::forward(const torch::Tensor& image) {
-  if (dense_inference_ && !torch::GradMode::is_enabled()) {
-    auto x = dense_[0].forward(image.flatten(1)).relu_();
-    x = dense_[1].forward(x).relu_();
-    x = dense_[2].forward(x).relu_();
+  if (dense_) {
+    auto x = dense_convs_[0].forward(image.flatten(1)).relu_();
+    x = dense_convs_[1].forward(x).relu_();
+    x = dense_convs_[2].forward(x).relu_();
     return fc_(x);
   }
   auto x = torch::relu(conv1_(image));

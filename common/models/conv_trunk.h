@@ -10,9 +10,11 @@
 namespace irvic::models {
 
 // A convolution over one fixed input size written out as the dense matrix of
-// the linear map it is, [out C*H*W, in C*H*W]. Rebuilt from the conv's weights
-// whenever they differ from the ones it was built from (compared by value:
-// parameters loaded into a flat buffer do not bump their version counters).
+// the linear map it is, [out C*H*W, in C*H*W]. With autograd it is built in
+// the graph on every call; without, it is cached and rebuilt from the conv's
+// weights whenever they differ from the ones it was built from (compared by
+// value: parameters loaded into a flat buffer do not bump their version
+// counters).
 class DenseConv {
  public:
   DenseConv() = default;
@@ -21,9 +23,14 @@ class DenseConv {
   torch::Tensor forward(const torch::Tensor& x);
 
  private:
+  struct Matrix {
+    torch::Tensor weight, bias;
+  };
+  Matrix build() const;
+
   torch::nn::Conv2d conv_{nullptr};
   std::vector<int64_t> matrix_sizes_;
-  torch::Tensor matrix_, bias_;
+  Matrix cached_;
   torch::Tensor matrix_positions_, weight_indices_, bias_indices_;
   std::vector<float> built_weight_, built_bias_;
 };
@@ -39,12 +46,13 @@ class ConvTrunkImpl : public torch::nn::Module {
   torch::nn::Conv2d conv1_{nullptr}, conv2_{nullptr}, conv3_{nullptr};
   torch::nn::Linear fc_{nullptr};
   int out_features_;
-  // Without autograd on a 3x3 view (every actor step of the paper's runs),
-  // the convs run as three small GEMMs: the trunk took 127-131 -> 74-77 us
-  // per 32-env batch, where oneDNN's setup per call dominated. Larger views keep the convs (the dense
-  // matrices grow with the square of the view's area).
-  bool dense_inference_ = false;
-  std::array<DenseConv, 3> dense_;
+  // On a 3x3 view (every step of the paper's runs) the convs run as three
+  // GEMMs, where oneDNN's setup per call dominated: without autograd the
+  // trunk took 127-131 -> 74-77 us per 32-env batch; with it, forward and
+  // backward of a 384-observation update 3.8 -> 2.0 ms. Larger views keep the
+  // convs (the dense matrices grow with the square of the view's area).
+  bool dense_ = false;
+  std::array<DenseConv, 3> dense_convs_;
 };
 TORCH_MODULE(ConvTrunk);
 

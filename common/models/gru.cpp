@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/models/gru_sequence.h"
+
 namespace irvic::models {
 
 GruImpl::GruImpl(int input_size, int hidden_size, GruInit init) : hidden_(hidden_size) {
@@ -42,17 +44,7 @@ torch::Tensor GruImpl::step(const torch::Tensor& x, const torch::Tensor& h) {
 }
 
 torch::Tensor GruImpl::sequence(const torch::Tensor& x, const torch::Tensor& h0, const torch::Tensor& keep) {
-  // unbind (not indexing) keeps the backward pass linear in T.
-  const auto input_gates = torch::nn::functional::linear(x, w_ih_, b_ih_).unbind(0);
-  const auto keeps = keep.unbind(0);
-  std::vector<torch::Tensor> states;
-  states.reserve(input_gates.size());
-  torch::Tensor h = h0;
-  for (size_t t = 0; t < input_gates.size(); ++t) {
-    h = cell(input_gates[t], h * keeps[t]);
-    states.push_back(h);
-  }
-  return torch::stack(states);
+  return gru_sequence(x, h0, keep, w_ih_, w_hh_, b_ih_, b_hh_);
 }
 
 }  // namespace irvic::models

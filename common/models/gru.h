@@ -1,6 +1,6 @@
 #pragma once
 // A GRU cell with PyTorch's gate equations and parameter layout (r, z, n),
-// unrolled over a rollout with the input projection done once for all steps.
+// and unrolled over a rollout as one autograd node (gru_sequence.h).
 #include <torch/torch.h>
 
 #include "common/models/gru_init.h"

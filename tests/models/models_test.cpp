@@ -68,6 +68,70 @@ TEST(GruTest, MatchesTorchGruCellAndTheUnrolledSequenceMatchesSteps) {
 
 namespace {
 
+// The sequence's states and gradients against torch's GRUCell unrolled by
+// autograd, for inputs x [T, B, In] and a hidden size H.
+void expect_sequence_matches_torch_gru_cell(const torch::Tensor& x_values, int64_t H) {
+  const int64_t T = x_values.size(0), B = x_values.size(1), In = x_values.size(2);
+  Gru gru(In, H);
+  torch::nn::GRUCell ref(In, H);
+  {
+    torch::NoGradGuard g;
+    const auto p = gru->named_parameters();
+    for (const char* name : {"weight_ih", "weight_hh", "bias_ih", "bias_hh"}) ref->named_parameters()[name].copy_(p[name]);
+  }
+  const auto x = x_values.clone().requires_grad_();
+  const auto h0 = torch::randn({B, H}, torch::requires_grad());
+  const auto keep = (torch::rand({T, B, 1}) > 0.3).to(torch::kFloat32);
+  const auto weights = torch::randn({T, B, H});
+
+  const auto seq = gru->sequence(x, h0, keep);
+  std::vector<torch::Tensor> ref_states;
+  torch::Tensor h = h0;
+  for (int64_t t = 0; t < T; ++t) {
+    h = ref(x[t], h * keep[t]);
+    ref_states.push_back(h);
+  }
+  const auto ref_seq = torch::stack(ref_states);
+  EXPECT_TRUE(torch::allclose(seq, ref_seq, 1e-5, 1e-6));
+
+  std::vector<torch::Tensor> ours{x, h0}, theirs{x, h0};
+  for (const char* name : {"weight_ih", "weight_hh", "bias_ih", "bias_hh"}) {
+    ours.push_back(gru->named_parameters()[name]);
+    theirs.push_back(ref->named_parameters()[name]);
+  }
+  const auto our_grads = torch::autograd::grad({(seq * weights).sum()}, ours);
+  const auto their_grads = torch::autograd::grad({(ref_seq * weights).sum()}, theirs);
+  const char* names[] = {"x", "h0", "weight_ih", "weight_hh", "bias_ih", "bias_hh"};
+  for (size_t i = 0; i < our_grads.size(); ++i) {
+    EXPECT_GT(their_grads[i].abs().max().item<float>(), 0.0f) << names[i];
+    EXPECT_TRUE(torch::allclose(our_grads[i], their_grads[i], 1e-4, 1e-5))
+        << names[i] << ": max difference " << (our_grads[i] - their_grads[i]).abs().max().item<float>();
+  }
+}
+
+}  // namespace
+
+TEST(GruTest, SequenceGradientsMatchAutogradThroughTorchGruCell) {
+  torch::manual_seed(2);
+  expect_sequence_matches_torch_gru_cell(torch::randn({5, 7, 6}), 13);  // H not a multiple of the SIMD width
+}
+
+TEST(GruTest, SequenceOverMostlyZeroInputsMatchesAutogradThroughTorchGruCell) {
+  torch::manual_seed(5);
+  // One-hot groups as in an encoded view (3 of 20 per cell), one input scaled: the
+  // sparse path sums weight rows times the values, whatever they are.
+  auto x = torch::zeros({4, 6, 40});
+  for (int64_t t = 0; t < 4; ++t) {
+    for (int64_t b = 0; b < 6; ++b) {
+      for (int64_t group : {0, 11, 17, 20, 31, 37}) x[t][b][group + (t + b) % 3] = 1.0f;
+    }
+  }
+  x[2][3][5] = -2.5f;
+  expect_sequence_matches_torch_gru_cell(x, 16);
+}
+
+namespace {
+
 void same_gradients(torch::nn::Linear& a, torch::nn::Linear& b, int step) {
   const auto x = torch::randn({8, 6}, torch::TensorOptions().dtype(torch::kFloat32)) + step;
   a(x).pow(2).mean().backward();
@@ -134,12 +198,26 @@ TEST(GruTest, OrthogonalInitHasOrthonormalColumnsAndZeroBiases) {
   EXPECT_GT(uniform->named_parameters()["bias_hh"].abs().max().item<float>(), 0.0f) << "PyTorch's default stays";
 }
 
+namespace {
+
+// The trunk's map written with torch's convolutions, on its own parameters.
+torch::Tensor trunk_with_convs(ConvTrunk& trunk, const torch::Tensor& image) {
+  auto p = trunk->named_parameters();
+  namespace F = torch::nn::functional;
+  auto x = torch::relu(F::conv2d(image, p["conv1.weight"], F::Conv2dFuncOptions().bias(p["conv1.bias"]).padding(1)));
+  x = torch::relu(F::conv2d(x, p["conv2.weight"], F::Conv2dFuncOptions().bias(p["conv2.bias"])));
+  x = torch::relu(F::conv2d(x, p["conv3.weight"], F::Conv2dFuncOptions().bias(p["conv3.bias"])));
+  return F::linear(x.flatten(1), p["fc.weight"], p["fc.bias"]);
+}
+
+}  // namespace
+
 TEST(ConvTrunkTest, InferenceOnA3x3ViewMatchesTheConvolutionsAndFollowsNewWeights) {
   torch::manual_seed(3);
   ConvTrunk trunk(irvic::env::kCellChannels, 3, 64);
   const auto image = torch::rand({5, irvic::env::kCellChannels, 3, 3});
   for (int round = 0; round < 2; ++round) {
-    const auto with_convs = trunk->forward(image).detach();
+    const auto with_convs = trunk_with_convs(trunk, image).detach();
     torch::Tensor dense;
     {
       torch::InferenceMode inference;
@@ -149,5 +227,22 @@ TEST(ConvTrunkTest, InferenceOnA3x3ViewMatchesTheConvolutionsAndFollowsNewWeight
     // New weights, written in place as a flat parameter load does.
     torch::NoGradGuard no_grad;
     for (auto& p : trunk->parameters()) p.add_(torch::randn_like(p) * 0.1);
+  }
+}
+
+TEST(ConvTrunkTest, TrainingOnA3x3ViewHasTheConvolutionsGradients) {
+  torch::manual_seed(4);
+  ConvTrunk trunk(irvic::env::kCellChannels, 3, 64);
+  const auto image = torch::rand({9, irvic::env::kCellChannels, 3, 3});
+  const auto weights = torch::randn({9, 64});
+  const auto with_convs = trunk_with_convs(trunk, image);
+  const auto out = trunk->forward(image);
+  EXPECT_TRUE(torch::allclose(out, with_convs, 1e-5, 1e-6));
+  const auto params = trunk->parameters();
+  const auto grads = torch::autograd::grad({(out * weights).sum()}, params);
+  const auto ref_grads = torch::autograd::grad({(with_convs * weights).sum()}, params);
+  for (size_t i = 0; i < grads.size(); ++i) {
+    EXPECT_GT(ref_grads[i].abs().max().item<float>(), 0.0f) << "parameter " << i;
+    EXPECT_TRUE(torch::allclose(grads[i], ref_grads[i], 1e-4, 1e-5)) << "parameter " << i;
   }
 }

@@ -127,7 +127,7 @@ TEST(GruTest, SequenceOverMostlyZeroInputsMatchesAutogradThroughTorchGruCell) {
     }
   }
   x[2][3][5] = -2.5f;
-  expect_sequence_matches_torch_gru_cell(x, 16);
+  expect_sequence_matches_torch_gru_cell(x, 24);  // 3H = 72: one block of 64 columns and a tail
 }
 
 namespace {

@@ -10,8 +10,8 @@ cd "$(dirname "$0")/.."
 bash deploy/setup.sh
 bash deploy/build.sh
 config=configs/irvic_fourrooms.pbtxt
-# Where the default run landed on 4 of seeds 1-5 on an AMD EPYC (README): the
-# last line says whether this one did.
+# Where the default run (seed 1) landed on an AMD EPYC (README): the last line
+# says whether this one did.
 expect=(--expect 'K>=8' --expect 'empowerment>=1.5' --expect 'doorway_ratio>=2')
 if [ "${1:-}" = "--config" ]; then config="$2"; expect=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
@@ -24,7 +24,7 @@ echo "quickstart: heatmap in $run_dir/heatmap.png; metrics in $run_dir/metrics.c
 if [ ${#expect[@]} -gt 0 ]; then
   verdict=$(tail -n 1 "$run_dir/heatmap.txt")
   case "$verdict" in
-    "in the expected range"*) echo "quickstart: $verdict, where 4 of seeds 1-5 landed on an AMD EPYC (README)" ;;
-    *) echo "quickstart: $verdict; 4 of seeds 1-5 landed in it on an AMD EPYC, seed 3 with two options merged at K 4 (README): run again with another seed, e.g. deploy/quickstart.sh --set seed=5" ;;
+    "in the expected range"*) echo "quickstart: $verdict, as seed 1 did on an AMD EPYC (README)" ;;
+    *) echo "quickstart: $verdict; seed 1 landed in it on an AMD EPYC, about half the seeds do (README, results/README.md \"Over seeds\"): run again with another seed, e.g. deploy/quickstart.sh --set seed=6" ;;
   esac
 fi

@@ -19,6 +19,8 @@ import matplotlib
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt
 
+from plot_pretraining import smooth
+
 SMOOTH_UPDATES = 50
 GRID_POINTS = 200
 
@@ -28,14 +30,7 @@ def curve(run_dir, metric):
     if not rows:
         sys.exit(f'{run_dir}/metrics.csv has no column {metric!r} with values')
     steps = [float(r['env_steps']) for r in rows]
-    values = [float(r[metric]) for r in rows]
-    smoothed, total = [], 0.0
-    for i, v in enumerate(values):
-        total += v
-        if i >= SMOOTH_UPDATES:
-            total -= values[i - SMOOTH_UPDATES]
-        smoothed.append(total / min(i + 1, SMOOTH_UPDATES))
-    return steps, smoothed
+    return steps, smooth([float(r[metric]) for r in rows], SMOOTH_UPDATES)
 
 
 def value_at(steps, values, x):

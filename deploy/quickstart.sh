@@ -10,9 +10,9 @@ cd "$(dirname "$0")/.."
 bash deploy/setup.sh
 bash deploy/build.sh
 config=configs/irvic_fourrooms.pbtxt
-# Where the default run (seed 1) landed on an AMD EPYC (README): the last line
-# says whether this one did.
-expect=(--expect 'K>=8' --expect 'empowerment>=1.5' --expect 'doorway_ratio>=2')
+# The verdict of a run that found the doorways: the last line says whether this one did.
+source tools/option_verdict.sh
+expect=("${option_verdict[@]}")
 if [ "${1:-}" = "--config" ]; then config="$2"; expect=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
 build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \

@@ -11,6 +11,7 @@ add_executable(irvic_env_tests
   env/random_test.cpp
   env/vector_env_test.cpp
   env/view_test.cpp
+  tools/bootstrap_test.cpp
   tools/cell_map_test.cpp
   tools/expectations_test.cpp
 )
@@ -65,12 +66,14 @@ add_executable(irvic_torch_tests
   methods/goal/goal_policy_net_test.cpp
   methods/goal/goal_policy_forward_test.cpp
   methods/registry_test.cpp
+  methods/options/option_confusion_test.cpp
   methods/options/option_schedules_test.cpp
   models/option_measures_test.cpp
   methods/options/option_nets_test.cpp
   methods/options/option_agent_forward_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
+  learner/merged_option_test.cpp
   learner/method_resume_test.cpp
   learner/data_parallel_test.cpp
   learner/entropy_loss_test.cpp

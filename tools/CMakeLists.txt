@@ -17,8 +17,8 @@ add_executable(irvic-bench-runtime bench/bench_runtime.cpp)
 target_link_libraries(irvic-bench-runtime PRIVATE irvic_learner irvic_actor CLI11::CLI11)
 
 # The heatmap tool's cell maps and doorway statistics (no torch), and its measurements.
-add_library(irvic_heatmap_cells STATIC heatmap/cell_map.cpp heatmap/expectations.cpp)
-target_link_libraries(irvic_heatmap_cells PUBLIC irvic_env nlohmann_json::nlohmann_json)
+add_library(irvic_heatmap_cells STATIC heatmap/bootstrap.cpp heatmap/cell_map.cpp heatmap/expectations.cpp)
+target_link_libraries(irvic_heatmap_cells PUBLIC irvic_env nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
 add_library(irvic_heatmap_lib STATIC heatmap/map_geometry.cpp heatmap/option_episodes.cpp heatmap/option_model.cpp)
 target_link_libraries(irvic_heatmap_lib PUBLIC irvic_heatmap_cells irvic_learner)
 target_precompile_headers(irvic_heatmap_lib PRIVATE <torch/torch.h>)

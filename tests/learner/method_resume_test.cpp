@@ -79,3 +79,14 @@ TEST(MethodResumeTest, OptionDiscoveryContinuesExactlyFromItsCheckpoint) {
       "layouts { fixed: true } } a2c { batch_envs: 8 rollout_steps: 5 } "
       "method { options { hidden: 16 z_dim: 4 } }"));
 }
+
+TEST(MethodResumeTest, OptionDiscoveryMovingMergedOptionsContinuesExactlyFromItsCheckpoint) {
+  // Confusion reports every 2 updates; options move at updates 4 and 6,
+  // before the checkpoint, and 8, after it.
+  expect_resumes_exactly(config_for(
+      "env { name: 'MultiRoom-N2-S4-V3' max_steps: 5 goal: false doors_open: true spawn: 'first_room' "
+      "layouts { fixed: true } } a2c { batch_envs: 8 rollout_steps: 5 } "
+      "method { options { hidden: 16 z_dim: 4 max_options: 8 curriculum_max_options: 4 curriculum_interval: 2 "
+      "curriculum_window: 2 curriculum_threshold: 0.01 merged_option_threshold: 0.01 merged_option_reports: 1 "
+      "stratified_options: true } }"));
+}

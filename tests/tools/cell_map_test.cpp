@@ -58,3 +58,34 @@ TEST(CellMapTest, DoorwayStatisticsSeeBrightDoorwaysAndTypicalOnes) {
   EXPECT_NEAR(doorway_ratio(flat), 1.0, 1e-12);
   EXPECT_NEAR(doorway_percentile(flat), 0.5, 1e-12) << "doorways like every other cell sit at the median";
 }
+
+namespace {
+
+// 7x7: the middle row and column are doorway cells (`door`), their
+// 4-neighbours `beside`, the 16 cells away from them 0, 1, ..., 15.
+CellMap map_for_auc(double door, double beside) {
+  CellMap m(7, 7, beside);
+  double inside = 0.0;
+  for (int y = 0; y < 7; ++y) {
+    for (int x = 0; x < 7; ++x) {
+      if (x == 3 || y == 3) {
+        m.at({x, y}) = door;
+      } else if (x != 2 && x != 4 && y != 2 && y != 4) {
+        m.at({x, y}) = inside++;
+      }
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(CellMapTest, DoorwayAucComparesDoorwaysWithCellsAwayFromThem) {
+  EXPECT_NEAR(doorway_auc(map_for_auc(16.0, 100.0)), 1.0, 1e-12) << "the doorways' neighbours do not count";
+  EXPECT_NEAR(doorway_auc(map_for_auc(7.5, 0.0)), 0.5, 1e-12) << "above 8 of the 16";
+  EXPECT_NEAR(doorway_auc(map_for_auc(15.0, 0.0)), 15.5 / 16, 1e-12) << "a tie counts half";
+  EXPECT_NEAR(doorway_auc(map_for_auc(-1.0, 100.0)), 0.0, 1e-12);
+  CellMap no_doors = map_for_auc(1.0, 1.0);
+  for (int i = 0; i < 7; ++i) no_doors.at({3, i}) = no_doors.at({i, 3}) = NAN;
+  EXPECT_TRUE(std::isnan(doorway_auc(no_doors)));
+}

@@ -8,6 +8,20 @@ namespace {
 
 bool is_doorway(const CellMap& map, int x, int y) { return x == map.width / 2 || y == map.width / 2; }
 
+bool valued(const CellMap& map, int x, int y) {
+  return x >= 0 && y >= 0 && x < map.width && y < map.height && std::isfinite(map.at({x, y}));
+}
+
+// A valued doorway cell among the 4-neighbours of (x, y).
+bool next_to_doorway(const CellMap& map, int x, int y) {
+  const int dx[] = {1, -1, 0, 0}, dy[] = {0, 0, 1, -1};
+  for (int k = 0; k < 4; ++k) {
+    const int nx = x + dx[k], ny = y + dy[k];
+    if (valued(map, nx, ny) && is_doorway(map, nx, ny)) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 nlohmann::json CellMap::rows() const {
@@ -90,6 +104,29 @@ double doorway_percentile(const CellMap& map) {
            static_cast<double>(values.size() - 1 > 0 ? values.size() - 1 : 1);
   }
   return sum / static_cast<double>(doors.size());
+}
+
+double doorway_auc(const CellMap& map) {
+  std::vector<double> doors, inside;
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      if (!valued(map, x, y)) continue;
+      if (is_doorway(map, x, y)) {
+        doors.push_back(map.at({x, y}));
+      } else if (!next_to_doorway(map, x, y)) {
+        inside.push_back(map.at({x, y}));
+      }
+    }
+  }
+  if (doors.empty() || inside.empty()) return NAN;
+  std::sort(inside.begin(), inside.end());
+  double wins = 0.0;
+  for (const double d : doors) {
+    const auto below = std::lower_bound(inside.begin(), inside.end(), d) - inside.begin();
+    const auto not_above = std::upper_bound(inside.begin(), inside.end(), d) - inside.begin();
+    wins += static_cast<double>(below) + 0.5 * static_cast<double>(not_above - below);
+  }
+  return wins / (static_cast<double>(doors.size()) * static_cast<double>(inside.size()));
 }
 
 }  // namespace irvic::heatmap

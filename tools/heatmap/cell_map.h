@@ -33,5 +33,11 @@ double doorway_ratio(const CellMap& map);
 // count half): 0.5 where doorways are typical cells, 1 where they are the
 // map's brightest. Unlike the ratio it does not rest on the minimum cell.
 double doorway_percentile(const CellMap& map);
+// The doorway AUC (shared/design/option_robustness.md): with D the doorway
+// cells and B the valued cells that are neither doorways nor 4-neighbours of
+// one, P(v_d > v_b) + 0.5 P(v_d = v_b) for d uniform in D, b uniform in B:
+// 1 where every doorway outshines every cell inside the rooms, 0.5 where
+// they are alike. NaN without valued cells in D or B.
+double doorway_auc(const CellMap& map);
 
 }  // namespace irvic::heatmap

@@ -14,7 +14,11 @@ const std::vector<std::string>& figure_names() {
                                               "doorway_ratio",
                                               "doorway_ratio_exact",
                                               "doorway_percentile",
-                                              "doorway_percentile_exact"};
+                                              "doorway_percentile_exact",
+                                              "doorway_auc",
+                                              "doorway_auc_low",
+                                              "doorway_auc_exact",
+                                              "options_reached"};
   return names;
 }
 

@@ -14,7 +14,10 @@
 // over all visited cells, and a rank-based statistic that does not rest on
 // the map's minimum cell: the doorway percentile, the mean over doorway cells
 // of the fraction of valued cells below them (ties count half): 0.5 where
-// doorways are typical cells, 1 where they are the map's brightest.
+// doorways are typical cells, 1 where they are the map's brightest; and
+// the doorway AUC (P(a doorway cell outshines a cell inside the rooms, away
+// from the doorways), ties half) with its bootstrap 95% interval over the
+// map's episodes, resampled in blocks of kEpisodesPerBlock.
 // --expect NAME>=VALUE (repeatable) adds a last line saying whether the
 // figures landed in the expected range (tools/heatmap/expectations.h).
 #include <CLI/CLI.hpp>
@@ -69,6 +72,11 @@ int main(int argc, char** argv) {
   app.add_option("--empowerment-episodes", empowerment_episodes, "on-policy option episodes for the empowerment")
       ->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "spawns, options and actions");
+  int bootstrap_resamples = 1000;
+  app.add_option("--bootstrap-resamples", bootstrap_resamples,
+                 "resamples of the map's episodes (blocks of " + std::to_string(kEpisodesPerBlock) +
+                     ") for the doorway AUC's 95% interval")
+      ->check(CLI::Range(2, 100000));
   app.add_option("--out", out_path, "output JSON (default: <run-dir>/heatmap.json)");
   std::vector<std::string> expect_texts;
   app.add_option("--expect", expect_texts, "NAME>=VALUE or NAME<=VALUE: print whether the run is in this range");
@@ -102,6 +110,12 @@ int main(int argc, char** argv) {
     const double ratio_exact = four_rooms ? doorway_ratio(exact) : NAN;
     const double percentile = four_rooms ? doorway_percentile(value) : NAN;
     const double percentile_exact = four_rooms ? doorway_percentile(exact) : NAN;
+    const double auc = four_rooms ? doorway_auc(value) : NAN;
+    const double auc_exact = four_rooms ? doorway_auc(exact) : NAN;
+    // The on-policy map is a sample of episodes: its AUC's 95% interval.
+    const EpisodeBlocks::Interval auc_interval =
+        four_rooms && visits.blocks.blocks() >= 2 ? visits.blocks.interval(doorway_auc, bootstrap_resamples, seed + 3)
+                                                  : EpisodeBlocks::Interval{NAN, NAN};
 
     const std::string objective = model.diayn ? "DIAYN" : (oc.beta() > 0 ? "IR-VIC" : "VIC");
     nlohmann::json out;
@@ -118,6 +132,13 @@ int main(int argc, char** argv) {
     out["doorway_ratio_exact"] = finite_or_null(ratio_exact);
     out["doorway_percentile"] = finite_or_null(percentile);
     out["doorway_percentile_exact"] = finite_or_null(percentile_exact);
+    out["doorway_auc"] = finite_or_null(auc);
+    out["doorway_auc_low"] = finite_or_null(auc_interval.low);
+    out["doorway_auc_high"] = finite_or_null(auc_interval.high);
+    out["doorway_auc_exact"] = finite_or_null(auc_exact);
+    out["bootstrap_resamples"] = bootstrap_resamples;
+    out["episodes_per_block"] = kEpisodesPerBlock;
+    out["options_reached"] = finite_or_null(model.options_reached);
     out["layout"] = ascii_layout(geometry.layout);
     out["value"] = value.rows();
     out["exact"] = exact.rows();
@@ -131,9 +152,12 @@ int main(int argc, char** argv) {
     std::printf("%s: %s, K %d, empowerment %.3f nats over %d episodes, map over %d episodes",
                 model.config.name().c_str(), method.c_str(), K, empowerment, empowerment_episodes, episodes);
     if (std::isfinite(ratio)) {
-      std::printf(", doorway ratio %.2f (exact map %.2f), doorway percentile %.2f (exact map %.2f)", ratio,
-                  ratio_exact, percentile, percentile_exact);
+      std::printf(
+          ", doorway ratio %.2f (exact map %.2f), doorway percentile %.2f (exact map %.2f), doorway AUC %.3f "
+          "[%.3f, %.3f] (exact map %.3f)",
+          ratio, ratio_exact, percentile, percentile_exact, auc, auc_interval.low, auc_interval.high, auc_exact);
     }
+    if (std::isfinite(model.options_reached)) std::printf(", options reached %g", model.options_reached);
     std::printf("\nwrote %s\n", out_path.c_str());
     if (!expected.empty()) {
       const std::map<std::string, double> figures{{"K", K},
@@ -141,7 +165,11 @@ int main(int argc, char** argv) {
                                                   {"doorway_ratio", ratio},
                                                   {"doorway_ratio_exact", ratio_exact},
                                                   {"doorway_percentile", percentile},
-                                                  {"doorway_percentile_exact", percentile_exact}};
+                                                  {"doorway_percentile_exact", percentile_exact},
+                                                  {"doorway_auc", auc},
+                                                  {"doorway_auc_low", auc_interval.low},
+                                                  {"doorway_auc_exact", auc_exact},
+                                                  {"options_reached", model.options_reached}};
       std::printf("%s\n", check_expectations(expected, figures).line.c_str());
     }
   } catch (const std::exception& e) {

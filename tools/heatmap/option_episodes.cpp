@@ -55,8 +55,10 @@ double run_option_episodes(const OptionModel& model, const MapGeometry& geometry
   std::vector<float> obs;
   double empowerment_sum = 0.0;
   std::vector<double> diayn_step(steps, 0.0);
+  static_assert(kEpisodesPerBlock % kBatchEpisodes == 0, "a block is whole batches");
   for (int first = 0; first < count; first += kBatchEpisodes) {
     const int B = std::min(kBatchEpisodes, count - first);
+    if (record && first % kEpisodesPerBlock == 0) record->blocks.start_block();
     const int rows = B * rows_per_episode;
     std::vector<int> omega(B);
     std::vector<env::Vec2> s0(B);
@@ -104,6 +106,7 @@ double run_option_episodes(const OptionModel& model, const MapGeometry& geometry
           const env::Vec2 cell = envs[b].world().agent_pos();
           record->information[omega[b]].at(cell) += inf[b];
           record->visits[omega[b]].at(cell) += 1.0;
+          record->blocks.add(omega[b], cell, inf[b]);
         }
         const int a = inference::sample_categorical(lp + b * env::kNumActions, env::kNumActions, rng.uniform01());
         envs[b].step(static_cast<env::Action>(a));

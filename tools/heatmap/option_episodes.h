@@ -6,20 +6,28 @@
 #include <vector>
 
 #include "common/env/random.h"
+#include "tools/heatmap/bootstrap.h"
 #include "tools/heatmap/cell_map.h"
 #include "tools/heatmap/map_geometry.h"
 #include "tools/heatmap/option_model.h"
 
 namespace irvic::heatmap {
 
+// Episodes the heatmap tool's bootstrap resamples together: a multiple of
+// the 256 stepped at once.
+constexpr int kEpisodesPerBlock = 1024;
+
 // Per option: the necessary option information summed per cell, the visits
-// per cell, and how often each cell ended an episode.
+// per cell, and how often each cell ended an episode; the first two also per
+// block of kEpisodesPerBlock episodes, for bootstrap intervals.
 struct OptionVisits {
   std::vector<CellMap> information, visits, final_states;
+  EpisodeBlocks blocks;
   OptionVisits(int options, int width, int height)
       : information(options, CellMap(width, height)),
         visits(options, CellMap(width, height)),
-        final_states(options, CellMap(width, height)) {}
+        final_states(options, CellMap(width, height)),
+        blocks(options, width, height, kEpisodesPerBlock) {}
 };
 
 // `count` episodes of `episode_spec` (its spawns; the geometry's layout),

@@ -31,6 +31,16 @@ OptionModel load_option_model(const std::string& run_dir, const std::string& che
   beta.restore(ckpt->method_state);
   m.num_options = curriculum.num_options();
   m.z_noise = beta.noise_on();
+  if (ckpt->method_state.find_values("decoding.option_0")) {
+    int reached = 0;
+    for (int k = 0; k < m.num_options; ++k) {
+      const auto& w = ckpt->method_state.values_of("decoding.option_" + std::to_string(k));
+      double right = 0.0;
+      for (const double x : w) right += x;
+      reached += !w.empty() && right / static_cast<double>(w.size()) > oc.reliable_accuracy();
+    }
+    m.options_reached = reached;
+  }
   return m;
 }
 

@@ -4,6 +4,7 @@
 // the run had reached.
 #include <torch/torch.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,9 @@ struct OptionModel {
   bool diayn = false;
   int num_options = 0;     // K
   bool z_noise = false;    // z sampled around its mean (else at the mean)
+  // Options decoded right more than reliable_accuracy of their latest
+  // episodes when the checkpoint was written (NaN: a checkpoint without them).
+  double options_reached = NAN;
   models::OptionAgent agent{nullptr};
   models::OptionInference inference{nullptr};
   std::unique_ptr<models::FlatParameters> agent_parameters, inference_parameters;

@@ -1,5 +1,7 @@
 #include "common/methods/options/option_actor_policy.h"
 
+#include <utility>
+
 #include "common/inference/action_sampling.h"
 
 namespace irvic::methods {
@@ -41,7 +43,20 @@ void OptionActorPolicy::begin_rollout(const env::VectorEnv&, rollout::Rollout& r
   one_hot_.setZero();
   state_.setZero();
   for (int i = 0; i < num_envs_; ++i) {
-    options[i] = static_cast<int32_t>(rng_.below(static_cast<uint32_t>(num_options_)));
+    if (config_.stratified_options()) {
+      // Each block of K envs is a permutation of the K options (Fisher-Yates).
+      const int in_block = i % num_options_;
+      if (in_block == 0) {
+        permutation_.resize(static_cast<size_t>(num_options_));
+        for (int k = 0; k < num_options_; ++k) permutation_[k] = k;
+        for (int k = num_options_ - 1; k > 0; --k) {
+          std::swap(permutation_[k], permutation_[rng_.below(static_cast<uint32_t>(k + 1))]);
+        }
+      }
+      options[i] = permutation_[in_block];
+    } else {
+      options[i] = static_cast<int32_t>(rng_.below(static_cast<uint32_t>(num_options_)));
+    }
     ks[i] = num_options_;
     one_hot_(i, options[i]) = 1.0f;
   }

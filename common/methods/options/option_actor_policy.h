@@ -45,6 +45,7 @@ class OptionActorPolicy final : public ActorPolicy {
   inference::Matrix state_;    // encoder GRU state [M, hidden]
   inference::Matrix one_hot_;  // [M, max_options]
   inference::Matrix log_probs_;  // [M, kNumActions] of the last step
+  std::vector<int32_t> permutation_;  // stratified_options: the block's draw
   env::Rng rng_;
 };
 

@@ -14,6 +14,22 @@ namespace {
 
 namespace of = option_field;
 
+// `state`'s entries (an optimizer moment over the flat buffer of `params`)
+// that belong to `param`, shaped like it.
+torch::Tensor moments_of(models::FlatParameters& params, torch::Tensor& state, const torch::Tensor& param) {
+  const int64_t offset = param.data_ptr<float>() - params.values().data_ptr<float>();
+  if (offset < 0 || offset + param.numel() > params.size()) {
+    throw std::logic_error("moments_of: the parameter is not in the flat buffer");
+  }
+  return state.narrow(0, offset, param.numel()).view(param.sizes());
+}
+
+void swap_slices(const torch::Tensor& t, int64_t dim, int64_t a, int64_t b) {
+  const auto keep = t.select(dim, a).clone();
+  t.select(dim, a).copy_(t.select(dim, b));
+  t.select(dim, b).copy_(keep);
+}
+
 }  // namespace
 
 OptionLearner::OptionLearner(const proto::RunConfig& config)
@@ -34,6 +50,8 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
       inference_optimizer_(inference_params_, config_.inference_lr(), config_.inference_eps()),
       curriculum_(config_),
       beta_(config_),
+      confusion_(config_.max_options()),
+      merged_rule_(config_.max_options(), config_.merged_option_threshold(), config_.merged_option_reports()),
       decoded_right_(static_cast<size_t>(config_.max_options())) {}
 
 std::string OptionLearner::model_signature() const { return "options:" + params_.signature(); }
@@ -169,6 +187,13 @@ Metrics OptionLearner::update(const Batch& batch) {
   ++updates_;
   episodes_ += static_cast<uint64_t>(B);
   record_decoding(options, decoded);
+  {
+    const auto q = (diayn_ ? log_q_all[T - 1] : log_q_all).exp().contiguous();  // [B, K_max]
+    const auto o = options.contiguous();
+    for (int64_t b = 0; b < B; ++b) {
+      confusion_.add(static_cast<int>(o.data_ptr<int64_t>()[b]), q.data_ptr<float>() + b * max_k, k_sampled);
+    }
+  }
   const double mean_log_q = log_q_final.mean().item<double>();
   // Options a growth adds have no decoding outcomes yet: the count holds after it too.
   const int reached = options_reached();
@@ -193,6 +218,8 @@ Metrics OptionLearner::update(const Batch& batch) {
             {"grad_norm_policy", norms.at(1)},
             {"grad_norm_inference", inference_norm},
             {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
+            {"curriculum_decision", static_cast<double>(curriculum_.last_decision())},
+            {"curriculum_mean_log_q", curriculum_.window_mean_log_q()},
             {kUpdateSkipped, 0.0}};
   for (int k = 0; k < max_k; ++k) {
     const auto& w = decoded_right_[static_cast<size_t>(k)];
@@ -201,7 +228,60 @@ Metrics OptionLearner::update(const Batch& batch) {
                            : NAN;
     m.push_back({"decode_accuracy_" + std::to_string(k), acc});
   }
+  report_confusion(k_sampled, m);
   return m;
+}
+
+void OptionLearner::report_confusion(int k_sampled, Metrics& m) {
+  // The CSV's columns are the first row's: the summary is in every row (NaN
+  // between reports); the whole matrix only in the reports' metrics.jsonl rows.
+  const bool due = updates_ % static_cast<uint64_t>(config_.curriculum_interval()) == 0;
+  const ConfusionReport r = due ? confusion_.take(k_sampled) : ConfusionReport{};
+  int moved = -1;
+  // Before the curriculum's first step every pair decodes as each other.
+  if (due && k_sampled > config_.initial_options()) {
+    const int option = merged_rule_.after_report(r);
+    const int slot = config_.max_options() - 1 - static_cast<int>(options_moved_);
+    if (option >= 0 && slot >= curriculum_.ceiling()) {
+      move_option(option, slot);
+      merged_rule_.forget(option);
+      moved = option;
+    }
+  }
+  m.push_back({"confusion_diagonal_min", due ? r.diagonal_min() : NAN});
+  m.push_back({"confusion_pair", due ? r.pair_confusion : NAN});
+  m.push_back({"confusion_pair_i", due && r.pair_i >= 0 ? r.pair_i : NAN});
+  m.push_back({"confusion_pair_j", due && r.pair_j >= 0 ? r.pair_j : NAN});
+  m.push_back({"option_moved", moved >= 0 ? moved : NAN});
+  m.push_back({"options_moved", static_cast<double>(options_moved_)});
+  if (!due) return;
+  for (int i = 0; i < r.num_options; ++i) {
+    for (int j = 0; j < r.num_options; ++j) {
+      m.push_back({"confusion_" + std::to_string(i) + "_" + std::to_string(j), r.at(i, j)});
+    }
+  }
+}
+
+void OptionLearner::move_option(int option, int slot) {
+  torch::NoGradGuard no_grad;
+  // The encoder's GRU reads [trunk(x), direction, one-hot omega]: the option's column.
+  const int64_t first = config_.hidden() + env::kNumDirections;
+  torch::Tensor w_ih = agent_->encoder->gru()->named_parameters()["weight_ih"];
+  for (const auto& t : {w_ih, moments_of(params_, optimizer_.square_avg(), w_ih)}) {
+    swap_slices(t, 1, first + option, first + slot);
+  }
+  // The decoder's output row and bias of the option.
+  auto named = inference_->named_parameters();
+  for (const char* name : {"out.weight", "out.bias"}) {
+    torch::Tensor p = named[name];
+    for (const auto& t : {p, moments_of(inference_params_, inference_optimizer_.exp_avg(), p),
+                          moments_of(inference_params_, inference_optimizer_.exp_avg_sq(), p)}) {
+      swap_slices(t, 0, option, slot);
+    }
+  }
+  decoded_right_[static_cast<size_t>(option)].clear();
+  curriculum_.restart_window();  // judge the options as they are now
+  ++options_moved_;
 }
 
 bool OptionLearner::checkpoint_requested() {
@@ -246,6 +326,9 @@ MethodState OptionLearner::checkpoint_state() const {
   s.add_count("inference.adam.steps", static_cast<uint64_t>(self.inference_optimizer_.steps()));
   curriculum_.save(s);
   beta_.save(s);
+  confusion_.save(s);
+  merged_rule_.save(s);
+  s.add_count("options.moved", options_moved_);
   s.add_count("options.updates", updates_);
   s.add_count("options.episodes", episodes_);
   s.add_values("best_artifact", std::vector<double>{best_reached_, best_empowerment_});
@@ -268,6 +351,9 @@ void OptionLearner::restore(const std::vector<float>& parameters, const MethodSt
   copy_into("inference.adam.exp_avg_sq", inference_optimizer_.exp_avg_sq());
   curriculum_.restore(state);
   beta_.restore(state);
+  confusion_.restore(state);
+  merged_rule_.restore(state);
+  options_moved_ = state.find_count("options.moved") ? state.count("options.moved") : 0;
   if (state.find_count("options.updates")) {
     inference_optimizer_.steps() = static_cast<int64_t>(state.count("inference.adam.steps"));
     updates_ = state.count("options.updates");

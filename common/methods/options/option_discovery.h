@@ -9,6 +9,7 @@
 
 #include "common/methods/method.h"
 #include "common/methods/options/option_actor_policy.h"
+#include "common/methods/options/option_confusion.h"
 #include "common/methods/options/option_nets.h"
 #include "common/methods/options/option_schedules.h"
 #include "common/models/flat_parameters.h"
@@ -35,6 +36,13 @@ class OptionLearner final : public LearnerMethod {
  private:
   void record_decoding(const torch::Tensor& options, const torch::Tensor& decoded);
   int options_reached() const;
+  // Every curriculum_interval updates: the decoder's confusion since the
+  // last report, over the K the batch's episodes were drawn from, into the
+  // metrics, and the merged-option rule on it.
+  void report_confusion(int k_sampled, Metrics& m);
+  // Option `option` trades its encoder input column and decoder output row
+  // (optimizer moments too) with the unused slot `slot`.
+  void move_option(int option, int slot);
 
   proto::OptionConfig config_;
   proto::A2CConfig a2c_;
@@ -50,6 +58,9 @@ class OptionLearner final : public LearnerMethod {
   models::FlatAdam inference_optimizer_;
   OptionCurriculum curriculum_;
   BetaSchedule beta_;
+  OptionConfusion confusion_;
+  MergedOptionRule merged_rule_;
+  uint64_t options_moved_ = 0;  // each took the unused slot max_options - 1 - (moves before it)
   uint64_t updates_ = 0;
   uint64_t episodes_ = 0;
   std::vector<std::deque<uint8_t>> decoded_right_;  // per option, the latest outcomes

@@ -25,17 +25,28 @@ bool OptionCurriculum::after_update(uint64_t update, double mean_log_q, int opti
   ++updates_at_k_;
   const auto window = static_cast<size_t>(config_.curriculum_window());
   while (history_.size() > window) history_.pop_front();
-  if (!config_.curriculum() || options_ >= ceiling()) return false;
-  if (update % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || history_.size() < window) return false;
+  decision_ = !config_.curriculum()                                                  ? Decision::kDisabled
+              : options_ >= ceiling()                                                ? Decision::kAtCeiling
+              : update % static_cast<uint64_t>(config_.curriculum_interval()) != 0 ? Decision::kNotACheck
+              : history_.size() < window                                            ? Decision::kWindowFilling
+                                                                                     : Decision::kBelowThreshold;
+  if (decision_ != Decision::kBelowThreshold) return false;
   const bool decoded = mean(history_) > std::log(config_.curriculum_threshold());
   const auto patience = static_cast<uint64_t>(config_.curriculum_patience_updates());
   const bool stalled_one_short =
       patience > 0 && updates_at_k_ >= patience && options_ >= 3 && options_reached >= options_ - 1;
   if (!decoded && !stalled_one_short) return false;
   options_ = std::min(static_cast<int>(1.5 * options_ + 1), ceiling());
-  history_.clear();  // the next decision judges the new K only
-  updates_at_k_ = 0;
+  restart_window();  // the next decision judges the new K only
+  decision_ = Decision::kGrew;
   return true;
+}
+
+double OptionCurriculum::window_mean_log_q() const { return history_.empty() ? NAN : mean(history_); }
+
+void OptionCurriculum::restart_window() {
+  history_.clear();
+  updates_at_k_ = 0;
 }
 
 void OptionCurriculum::save(rollout::MethodState& state) const {

@@ -13,6 +13,17 @@ namespace irvic::methods {
 
 class OptionCurriculum {
  public:
+  // What the last after_update decided, logged as its number
+  // (metrics column curriculum_decision): why K did not grow.
+  enum class Decision {
+    kGrew = 0,
+    kNotACheck = 1,       // not a multiple of curriculum_interval
+    kWindowFilling = 2,   // fewer than curriculum_window updates since the last change
+    kBelowThreshold = 3,  // the window's mean log q <= log(curriculum_threshold)
+    kAtCeiling = 4,       // K is at ceiling()
+    kDisabled = 5,        // curriculum false
+  };
+
   explicit OptionCurriculum(const proto::OptionConfig& config);
   int num_options() const { return options_; }
   // The K it stops at: curriculum_max_options, or max_options without it.
@@ -20,6 +31,11 @@ class OptionCurriculum {
   // After update number `update` (1, 2, ...) with its batch-mean log q and
   // the number of options reached reliably. Returns true when K grew.
   bool after_update(uint64_t update, double mean_log_q, int options_reached);
+  Decision last_decision() const { return decision_; }
+  // Mean log q over the window since the last change (NaN when empty).
+  double window_mean_log_q() const;
+  // Starts the window over, as after a change of K (an option was moved).
+  void restart_window();
 
   // As "curriculum.options", "curriculum.history" and
   // "curriculum.updates_at_k" (checkpoints from before typed state: one float
@@ -33,6 +49,7 @@ class OptionCurriculum {
   int options_;
   std::deque<double> history_;  // since the last change, at most `window` values
   uint64_t updates_at_k_ = 0;    // since the last change
+  Decision decision_ = Decision::kNotACheck;
 };
 
 class BetaSchedule {

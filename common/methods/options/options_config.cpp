@@ -24,6 +24,10 @@ void validate_options_config(const proto::RunConfig& c) {
   require(o.curriculum_max_options() == 0 ||
               (o.curriculum_max_options() >= o.initial_options() && o.curriculum_max_options() <= o.max_options()),
           "method.options.curriculum_max_options", "must be 0 (max_options) or in [initial_options, max_options]");
+  require(std::isfinite(o.merged_option_threshold()) && o.merged_option_threshold() >= 0 &&
+              o.merged_option_threshold() < 2,
+          "method.options.merged_option_threshold", "must be in [0, 2) (C_ij + C_ji is at most 2; 0: off)");
+  require(o.merged_option_reports() > 0, "method.options.merged_option_reports", "must be positive");
   require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
   require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
           "must be positive");

@@ -51,6 +51,34 @@ TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
   EXPECT_EQ(c.num_options(), 7);
 }
 
+TEST(OptionCurriculumTest, SaysWhyKDidNotGrow) {
+  using D = OptionCurriculum::Decision;
+  OptionCurriculum c(small_config());  // interval 10, window 20
+  c.after_update(1, std::log(0.9), 0);
+  EXPECT_EQ(c.last_decision(), D::kNotACheck);
+  for (uint64_t u = 2; u <= 10; ++u) c.after_update(u, std::log(0.5), 0);
+  EXPECT_EQ(c.last_decision(), D::kWindowFilling) << "update 10 is a check with 10 of 20 values";
+  for (uint64_t u = 11; u <= 20; ++u) c.after_update(u, std::log(0.5), 0);
+  EXPECT_EQ(c.last_decision(), D::kBelowThreshold);
+  EXPECT_NEAR(c.window_mean_log_q(), (std::log(0.9) + 19 * std::log(0.5)) / 20, 1e-12);
+  for (uint64_t u = 21; u <= 40; ++u) c.after_update(u, std::log(0.95), 0);
+  EXPECT_EQ(c.last_decision(), D::kGrew);
+  EXPECT_TRUE(std::isnan(c.window_mean_log_q())) << "the window starts over with the new K";
+  c.after_update(41, std::log(0.95), 0);
+  c.restart_window();
+  EXPECT_TRUE(std::isnan(c.window_mean_log_q()));
+
+  auto cfg = small_config();
+  cfg.set_curriculum_max_options(2);
+  OptionCurriculum at_ceiling(cfg);
+  at_ceiling.after_update(20, 0.0, 0);
+  EXPECT_EQ(at_ceiling.last_decision(), D::kAtCeiling);
+  cfg.set_curriculum(false);
+  OptionCurriculum off(cfg);
+  off.after_update(20, 0.0, 0);
+  EXPECT_EQ(off.last_decision(), D::kDisabled);
+}
+
 TEST(OptionCurriculumTest, FollowsTheVALORSequenceAndStopsAtTheMaximum) {
   auto cfg = small_config();
   cfg.set_curriculum_window(1);

@@ -1,6 +1,9 @@
 #include "common/models/conv_trunk.h"
 
 #include <cstring>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
 
 #include "common/models/init.h"
 
@@ -87,7 +90,53 @@ ConvTrunkImpl::ConvTrunkImpl(int in_channels, int view_size, int out_features) :
   }
 }
 
+namespace {
+
+// Batches at least this large go through the trunk once per distinct image.
+constexpr int64_t kDeduplicateFrom = 256;
+
+// The distinct rows of `rows` [N, D] (contiguous, float) in the order first
+// seen, and for each row the index of its distinct row.
+struct DistinctRows {
+  torch::Tensor first_rows;  // [U] long: where each distinct row first occurs
+  torch::Tensor inverse;     // [N] long
+};
+
+DistinctRows distinct_rows(const torch::Tensor& rows) {
+  const int64_t n = rows.size(0);
+  const size_t row_bytes = static_cast<size_t>(rows.size(1)) * sizeof(float);
+  const char* data = reinterpret_cast<const char*>(rows.data_ptr<float>());
+  std::unordered_map<std::string_view, int64_t> seen;
+  seen.reserve(static_cast<size_t>(n));
+  std::vector<int64_t> first, inverse(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    const auto [at, added] = seen.try_emplace(std::string_view(data + i * row_bytes, row_bytes),
+                                              static_cast<int64_t>(first.size()));
+    if (added) first.push_back(i);
+    inverse[static_cast<size_t>(i)] = at->second;
+  }
+  return {torch::tensor(first, torch::kLong), torch::tensor(inverse, torch::kLong)};
+}
+
+}  // namespace
+
 torch::Tensor ConvTrunkImpl::forward(const torch::Tensor& image) {
+  // A batch of a small world holds few distinct views (a FourRooms update's
+  // 3,840 observations about a hundred 3x3 images): the trunk runs on those
+  // and its output is gathered back, so the gradient of each distinct image
+  // sums over its copies.
+  if (image.size(0) >= kDeduplicateFrom) {
+    const auto flat = image.flatten(1).contiguous();
+    const DistinctRows d = distinct_rows(flat);
+    if (d.first_rows.size(0) < image.size(0)) {
+      return features(flat.index_select(0, d.first_rows).view_as(image.narrow(0, 0, d.first_rows.size(0))))
+          .index_select(0, d.inverse);
+    }
+  }
+  return features(image);
+}
+
+torch::Tensor ConvTrunkImpl::features(const torch::Tensor& image) {
   if (dense_) {
     auto x = dense_convs_[0].forward(image.flatten(1)).relu_();
     x = dense_convs_[1].forward(x).relu_();

@@ -43,6 +43,9 @@ class ConvTrunkImpl : public torch::nn::Module {
   int out_features() const { return out_features_; }
 
  private:
+  // forward() without its deduplication of large batches.
+  torch::Tensor features(const torch::Tensor& image);
+
   torch::nn::Conv2d conv1_{nullptr}, conv2_{nullptr}, conv3_{nullptr};
   torch::nn::Linear fc_{nullptr};
   int out_features_;

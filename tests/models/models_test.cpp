@@ -230,6 +230,31 @@ TEST(ConvTrunkTest, InferenceOnA3x3ViewMatchesTheConvolutionsAndFollowsNewWeight
   }
 }
 
+TEST(ConvTrunkTest, ALargeBatchOfRepeatedImagesHasTheConvolutionsOutputsAndGradients) {
+  // 600 images (over the size from which the trunk runs once per distinct
+  // image), 7 distinct ones in a shuffled order, on the 3x3 view's dense
+  // path and the 5x5 view's convolutions.
+  for (const int view : {3, 5}) {
+    torch::manual_seed(6);
+    ConvTrunk trunk(irvic::env::kCellChannels, view, 64);
+    const auto distinct = torch::rand({7, irvic::env::kCellChannels, view, view});
+    const auto image = distinct.index_select(0, torch::randint(7, {600}, torch::kLong));
+    const auto weights = torch::randn({600, 64});
+    const auto with_convs = trunk_with_convs(trunk, image);
+    const auto out = trunk->forward(image);
+    EXPECT_TRUE(torch::allclose(out, with_convs, 1e-5, 1e-6)) << "view " << view;
+    const auto params = trunk->parameters();
+    const auto grads = torch::autograd::grad({(out * weights).sum()}, params);
+    const auto ref_grads = torch::autograd::grad({(with_convs * weights).sum()}, params);
+    for (size_t i = 0; i < grads.size(); ++i) {
+      EXPECT_GT(ref_grads[i].abs().max().item<float>(), 0.0f) << "parameter " << i;
+      EXPECT_TRUE(torch::allclose(grads[i], ref_grads[i], 1e-4, 1e-4)) << "view " << view << " parameter " << i;
+    }
+    torch::InferenceMode inference;
+    EXPECT_TRUE(torch::allclose(trunk->forward(image), with_convs.detach(), 1e-5, 1e-6)) << "without autograd";
+  }
+}
+
 TEST(ConvTrunkTest, TrainingOnA3x3ViewHasTheConvolutionsGradients) {
   torch::manual_seed(4);
   ConvTrunk trunk(irvic::env::kCellChannels, 3, 64);

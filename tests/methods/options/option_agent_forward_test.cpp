@@ -37,7 +37,10 @@ void expect_same_forward(int view, int hidden, int z_dim, int max_options) {
   auto state = torch::zeros({n, hidden});
   inference::Matrix h = inference::Matrix::Zero(n, hidden), log_probs;
   for (int t = 0; t < 6; ++t) {
-    const auto obs = random_observations(layout, n);
+    // Odd steps see 3 distinct observations over the 13 envs, as the trunk's
+    // deduplication does on a small world; even steps 13 distinct ones.
+    const auto obs = t % 2 ? random_observations(layout, 3).index_select(0, torch::arange(n) % 3).contiguous()
+                           : random_observations(layout, n);
     const auto noise = torch::randn({n, z_dim}).contiguous();
     auto& encoder = agent->encoder;
     state = encoder->gru()->step(encoder->inputs(obs, options), state);

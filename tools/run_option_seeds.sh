@@ -2,8 +2,8 @@
 # One option-discovery config over seeds, the way the quick start runs it
 # (learner + 2 embedded actors, max_policy_lag 0, so each run is a function of
 # its seed on one machine), one run at a time, each followed by its heatmap
-# (the tool's 262,144 episodes) with the quick start's verdict
-# (tools/option_verdict.sh) and the plot of its decoder confusion. Appends
+# (the tool's 262,144 episodes) with, on FourRooms, the quick start's verdict
+# (tools/option_verdict.sh), and the plot of its decoder confusion. Appends
 # one row per seed to OUT_DIR/seeds.tsv (commit, CPU, figures, verdict,
 # training time) and archives what the row rests on under ARCHIVE_DIR/seed-S
 # (default: none): metrics.jsonl.xz, heatmap.json/.png, confusion.png, artifact.json.
@@ -11,7 +11,7 @@
 # e.g. the quick start's config over the tuning seeds:
 #   ARCHIVE_DIR=results/option_seeds/tuning tools/run_option_seeds.sh runs/seeds/tuning configs/irvic_fourrooms.pbtxt "1 2 3"
 # A seed whose run finished before (done.json) is only measured again.
-# IRVIC_BIN picks another build's binaries (default build/bin).
+# IRVIC_BIN picks another build's binaries (default build/bin), IRVIC_COMMIT names their commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ $# -lt 3 ]; then
@@ -24,7 +24,8 @@ bin="${IRVIC_BIN:-build/bin}"
 archive="${ARCHIVE_DIR:-}"
 source tools/option_verdict.sh
 mkdir -p "$out"
-commit=$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- common learner actor proto configs tools || echo "+changes")
+# The commit of the binaries: IRVIC_COMMIT where IRVIC_BIN holds another build's.
+commit="${IRVIC_COMMIT:-$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- common learner actor proto configs tools/heatmap || echo "+changes")}"
 cpu=$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)
 table="$out/seeds.tsv"
 [ -f "$table" ] || printf 'seed\tcommit\tcpu\tK\toptions_reached\tempowerment\tdoorway_ratio\tdoorway_percentile\tdoorway_auc\tauc_low\tauc_high\tin_range\ttraining_s\targs\n' > "$table"
@@ -39,13 +40,19 @@ for seed in $seeds; do
       { echo "seed $seed: the run failed, see $dir.log" >&2; exit 1; }
     training_s=$(( $(date +%s) - start ))
   fi
-  "$bin/irvic-heatmap" --run-dir "$dir" "${option_verdict[@]}" > "$dir.heatmap.log" 2>&1 ||
+  # The verdict is FourRooms' (its doorway statistics); other envs report their figures only.
+  verdict_flags=()
+  grep -q 'name: *"FourRooms' "$dir/config.pbtxt" && verdict_flags=("${option_verdict[@]}")
+  "$bin/irvic-heatmap" --run-dir "$dir" "${verdict_flags[@]}" > "$dir.heatmap.log" 2>&1 ||
     { echo "seed $seed: the heatmap failed, see $dir.heatmap.log" >&2; exit 1; }
   /usr/bin/python3 tools/plot_heatmap.py "$dir/heatmap.json" "$dir/heatmap.png" > /dev/null
   /usr/bin/python3 tools/plot_confusion.py "$dir" "$dir/confusion.png" > /dev/null
   verdict=$(tail -n 1 "$dir.heatmap.log")
-  in_range=no
-  case "$verdict" in "in the expected range"*) in_range=yes ;; esac
+  in_range=n/a
+  if [ ${#verdict_flags[@]} -gt 0 ]; then
+    in_range=no
+    case "$verdict" in "in the expected range"*) in_range=yes ;; esac
+  fi
   row=$(/usr/bin/python3 -c '
 import json, sys
 h = json.load(open(sys.argv[1]))

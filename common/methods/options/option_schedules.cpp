@@ -35,7 +35,8 @@ bool OptionCurriculum::after_update(uint64_t update, double mean_log_q, int opti
   const auto patience = static_cast<uint64_t>(config_.curriculum_patience_updates());
   const bool stalled_one_short =
       patience > 0 && updates_at_k_ >= patience && options_ >= 3 && options_reached >= options_ - 1;
-  if (!decoded && !stalled_one_short) return false;
+  const bool all_reached = config_.curriculum_when_all_reached() && options_reached >= options_;
+  if (!decoded && !stalled_one_short && !all_reached) return false;
   options_ = std::min(static_cast<int>(1.5 * options_ + 1), ceiling());
   restart_window();  // the next decision judges the new K only
   decision_ = Decision::kGrew;

@@ -19,7 +19,7 @@ class OptionCurriculum {
     kGrew = 0,
     kNotACheck = 1,       // not a multiple of curriculum_interval
     kWindowFilling = 2,   // fewer than curriculum_window updates since the last change
-    kBelowThreshold = 3,  // the window's mean log q <= log(curriculum_threshold)
+    kBelowThreshold = 3,  // the window's mean log q <= log(curriculum_threshold), and no other rule grew K
     kAtCeiling = 4,       // K is at ceiling()
     kDisabled = 5,        // curriculum false
   };

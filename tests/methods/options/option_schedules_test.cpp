@@ -142,6 +142,23 @@ TEST(OptionCurriculumTest, PatienceGrowsKOnlyWhenItHasStoodLongEnoughWithAllButO
   EXPECT_EQ(off.num_options(), 4);
 }
 
+TEST(OptionCurriculumTest, AllOptionsReachedGrowsKAtAChecksFullWindowWhateverTheMeanLogQ) {
+  auto cfg = small_config();  // interval 10, window 20
+  cfg.set_curriculum_when_all_reached(true);
+  const double noisy = std::log(0.6);  // under log 0.8
+  OptionCurriculum c(cfg);
+  for (uint64_t u = 1; u < 20; ++u) EXPECT_FALSE(c.after_update(u, noisy, 2)) << "update " << u;
+  EXPECT_TRUE(c.after_update(20, noisy, 2)) << "both of K 2 reached at a check with a full window";
+  EXPECT_EQ(c.num_options(), 4);
+  for (uint64_t u = 21; u <= 60; ++u) EXPECT_FALSE(c.after_update(u, noisy, 3)) << "3 of 4: update " << u;
+  for (uint64_t u = 61; u < 70; ++u) EXPECT_FALSE(c.after_update(u, noisy, 4)) << "not a check: update " << u;
+  EXPECT_TRUE(c.after_update(70, noisy, 4));
+  EXPECT_EQ(c.num_options(), 7);
+  cfg.set_curriculum_when_all_reached(false);
+  OptionCurriculum off(cfg);
+  for (uint64_t u = 1; u <= 100; ++u) EXPECT_FALSE(off.after_update(u, noisy, 2)) << "update " << u;
+}
+
 TEST(OptionCurriculumTest, MaxOptionsOfTheCurriculumStopsKBelowTheNetworksSlots) {
   auto cfg = small_config();
   cfg.set_curriculum_window(1);

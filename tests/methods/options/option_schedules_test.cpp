@@ -154,6 +154,14 @@ TEST(OptionCurriculumTest, AllOptionsReachedGrowsKAtAChecksFullWindowWhateverThe
   for (uint64_t u = 61; u < 70; ++u) EXPECT_FALSE(c.after_update(u, noisy, 4)) << "not a check: update " << u;
   EXPECT_TRUE(c.after_update(70, noisy, 4));
   EXPECT_EQ(c.num_options(), 7);
+  cfg.set_curriculum_reached_slack(1);
+  OptionCurriculum slack(cfg);
+  for (uint64_t u = 1; u <= 40; ++u) EXPECT_FALSE(slack.after_update(u, noisy, 1)) << "no slack at K 2: update " << u;
+  EXPECT_TRUE(slack.after_update(50, noisy, 2));
+  for (uint64_t u = 51; u < 70; ++u) slack.after_update(u, noisy, 3);
+  EXPECT_TRUE(slack.after_update(70, noisy, 3)) << "3 of 4 reached with a slack of 1";
+  EXPECT_EQ(slack.num_options(), 7);
+  cfg.set_curriculum_reached_slack(0);
   cfg.set_curriculum_when_all_reached(false);
   OptionCurriculum off(cfg);
   for (uint64_t u = 1; u <= 100; ++u) EXPECT_FALSE(off.after_update(u, noisy, 2)) << "update " << u;

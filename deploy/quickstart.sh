@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on this machine: installs dependencies if missing, builds, then
 # trains IR-VIC (beta 1e-3) on FourRooms with a learner and 2 actors embedded
-# in one process (configs/irvic_fourrooms.pbtxt, 32M env steps, about 17 min
+# in one process (configs/irvic_fourrooms.pbtxt, 32M env steps, about 6 min
 # on 2 cores) and draws the heatmap of necessary option information as a PNG.
 # Extra arguments go to irvic-learner; for a 20 s version in a 7x7 room:
 #   deploy/quickstart.sh --config configs/irvic_room_quickstart.pbtxt
@@ -15,6 +15,9 @@ source tools/option_verdict.sh
 expect=("${option_verdict[@]}")
 if [ "${1:-}" = "--config" ]; then config="$2"; expect=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
+if [ ${#expect[@]} -gt 0 ]; then
+  echo "quickstart: training 32M env steps, about 6 min on 2 cores (AMD EPYC, 2026-12-22), then about 1 min for the heatmap; the progress line gives the ETA every 5 s"
+fi
 build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \
   --set runtime.learner_url=inproc://quickstart --set runtime.min_actors=2 --set runtime.progress_interval_s=5 \
   --embedded-actors 2 "$@"

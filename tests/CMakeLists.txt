@@ -122,6 +122,12 @@ set_tests_properties(runners.beta_sweep_report_keeps_every_finished_beta PROPERT
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PASS_REGULAR_EXPRESSION "betas 0, 1e-6, 1e-4, 1e-3, seeds 1-3")
 
+# The rate over seeds of tools/run_option_seeds.sh tables: its Clopper-Pearson interval.
+add_test(NAME tools.seed_rate_clopper_pearson_interval
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/seed_rate.py" --self-test)
+set_tests_properties(tools.seed_rate_clopper_pearson_interval PROPERTIES
+  PASS_REGULAR_EXPRESSION "intervals as expected")
+
 # The learner and its actors in separate network namespaces over a veth pair,
 # CURVE on, the link cut for 10 s mid-run. Needs root: skipped (77) without.
 add_test(NAME netns.learner_and_actors_in_separate_namespaces

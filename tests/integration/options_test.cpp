@@ -51,6 +51,12 @@ TEST(OptionsTest, VicReachesAtLeastThreeOptionsReliablyInASmallRoom) {
   ASSERT_EQ(heatmap_rc, 0) << read_text(run_dir + "/heatmap.log");
   const auto h = nlohmann::json::parse(read_text(run_dir + "/heatmap.json"));
   EXPECT_EQ(h["K"].get<int>(), 8);
+  EXPECT_EQ(h["options_reached"].get<double>(), artifact["method"]["options_reached"].get<double>())
+      << "the heatmap tool reads the options reached from the artifact's decoding windows";
+  // Every 100 updates the decoder's confusion: the whole matrix in metrics.jsonl.
+  const std::string jsonl = read_text(run_dir + "/metrics.jsonl");
+  EXPECT_NE(jsonl.find("\"confusion_7_7\": "), std::string::npos);
+  EXPECT_NE(read_text(run_dir + "/metrics.csv").find("curriculum_decision"), std::string::npos);
   // Its own 256 episodes against the run's batches: 0.02-0.03 nats apart on seeds 2-4.
   EXPECT_NEAR(h["empowerment"].get<double>(), artifact["method"]["empowerment"].get<double>(), 0.15)
       << "the heatmap tool measures what the run reached";

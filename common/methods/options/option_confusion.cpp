@@ -74,11 +74,13 @@ void OptionConfusion::restore(const rollout::MethodState& state) {
   episodes_ = e;
 }
 
-MergedOptionRule::MergedOptionRule(int max_options, double threshold, int reports_needed)
+MergedOptionRule::MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports)
     : max_options_(max_options),
       threshold_(threshold),
       reports_needed_(std::max(1, reports_needed)),
-      streak_(static_cast<size_t>(max_options) * max_options, 0.0) {}
+      cooldown_reports_(std::max(0, cooldown_reports)),
+      streak_(static_cast<size_t>(max_options) * max_options, 0.0),
+      cooldown_(static_cast<size_t>(max_options), 0.0) {}
 
 int MergedOptionRule::after_report(const ConfusionReport& report) {
   if (!enabled()) return -1;
@@ -87,13 +89,18 @@ int MergedOptionRule::after_report(const ConfusionReport& report) {
     num_options_ = report.num_options;
   }
   const int k = report.num_options;
+  std::vector<bool> cooling(static_cast<size_t>(k));
+  for (int o = 0; o < k; ++o) {
+    cooling[o] = cooldown_[o] > 0;
+    if (cooling[o]) --cooldown_[o];
+  }
   int move = -1;
   double worst = -1.0;
   for (int i = 0; i < k; ++i) {
     for (int j = i + 1; j < k; ++j) {
       double& s = streak_[static_cast<size_t>(i) * max_options_ + j];
       const double c = report.at(i, j) + report.at(j, i);
-      s = std::isfinite(c) && c > threshold_ ? s + 1 : 0;
+      s = std::isfinite(c) && c > threshold_ && !cooling[i] && !cooling[j] ? s + 1 : 0;
       if (s >= reports_needed_ && c > worst) {
         worst = c;
         // The option of the pair decoded worse goes; on a tie the later one.
@@ -109,10 +116,12 @@ void MergedOptionRule::forget(int option) {
     streak_[static_cast<size_t>(option) * max_options_ + o] = 0;
     streak_[static_cast<size_t>(o) * max_options_ + option] = 0;
   }
+  cooldown_[static_cast<size_t>(option)] = cooldown_reports_;
 }
 
 void MergedOptionRule::save(rollout::MethodState& state) const {
   state.add_values("merged_rule.streaks", streak_);
+  state.add_values("merged_rule.cooldowns", cooldown_);
   state.add_count("merged_rule.num_options", static_cast<uint64_t>(num_options_));
 }
 
@@ -123,6 +132,12 @@ void MergedOptionRule::restore(const rollout::MethodState& state) {
     throw std::invalid_argument("checkpoint: the merged-option rule has another number of option slots");
   }
   streak_ = s;
+  if (const auto* c = state.find_values("merged_rule.cooldowns")) {
+    if (c->values.size() != cooldown_.size()) {
+      throw std::invalid_argument("checkpoint: the merged-option rule has another number of option slots");
+    }
+    cooldown_ = c->values;
+  }
   num_options_ = static_cast<int>(state.count("merged_rule.num_options"));
 }
 

@@ -43,25 +43,30 @@ class OptionConfusion {
 // Replace a merged option: when C_ij + C_ji has stayed above `threshold` at
 // `reports_needed` reports in a row, one of i, j (the one decoded worse) is
 // moved to a fresh slot. Streaks restart when K changes and for every pair
-// of an option that was moved.
+// of an option that was moved, and a moved option's pairs do not count for
+// the next `cooldown_reports` reports (a fresh option needs time to find a
+// region before it can be judged merged).
 class MergedOptionRule {
  public:
-  MergedOptionRule(int max_options, double threshold, int reports_needed);
+  MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports = 0);
   bool enabled() const { return threshold_ > 0.0; }
   // After a report; returns the option to move, or -1.
   int after_report(const ConfusionReport& report);
-  // The option was moved: its pairs start over.
+  // The option was moved: its pairs start over, after its cooldown.
   void forget(int option);
 
-  void save(rollout::MethodState& state) const;  // as "merged_rule.streaks" and "merged_rule.num_options"
+  // As "merged_rule.streaks", "merged_rule.cooldowns" and "merged_rule.num_options".
+  void save(rollout::MethodState& state) const;
   void restore(const rollout::MethodState& state);
 
  private:
   int max_options_;
   double threshold_;
   int reports_needed_;
-  int num_options_ = 0;         // K of the last report
-  std::vector<double> streak_;  // [max_options][max_options], i < j used
+  int cooldown_reports_;
+  int num_options_ = 0;           // K of the last report
+  std::vector<double> streak_;    // [max_options][max_options], i < j used
+  std::vector<double> cooldown_;  // [max_options]: reports left before its pairs count again
 };
 
 }  // namespace irvic::methods

@@ -51,7 +51,8 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
       curriculum_(config_),
       beta_(config_),
       confusion_(config_.max_options()),
-      merged_rule_(config_.max_options(), config_.merged_option_threshold(), config_.merged_option_reports()),
+      merged_rule_(config_.max_options(), config_.merged_option_threshold(), config_.merged_option_reports(),
+                   config_.merged_option_cooldown_reports()),
       decoded_right_(static_cast<size_t>(config_.max_options())) {}
 
 std::string OptionLearner::model_signature() const { return "options:" + params_.signature(); }

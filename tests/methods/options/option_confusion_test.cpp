@@ -88,6 +88,23 @@ TEST(MergedOptionRuleTest, MovesTheWorseDecodedOptionOfAPairConfusedForEnoughRep
   EXPECT_EQ(off.after_report(report_with(4, 1.9)), -1);
 }
 
+TEST(MergedOptionRuleTest, AMovedOptionsPairsWaitOutTheCooldownBeforeTheyCount) {
+  MergedOptionRule rule(32, 0.5, 2, 3);
+  EXPECT_EQ(rule.after_report(report_with(4, 0.9)), -1);
+  EXPECT_EQ(rule.after_report(report_with(4, 0.9)), 1);
+  rule.forget(1);
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(rule.after_report(report_with(4, 0.9)), -1) << "cooling, report " << r;
+  EXPECT_EQ(rule.after_report(report_with(4, 0.9)), -1) << "the streak starts after the cooldown";
+  EXPECT_EQ(rule.after_report(report_with(4, 0.9)), 1);
+  rule.forget(1);
+  MergedOptionRule restored(32, 0.5, 2, 3);
+  rollout::MethodState s;
+  rule.save(s);
+  restored.restore(s);
+  for (int r = 0; r < 4; ++r) EXPECT_EQ(restored.after_report(report_with(4, 0.9)), -1) << "report " << r;
+  EXPECT_EQ(restored.after_report(report_with(4, 0.9)), 1) << "the cooldown survives a checkpoint";
+}
+
 TEST(MergedOptionRuleTest, RestoredRuleKeepsItsStreaks) {
   MergedOptionRule a(32, 0.5, 3), b(32, 0.5, 3);
   a.after_report(report_with(4, 0.9));

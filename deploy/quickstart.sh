@@ -27,7 +27,7 @@ echo "quickstart: heatmap in $run_dir/heatmap.png; metrics in $run_dir/metrics.c
 if [ ${#expect[@]} -gt 0 ]; then
   verdict=$(tail -n 1 "$run_dir/heatmap.txt")
   case "$verdict" in
-    "in the expected range"*) echo "quickstart: $verdict, as seed 1 did on an AMD EPYC (README)" ;;
-    *) echo "quickstart: $verdict; seed 1 landed in it on an AMD EPYC, about half the seeds do (README, results/README.md \"Over seeds\"): run again with another seed, e.g. deploy/quickstart.sh --set seed=6" ;;
+    "in the expected range"*) echo "quickstart: the run found the doorways: $verdict" ;;
+    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config lands on a minority of seeds (README): try the remedies under tuning, 4 of 6 seeds in range (results/README.md, \"Tuning round 1\"): deploy/quickstart.sh --set method.options.merged_option_threshold=0.5 --set method.options.stratified_options=true --set method.options.entropy_loss_after_gate=0.006 --set method.options.curriculum_when_all_reached=true --set method.options.curriculum_reached_slack=1" ;;
   esac
 fi

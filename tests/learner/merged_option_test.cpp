@@ -67,6 +67,8 @@ TEST(MergedOptionTest, ConfusedOptionTakesAnUntrainedSlotAndTheReportsReachTheMe
   EXPECT_TRUE(std::isnan(metric(m1, "confusion_pair"))) << "update 1 is no report";
   const auto m2 = update(1);
   EXPECT_EQ(metric(m2, "K"), 4);
+  std::string artifact;
+  EXPECT_FALSE(learner->artifact_improved(&artifact)) << "no artifact with K 4's options untrained";
   EXPECT_TRUE(std::isfinite(metric(m2, "confusion_pair"))) << "update 2 reports K 2's confusion";
   EXPECT_TRUE(std::isnan(metric(m2, "option_moved"))) << "nothing moves while the episodes are of K 2";
   EXPECT_EQ(metric(m2, "curriculum_decision"), 0) << "grew";
@@ -91,6 +93,7 @@ TEST(MergedOptionTest, ConfusedOptionTakesAnUntrainedSlotAndTheReportsReachTheMe
   EXPECT_EQ(column(*learner, offset, in, first_option_column + static_cast<int>(moved)), untrained)
       << "the moved option starts from slot 7's initialization";
   EXPECT_NE(column(*learner, offset, in, first_option_column + 7), untrained) << "slot 7 holds the old option";
+  EXPECT_TRUE(learner->artifact_improved(&artifact)) << "the first check after the growth";
   for (uint64_t v = 4; v < 12; ++v) update(v);
   EXPECT_EQ(metric(update(12), "options_moved"), 4) << "slots 7..4 above the curriculum's K 4, then no more";
 }

@@ -198,7 +198,8 @@ Metrics OptionLearner::update(const Batch& batch) {
   const double mean_log_q = log_q_final.mean().item<double>();
   // Options a growth adds have no decoding outcomes yet: the count holds after it too.
   const int reached = options_reached();
-  if (curriculum_.after_update(updates_, mean_log_q, reached)) checkpoint_requested_ = true;
+  grew_ = curriculum_.after_update(updates_, mean_log_q, reached);
+  if (grew_) checkpoint_requested_ = true;
   beta_.after_update(updates_, empowerment);
   recent_empowerment_.push_back(empowerment);
   while (recent_empowerment_.size() > 100) recent_empowerment_.pop_front();
@@ -292,7 +293,9 @@ bool OptionLearner::checkpoint_requested() {
 }
 
 bool OptionLearner::artifact_improved(std::string* description) {
-  if (updates_ % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || recent_empowerment_.empty()) {
+  // After a growth the options reached and the empowerment are the old K's,
+  // but the checkpoint would hold the new K's untrained options.
+  if (updates_ % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || recent_empowerment_.empty() || grew_) {
     return false;
   }
   const double reached = options_reached();

@@ -66,6 +66,7 @@ class OptionLearner final : public LearnerMethod {
   std::vector<std::deque<uint8_t>> decoded_right_;  // per option, the latest outcomes
   std::deque<double> recent_empowerment_;
   bool checkpoint_requested_ = false;
+  bool grew_ = false;  // K grew at the last update
   double best_reached_ = -1.0;
   double best_empowerment_ = -1e30;
 };

@@ -93,7 +93,8 @@ TEST(MergedOptionTest, ConfusedOptionTakesAnUntrainedSlotAndTheReportsReachTheMe
   EXPECT_EQ(column(*learner, offset, in, first_option_column + static_cast<int>(moved)), untrained)
       << "the moved option starts from slot 7's initialization";
   EXPECT_NE(column(*learner, offset, in, first_option_column + 7), untrained) << "slot 7 holds the old option";
-  EXPECT_TRUE(learner->artifact_improved(&artifact)) << "the first check after the growth";
+  EXPECT_FALSE(learner->artifact_improved(&artifact)) << "no artifact with a moved option untrained";
   for (uint64_t v = 4; v < 12; ++v) update(v);
+  EXPECT_TRUE(learner->artifact_improved(&artifact)) << "update 12 moved nothing: no slot is left";
   EXPECT_EQ(metric(update(12), "options_moved"), 4) << "slots 7..4 above the curriculum's K 4, then no more";
 }

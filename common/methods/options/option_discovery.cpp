@@ -240,6 +240,7 @@ void OptionLearner::report_confusion(int k_sampled, Metrics& m) {
   const bool due = updates_ % static_cast<uint64_t>(config_.curriculum_interval()) == 0;
   const ConfusionReport r = due ? confusion_.take(k_sampled) : ConfusionReport{};
   int moved = -1;
+  moved_ = false;
   // Before the curriculum's first step every pair decodes as each other.
   if (due && k_sampled > config_.initial_options()) {
     const int option = merged_rule_.after_report(r);
@@ -248,6 +249,7 @@ void OptionLearner::report_confusion(int k_sampled, Metrics& m) {
       move_option(option, slot);
       merged_rule_.forget(option);
       moved = option;
+      moved_ = true;
     }
   }
   m.push_back({"confusion_diagonal_min", due ? r.diagonal_min() : NAN});
@@ -294,8 +296,11 @@ bool OptionLearner::checkpoint_requested() {
 
 bool OptionLearner::artifact_improved(std::string* description) {
   // After a growth the options reached and the empowerment are the old K's,
-  // but the checkpoint would hold the new K's untrained options.
-  if (updates_ % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || recent_empowerment_.empty() || grew_) {
+  // but the checkpoint would hold the new K's untrained options; after a
+  // move, one option with an untrained encoder column and decoder row
+  // (tuning seed 10: 1.49 nats in training, 0.64 in the heatmap tool).
+  if (updates_ % static_cast<uint64_t>(config_.curriculum_interval()) != 0 || recent_empowerment_.empty() || grew_ ||
+      moved_) {
     return false;
   }
   const double reached = options_reached();

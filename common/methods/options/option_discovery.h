@@ -66,7 +66,8 @@ class OptionLearner final : public LearnerMethod {
   std::vector<std::deque<uint8_t>> decoded_right_;  // per option, the latest outcomes
   std::deque<double> recent_empowerment_;
   bool checkpoint_requested_ = false;
-  bool grew_ = false;  // K grew at the last update
+  bool grew_ = false;   // K grew at the last update
+  bool moved_ = false;  // an option moved at the last update
   double best_reached_ = -1.0;
   double best_empowerment_ = -1e30;
 };

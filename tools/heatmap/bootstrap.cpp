@@ -32,21 +32,35 @@ void EpisodeBlocks::add(int option, env::Vec2 cell, double information) {
   visits_[at] += 1.0f;
 }
 
-CellMap EpisodeBlocks::map(const std::vector<double>& weights) const {
-  if (static_cast<int>(weights.size()) != blocks_) throw std::invalid_argument("EpisodeBlocks::map: one weight a block");
-  const size_t cells = static_cast<size_t>(width_) * height_;
-  std::vector<CellMap> info(options_, CellMap(width_, height_)), visits(options_, CellMap(width_, height_));
-  for (int b = 0; b < blocks_; ++b) {
-    if (weights[b] == 0) continue;
-    for (int k = 0; k < options_; ++k) {
-      const size_t at = (static_cast<size_t>(b) * options_ + k) * cells;
-      for (size_t c = 0; c < cells; ++c) {
-        info[k].values[c] += weights[b] * information_[at + c];
-        visits[k].values[c] += weights[b] * visits_[at + c];
-      }
+namespace {
+
+// per_option_mean of `options` maps of `cells` cells, from one row of
+// information sums and one of visits ([option][cell] each).
+CellMap mean_map(int options, int width, int height, const float* information, const float* visits) {
+  const size_t cells = static_cast<size_t>(width) * height;
+  std::vector<CellMap> info(options, CellMap(width, height)), seen(options, CellMap(width, height));
+  for (int k = 0; k < options; ++k) {
+    for (size_t c = 0; c < cells; ++c) {
+      info[k].values[c] = information[k * cells + c];
+      seen[k].values[c] = visits[k * cells + c];
     }
   }
-  return per_option_mean(info, visits);
+  return per_option_mean(info, seen);
+}
+
+}  // namespace
+
+CellMap EpisodeBlocks::map(const std::vector<double>& weights) const {
+  if (static_cast<int>(weights.size()) != blocks_) throw std::invalid_argument("EpisodeBlocks::map: one weight a block");
+  const size_t per_block = static_cast<size_t>(options_) * width_ * height_;
+  std::vector<float> info(per_block, 0.0f), visits(per_block, 0.0f);
+  for (int b = 0; b < blocks_; ++b) {
+    for (size_t i = 0; i < per_block; ++i) {
+      info[i] += static_cast<float>(weights[b]) * information_[b * per_block + i];
+      visits[i] += static_cast<float>(weights[b]) * visits_[b * per_block + i];
+    }
+  }
+  return mean_map(options_, width_, height_, info.data(), visits.data());
 }
 
 EpisodeBlocks::Interval EpisodeBlocks::interval(const std::function<double(const CellMap&)>& statistic, int resamples,
@@ -63,7 +77,6 @@ EpisodeBlocks::Interval EpisodeBlocks::interval(const std::function<double(const
   env::Rng rng(seed);
   std::vector<double> stats;
   constexpr int kBatch = 64;
-  const size_t cells = static_cast<size_t>(width_) * height_;
   for (int first = 0; first < resamples; first += kBatch) {
     const int n = std::min(kBatch, resamples - first);
     RowMajor counts = RowMajor::Zero(n, blocks_);
@@ -72,14 +85,8 @@ EpisodeBlocks::Interval EpisodeBlocks::interval(const std::function<double(const
     }
     const RowMajor resampled = counts * sums;  // [n, 2 * per_block]
     for (int r = 0; r < n; ++r) {
-      std::vector<CellMap> info(options_, CellMap(width_, height_)), visits(options_, CellMap(width_, height_));
-      for (int k = 0; k < options_; ++k) {
-        for (size_t c = 0; c < cells; ++c) {
-          info[k].values[c] = resampled(r, k * cells + c);
-          visits[k].values[c] = resampled(r, per_block + k * cells + c);
-        }
-      }
-      const double s = statistic(per_option_mean(info, visits));
+      const float* row = resampled.row(r).data();
+      const double s = statistic(mean_map(options_, width_, height_, row, row + per_block));
       if (std::isfinite(s)) stats.push_back(s);
     }
   }

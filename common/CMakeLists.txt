@@ -119,6 +119,7 @@ add_library(irvic_methods STATIC
   methods/infobot/infobot.cpp
   methods/infobot/infobot_learner_entry.cpp
   methods/infobot/infobot_net.cpp
+  methods/options/decoder_ensemble.cpp
   methods/options/option_confusion.cpp
   methods/options/option_discovery.cpp
   methods/options/option_nets.cpp

@@ -35,6 +35,14 @@ FlatParameters::FlatParameters(torch::nn::Module& module) {
   signature_ = sig.str();
 }
 
+torch::Tensor FlatParameters::entries_of(torch::Tensor& buffer, const torch::Tensor& param) {
+  const int64_t offset = param.data_ptr<float>() - values_.data_ptr<float>();
+  if (offset < 0 || offset + param.numel() > size() || buffer.numel() != size()) {
+    throw std::logic_error("FlatParameters::entries_of: the parameter or the buffer is not this flat buffer's");
+  }
+  return buffer.narrow(0, offset, param.numel()).view(param.sizes());
+}
+
 float FlatParameters::clip_grad_norm(float max_norm) {
   torch::NoGradGuard no_grad;
   const float norm = grads_.norm().item<float>();

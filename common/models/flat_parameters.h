@@ -30,6 +30,9 @@ class FlatParameters {
   std::vector<float> clip_grad_norm_per_network(float max_norm);
   // Copies `n` floats (must equal size()) into the parameters.
   void load(const float* data, int64_t n);
+  // The entries of `buffer` (one float per parameter, e.g. an optimizer's
+  // moment) that belong to `param`, one of these parameters, shaped like it.
+  torch::Tensor entries_of(torch::Tensor& buffer, const torch::Tensor& param);
 
  private:
   struct Range {

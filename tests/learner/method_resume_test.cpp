@@ -90,3 +90,14 @@ TEST(MethodResumeTest, OptionDiscoveryMovingMergedOptionsContinuesExactlyFromIts
       "curriculum_window: 2 curriculum_threshold: 0.01 merged_option_threshold: 0.01 merged_option_reports: 1 "
       "stratified_options: true } }"));
 }
+
+TEST(MethodResumeTest, OptionDiscoveryWithTheDisagreementBonusContinuesExactlyFromItsCheckpoint) {
+  // The decoder ensemble's parameters and Adam moments go through the
+  // checkpoint, and options moving before and after it swap its rows too.
+  expect_resumes_exactly(config_for(
+      "env { name: 'MultiRoom-N2-S4-V3' max_steps: 5 goal: false doors_open: true spawn: 'first_room' "
+      "layouts { fixed: true } } a2c { batch_envs: 8 rollout_steps: 5 } "
+      "method { options { hidden: 16 z_dim: 4 max_options: 8 curriculum_max_options: 4 curriculum_interval: 2 "
+      "curriculum_window: 2 curriculum_threshold: 0.01 merged_option_threshold: 0.01 merged_option_reports: 1 "
+      "stratified_options: true disagreement_bonus: 1 disagreement_members: 3 } }"));
+}

@@ -14,22 +14,6 @@ namespace {
 
 namespace of = option_field;
 
-// `state`'s entries (an optimizer moment over the flat buffer of `params`)
-// that belong to `param`, shaped like it.
-torch::Tensor moments_of(models::FlatParameters& params, torch::Tensor& state, const torch::Tensor& param) {
-  const int64_t offset = param.data_ptr<float>() - params.values().data_ptr<float>();
-  if (offset < 0 || offset + param.numel() > params.size()) {
-    throw std::logic_error("moments_of: the parameter is not in the flat buffer");
-  }
-  return state.narrow(0, offset, param.numel()).view(param.sizes());
-}
-
-void swap_slices(const torch::Tensor& t, int64_t dim, int64_t a, int64_t b) {
-  const auto keep = t.select(dim, a).clone();
-  t.select(dim, a).copy_(t.select(dim, b));
-  t.select(dim, b).copy_(keep);
-}
-
 }  // namespace
 
 OptionLearner::OptionLearner(const proto::RunConfig& config)
@@ -53,7 +37,13 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
       confusion_(config_.max_options()),
       merged_rule_(config_.max_options(), config_.merged_option_threshold(), config_.merged_option_reports(),
                    config_.merged_option_cooldown_reports()),
-      decoded_right_(static_cast<size_t>(config_.max_options())) {}
+      decoded_right_(static_cast<size_t>(config_.max_options())) {
+  // Built last, so that the other networks' initialization is the same with the bonus as without.
+  if (config_.disagreement_bonus() > 0) {
+    ensemble_ = std::make_unique<DecoderEnsemble>(config_.disagreement_members(), 128, config_.max_options(),
+                                                  config_.inference_lr(), config_.inference_eps());
+  }
+}
 
 std::string OptionLearner::model_signature() const { return "options:" + params_.signature(); }
 
@@ -157,6 +147,16 @@ Metrics OptionLearner::update(const Batch& batch) {
   auto advantages = gae(rewards, torch::cat({values.detach(), torch::zeros({1, B})}, 0), dones, a2c_.gamma(),
                         a2c_.gae_lambda());
   if (!diayn_) advantages = advantages + empowerment_per_episode.unsqueeze(0);
+  // DISDAIN: the ensemble's disagreement at s_f, judged before it trains on these episodes.
+  torch::Tensor ensemble_loss = torch::zeros({});
+  double disagreement = 0;
+  if (ensemble_) {
+    const auto ensemble_log_q = ensemble_->log_q(start, after[T - 1], k_sampled);  // [M, B, K]
+    ensemble_loss = ensemble_->loss(ensemble_log_q, options);
+    const auto bonus = ensemble_disagreement(ensemble_log_q.detach());  // [B]
+    disagreement = bonus.mean().item<double>();
+    advantages = advantages + config_.disagreement_bonus() * bonus.unsqueeze(0);
+  }
   const auto returns = advantages + values.detach();
   const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
   const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
@@ -171,19 +171,23 @@ Metrics OptionLearner::update(const Batch& batch) {
 
   params_.zero_grad();
   inference_params_.zero_grad();
-  (loss + inference_loss).backward();
+  if (ensemble_) ensemble_->zero_grad();
+  (loss + inference_loss + ensemble_loss).backward();
   const std::vector<float> norms = params_.clip_grad_norm_per_network(a2c_.max_grad_norm());
   const float inference_norm = inference_params_.clip_grad_norm(a2c_.max_grad_norm());
   std::vector<float> all_norms = norms;
   all_norms.push_back(inference_norm);
-  if (!finite_step(loss + inference_loss, all_norms)) {
+  if (ensemble_) all_norms.push_back(ensemble_->clip_grad_norm(a2c_.max_grad_norm()));
+  if (!finite_step(loss + inference_loss + ensemble_loss, all_norms)) {
     // Nothing of this batch is applied: not the steps, not the curriculum or beta schedule.
     params_.zero_grad();
     inference_params_.zero_grad();
+    if (ensemble_) ensemble_->zero_grad();
     return {{kUpdateSkipped, 1.0}};
   }
   optimizer_.step();
   inference_optimizer_.step();
+  if (ensemble_) ensemble_->step();
 
   ++updates_;
   episodes_ += static_cast<uint64_t>(B);
@@ -223,6 +227,10 @@ Metrics OptionLearner::update(const Batch& batch) {
             {"curriculum_decision", static_cast<double>(curriculum_.last_decision())},
             {"curriculum_mean_log_q", curriculum_.window_mean_log_q()},
             {kUpdateSkipped, 0.0}};
+  if (ensemble_) {
+    m.push_back({"disagreement", disagreement});
+    m.push_back({"ensemble_loss", ensemble_loss.item<double>()});
+  }
   for (int k = 0; k < max_k; ++k) {
     const auto& w = decoded_right_[static_cast<size_t>(k)];
     const double acc = (k < curriculum_.num_options() && !w.empty())
@@ -271,18 +279,19 @@ void OptionLearner::move_option(int option, int slot) {
   // The encoder's GRU reads [trunk(x), direction, one-hot omega]: the option's column.
   const int64_t first = config_.hidden() + env::kNumDirections;
   torch::Tensor w_ih = agent_->encoder->gru()->named_parameters()["weight_ih"];
-  for (const auto& t : {w_ih, moments_of(params_, optimizer_.square_avg(), w_ih)}) {
-    swap_slices(t, 1, first + option, first + slot);
+  for (const auto& t : {w_ih, params_.entries_of(optimizer_.square_avg(), w_ih)}) {
+    models::swap_option_slices(t, 1, first + option, first + slot);
   }
   // The decoder's output row and bias of the option.
   auto named = inference_->named_parameters();
   for (const char* name : {"out.weight", "out.bias"}) {
     torch::Tensor p = named[name];
-    for (const auto& t : {p, moments_of(inference_params_, inference_optimizer_.exp_avg(), p),
-                          moments_of(inference_params_, inference_optimizer_.exp_avg_sq(), p)}) {
-      swap_slices(t, 0, option, slot);
+    for (const auto& t : {p, inference_params_.entries_of(inference_optimizer_.exp_avg(), p),
+                          inference_params_.entries_of(inference_optimizer_.exp_avg_sq(), p)}) {
+      models::swap_option_slices(t, 0, option, slot);
     }
   }
+  if (ensemble_) ensemble_->swap_option_rows(option, slot);
   decoded_right_[static_cast<size_t>(option)].clear();
   curriculum_.restart_window();  // judge the options as they are now
   ++options_moved_;
@@ -333,6 +342,7 @@ MethodState OptionLearner::checkpoint_state() const {
   add(s, "inference.adam.exp_avg", self.inference_optimizer_.exp_avg());
   add(s, "inference.adam.exp_avg_sq", self.inference_optimizer_.exp_avg_sq());
   s.add_count("inference.adam.steps", static_cast<uint64_t>(self.inference_optimizer_.steps()));
+  if (ensemble_) ensemble_->save(s);
   curriculum_.save(s);
   beta_.save(s);
   confusion_.save(s);
@@ -358,6 +368,7 @@ void OptionLearner::restore(const std::vector<float>& parameters, const MethodSt
   copy_into("inference.parameters", inference_params_.values());
   copy_into("inference.adam.exp_avg", inference_optimizer_.exp_avg());
   copy_into("inference.adam.exp_avg_sq", inference_optimizer_.exp_avg_sq());
+  if (ensemble_) ensemble_->restore(state);
   curriculum_.restore(state);
   beta_.restore(state);
   confusion_.restore(state);

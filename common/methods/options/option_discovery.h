@@ -6,8 +6,10 @@
 #include <torch/torch.h>
 
 #include <deque>
+#include <memory>
 
 #include "common/methods/method.h"
+#include "common/methods/options/decoder_ensemble.h"
 #include "common/methods/options/option_actor_policy.h"
 #include "common/methods/options/option_confusion.h"
 #include "common/methods/options/option_nets.h"
@@ -56,6 +58,7 @@ class OptionLearner final : public LearnerMethod {
   models::OptionInference inference_;
   models::FlatParameters inference_params_;
   models::FlatAdam inference_optimizer_;
+  std::unique_ptr<DecoderEnsemble> ensemble_;  // with disagreement_bonus > 0 only
   OptionCurriculum curriculum_;
   BetaSchedule beta_;
   OptionConfusion confusion_;

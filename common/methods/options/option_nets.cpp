@@ -80,6 +80,13 @@ torch::Tensor OptionInferenceImpl::logits(const std::vector<torch::Tensor>& xy) 
   return out_(h);
 }
 
+void swap_option_slices(const torch::Tensor& t, int64_t dim, int64_t a, int64_t b) {
+  torch::NoGradGuard no_grad;
+  const auto keep = t.select(dim, a).clone();
+  t.select(dim, a).copy_(t.select(dim, b));
+  t.select(dim, b).copy_(keep);
+}
+
 torch::Tensor masked_log_softmax(const torch::Tensor& logits, int k) {
   const int64_t slots = logits.size(-1);
   if (k >= slots) return torch::log_softmax(logits, -1);

@@ -72,6 +72,9 @@ class OptionInferenceImpl : public torch::nn::Module {
 };
 TORCH_MODULE(OptionInference);
 
+// Slices `a` and `b` of `t` along `dim` trade places (an option moving to another slot).
+void swap_option_slices(const torch::Tensor& t, int64_t dim, int64_t a, int64_t b);
+
 // log_softmax over the first `k` slots; the rest get -inf.
 torch::Tensor masked_log_softmax(const torch::Tensor& logits, int k);
 

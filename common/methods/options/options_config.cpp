@@ -33,6 +33,13 @@ void validate_options_config(const proto::RunConfig& c) {
           "method.options.curriculum_reached_slack", "must be in [0, initial_options]");
   require(o.curriculum_reached_slack() == 0 || o.curriculum_when_all_reached(), "method.options.curriculum_reached_slack",
           "applies to curriculum_when_all_reached: set that too, or leave the slack at 0");
+  require(std::isfinite(o.disagreement_bonus()) && o.disagreement_bonus() >= 0, "method.options.disagreement_bonus",
+          "must be >= 0 (0: off)");
+  require(o.disagreement_members() >= 2 && o.disagreement_members() <= 64, "method.options.disagreement_members",
+          "must be in [2, 64]: a disagreement needs at least two decoders");
+  require(o.disagreement_bonus() == 0 || o.objective() != proto::OptionConfig::DIAYN,
+          "method.options.disagreement_bonus",
+          "is paid at the option episode's final state, which DIAYN's per-step decoder does not judge: set it to 0");
   require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
   require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
           "must be positive");

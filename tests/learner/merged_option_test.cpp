@@ -98,3 +98,21 @@ TEST(MergedOptionTest, ConfusedOptionTakesAnUntrainedSlotAndTheReportsReachTheMe
   EXPECT_TRUE(learner->artifact_improved(&artifact)) << "update 12 moved nothing: no slot is left";
   EXPECT_EQ(metric(update(12), "options_moved"), 4) << "slots 7..4 above the curriculum's K 4, then no more";
 }
+
+TEST(MergedOptionTest, MovesAtTheCeilingStopAtTheirLimit) {
+  // The same run, with K 4 the ceiling from update 2 on: every pair is above
+  // 0.01 from the first report of K 4's episodes on (updates 4, 6, 8, ...),
+  // and one option moves (at update 4), then no more.
+  auto cfg = merging_config();
+  cfg.mutable_method()->mutable_options()->set_merged_option_moves_at_ceiling(1);
+  auto learner = methods::make_learner_method(cfg);
+  irvic::testing::GoalRollouts rollouts(cfg, 5);
+  for (uint64_t version = 0; version < 10; ++version) {
+    rollouts.policy().set_parameters(
+        {version, learner->parameters(), learner->parameter_count(), learner->actor_state()});
+    const auto m = learner->update(rollouts.next(version));
+    if (version >= 1) EXPECT_EQ(metric(m, "K"), 4);
+    EXPECT_EQ(std::isfinite(metric(m, "option_moved")), version + 1 == 4) << "update " << version + 1;
+    EXPECT_EQ(metric(m, "options_moved"), version + 1 >= 4 ? 1 : 0) << "update " << version + 1;
+  }
+}

@@ -250,7 +250,10 @@ void OptionLearner::report_confusion(int k_sampled, Metrics& m) {
   int moved = -1;
   moved_ = false;
   // Before the curriculum's first step every pair decodes as each other.
-  if (due && k_sampled > config_.initial_options()) {
+  const bool at_ceiling = curriculum_.num_options() >= curriculum_.ceiling();
+  const bool may_move = !at_ceiling || config_.merged_option_moves_at_ceiling() < 0 ||
+                        moves_at_ceiling_ < static_cast<uint64_t>(config_.merged_option_moves_at_ceiling());
+  if (due && k_sampled > config_.initial_options() && may_move) {
     const int option = merged_rule_.after_report(r);
     const int slot = config_.max_options() - 1 - static_cast<int>(options_moved_);
     if (option >= 0 && slot >= curriculum_.ceiling()) {
@@ -258,6 +261,7 @@ void OptionLearner::report_confusion(int k_sampled, Metrics& m) {
       merged_rule_.forget(option);
       moved = option;
       moved_ = true;
+      moves_at_ceiling_ += at_ceiling;
     }
   }
   m.push_back({"confusion_diagonal_min", due ? r.diagonal_min() : NAN});
@@ -348,6 +352,7 @@ MethodState OptionLearner::checkpoint_state() const {
   confusion_.save(s);
   merged_rule_.save(s);
   s.add_count("options.moved", options_moved_);
+  s.add_count("options.moved_at_ceiling", moves_at_ceiling_);
   s.add_count("options.updates", updates_);
   s.add_count("options.episodes", episodes_);
   s.add_values("best_artifact", std::vector<double>{best_reached_, best_empowerment_});
@@ -374,6 +379,7 @@ void OptionLearner::restore(const std::vector<float>& parameters, const MethodSt
   confusion_.restore(state);
   merged_rule_.restore(state);
   options_moved_ = state.find_count("options.moved") ? state.count("options.moved") : 0;
+  moves_at_ceiling_ = state.find_count("options.moved_at_ceiling") ? state.count("options.moved_at_ceiling") : 0;
   if (state.find_count("options.updates")) {
     inference_optimizer_.steps() = static_cast<int64_t>(state.count("inference.adam.steps"));
     updates_ = state.count("options.updates");

@@ -64,6 +64,7 @@ class OptionLearner final : public LearnerMethod {
   OptionConfusion confusion_;
   MergedOptionRule merged_rule_;
   uint64_t options_moved_ = 0;  // each took the unused slot max_options - 1 - (moves before it)
+  uint64_t moves_at_ceiling_ = 0;  // of those, moved with K at the curriculum's ceiling
   uint64_t updates_ = 0;
   uint64_t episodes_ = 0;
   std::vector<std::deque<uint8_t>> decoded_right_;  // per option, the latest outcomes

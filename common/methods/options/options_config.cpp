@@ -28,6 +28,8 @@ void validate_options_config(const proto::RunConfig& c) {
               o.merged_option_threshold() < 2,
           "method.options.merged_option_threshold", "must be in [0, 2) (C_ij + C_ji is at most 2; 0: off)");
   require(o.merged_option_reports() > 0, "method.options.merged_option_reports", "must be positive");
+  require(o.merged_option_moves_at_ceiling() >= -1, "method.options.merged_option_moves_at_ceiling",
+          "must be >= 0, or -1 for no limit");
   require(o.merged_option_cooldown_reports() >= 0, "method.options.merged_option_cooldown_reports", "must be >= 0");
   require(o.curriculum_reached_slack() >= 0 && o.curriculum_reached_slack() < o.initial_options() + 1,
           "method.options.curriculum_reached_slack", "must be in [0, initial_options]");

@@ -111,7 +111,9 @@ TEST(MergedOptionTest, MovesAtTheCeilingStopAtTheirLimit) {
     rollouts.policy().set_parameters(
         {version, learner->parameters(), learner->parameter_count(), learner->actor_state()});
     const auto m = learner->update(rollouts.next(version));
-    if (version >= 1) EXPECT_EQ(metric(m, "K"), 4);
+    if (version >= 1) {
+      EXPECT_EQ(metric(m, "K"), 4);
+    }
     EXPECT_EQ(std::isfinite(metric(m, "option_moved")), version + 1 == 4) << "update " << version + 1;
     EXPECT_EQ(metric(m, "options_moved"), version + 1 >= 4 ? 1 : 0) << "update " << version + 1;
   }

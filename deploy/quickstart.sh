@@ -28,6 +28,6 @@ if [ ${#expect[@]} -gt 0 ]; then
   verdict=$(tail -n 1 "$run_dir/heatmap.txt")
   case "$verdict" in
     "in the expected range"*) echo "quickstart: the run found the doorways: $verdict" ;;
-    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config lands on a minority of seeds (README): try the remedies under tuning, 6 of 9 tuning seeds in range (results/README.md, \"Tuning round 1\"): deploy/quickstart.sh --set method.options.merged_option_threshold=0.5 --set method.options.stratified_options=true --set method.options.entropy_loss_after_gate=0.006 --set method.options.curriculum_when_all_reached=true --set method.options.curriculum_reached_slack=1" ;;
+    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config lands on a minority of seeds (README): try the best remedies under tuning, 7 of 10 tuning seeds in range in 24M steps (results/README.md, \"Tuning round 1\", tuning-L): deploy/quickstart.sh --set method.options.merged_option_threshold=0.5 --set method.options.stratified_options=true --set method.options.entropy_loss_after_gate=0.006 --set method.options.curriculum_when_all_reached=true --set method.options.curriculum_reached_slack=1 --set method.options.disagreement_bonus=10 --set method.options.merged_option_moves_at_ceiling=4 --set runtime.total_env_steps=24000000" ;;
   esac
 fi

@@ -39,18 +39,20 @@ torch::Tensor DecoderEnsemble::loss(const torch::Tensor& log_q, const torch::Ten
   return -log_q.gather(-1, options.view({1, B, 1}).expand({M, B, 1})).mean();
 }
 
-void DecoderEnsemble::swap_option_rows(int option, int slot) {
+void swap_decoder_rows(models::OptionInference& decoder, models::FlatParameters& params, models::FlatAdam& adam,
+                       int option, int slot) {
   torch::NoGradGuard no_grad;
-  for (auto& d : decoders_) {
-    auto named = d->named_parameters();
-    for (const char* name : {"out.weight", "out.bias"}) {
-      torch::Tensor p = named[name];
-      for (const auto& t : {p, params_->entries_of(optimizer_->exp_avg(), p),
-                            params_->entries_of(optimizer_->exp_avg_sq(), p)}) {
-        models::swap_option_slices(t, 0, option, slot);
-      }
+  auto named = decoder->named_parameters();
+  for (const char* name : {"out.weight", "out.bias"}) {
+    torch::Tensor p = named[name];
+    for (const auto& t : {p, params.entries_of(adam.exp_avg(), p), params.entries_of(adam.exp_avg_sq(), p)}) {
+      models::swap_option_slices(t, 0, option, slot);
     }
   }
+}
+
+void DecoderEnsemble::swap_option_rows(int option, int slot) {
+  for (auto& d : decoders_) swap_decoder_rows(d, *params_, *optimizer_, option, slot);
 }
 
 void DecoderEnsemble::save(rollout::MethodState& s) const {

@@ -22,6 +22,12 @@ namespace irvic::methods {
 // (masked slots at -inf count as probability 0); >= 0, at most log M.
 torch::Tensor ensemble_disagreement(const torch::Tensor& log_q);
 
+// A decoder's output row and bias of `option` (with their Adam moments in
+// `adam` over `params`, the flat buffer holding the decoder) trade places
+// with `slot`'s: what moving an option does to each decoder.
+void swap_decoder_rows(models::OptionInference& decoder, models::FlatParameters& params, models::FlatAdam& adam,
+                       int option, int slot);
+
 class DecoderEnsemble {
  public:
   DecoderEnsemble(int members, int hidden, int max_options, double lr, double eps);

@@ -286,15 +286,7 @@ void OptionLearner::move_option(int option, int slot) {
   for (const auto& t : {w_ih, params_.entries_of(optimizer_.square_avg(), w_ih)}) {
     models::swap_option_slices(t, 1, first + option, first + slot);
   }
-  // The decoder's output row and bias of the option.
-  auto named = inference_->named_parameters();
-  for (const char* name : {"out.weight", "out.bias"}) {
-    torch::Tensor p = named[name];
-    for (const auto& t : {p, inference_params_.entries_of(inference_optimizer_.exp_avg(), p),
-                          inference_params_.entries_of(inference_optimizer_.exp_avg_sq(), p)}) {
-      models::swap_option_slices(t, 0, option, slot);
-    }
-  }
+  swap_decoder_rows(inference_, inference_params_, inference_optimizer_, option, slot);
   if (ensemble_) ensemble_->swap_option_rows(option, slot);
   decoded_right_[static_cast<size_t>(option)].clear();
   curriculum_.restart_window();  // judge the options as they are now

@@ -74,18 +74,22 @@ void OptionConfusion::restore(const rollout::MethodState& state) {
   episodes_ = e;
 }
 
-MergedOptionRule::MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports)
+MergedOptionRule::MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports,
+                                   double diagonal_threshold)
     : max_options_(max_options),
       threshold_(threshold),
       reports_needed_(std::max(1, reports_needed)),
       cooldown_reports_(std::max(0, cooldown_reports)),
+      diagonal_threshold_(diagonal_threshold),
       streak_(static_cast<size_t>(max_options) * max_options, 0.0),
+      diagonal_streak_(static_cast<size_t>(max_options), 0.0),
       cooldown_(static_cast<size_t>(max_options), 0.0) {}
 
 int MergedOptionRule::after_report(const ConfusionReport& report) {
   if (!enabled()) return -1;
   if (report.num_options != num_options_) {
     std::fill(streak_.begin(), streak_.end(), 0.0);
+    std::fill(diagonal_streak_.begin(), diagonal_streak_.end(), 0.0);
     num_options_ = report.num_options;
   }
   const int k = report.num_options;
@@ -96,7 +100,7 @@ int MergedOptionRule::after_report(const ConfusionReport& report) {
   }
   int move = -1;
   double worst = -1.0;
-  for (int i = 0; i < k; ++i) {
+  for (int i = 0; threshold_ > 0.0 && i < k; ++i) {
     for (int j = i + 1; j < k; ++j) {
       double& s = streak_[static_cast<size_t>(i) * max_options_ + j];
       const double c = report.at(i, j) + report.at(j, i);
@@ -108,7 +112,16 @@ int MergedOptionRule::after_report(const ConfusionReport& report) {
       }
     }
   }
-  return move;
+  int lowest_decoded = -1;
+  for (int i = 0; diagonal_threshold_ > 0.0 && i < k; ++i) {
+    double& s = diagonal_streak_[static_cast<size_t>(i)];
+    const double d = report.at(i, i);
+    s = std::isfinite(d) && d < diagonal_threshold_ && !cooling[i] ? s + 1 : 0;
+    if (s >= reports_needed_ && (lowest_decoded < 0 || d < report.at(lowest_decoded, lowest_decoded))) {
+      lowest_decoded = i;
+    }
+  }
+  return move >= 0 ? move : lowest_decoded;
 }
 
 void MergedOptionRule::forget(int option) {
@@ -116,11 +129,13 @@ void MergedOptionRule::forget(int option) {
     streak_[static_cast<size_t>(option) * max_options_ + o] = 0;
     streak_[static_cast<size_t>(o) * max_options_ + option] = 0;
   }
+  std::fill(diagonal_streak_.begin(), diagonal_streak_.end(), 0.0);
   cooldown_[static_cast<size_t>(option)] = cooldown_reports_;
 }
 
 void MergedOptionRule::save(rollout::MethodState& state) const {
   state.add_values("merged_rule.streaks", streak_);
+  state.add_values("merged_rule.diagonal_streaks", diagonal_streak_);
   state.add_values("merged_rule.cooldowns", cooldown_);
   state.add_count("merged_rule.num_options", static_cast<uint64_t>(num_options_));
 }
@@ -137,6 +152,12 @@ void MergedOptionRule::restore(const rollout::MethodState& state) {
       throw std::invalid_argument("checkpoint: the merged-option rule has another number of option slots");
     }
     cooldown_ = c->values;
+  }
+  if (const auto* d = state.find_values("merged_rule.diagonal_streaks")) {
+    if (d->values.size() != diagonal_streak_.size()) {
+      throw std::invalid_argument("checkpoint: the merged-option rule has another number of option slots");
+    }
+    diagonal_streak_ = d->values;
   }
   num_options_ = static_cast<int>(state.count("merged_rule.num_options"));
 }

@@ -46,16 +46,24 @@ class OptionConfusion {
 // of an option that was moved, and a moved option's pairs do not count for
 // the next `cooldown_reports` reports (a fresh option needs time to find a
 // region before it can be judged merged).
+// With `diagonal_threshold` > 0, an option whose C_ii has stayed under it at
+// `reports_needed` reports in a row moves too, whatever it is confused with:
+// three or four options sharing one region decode 0.1-0.35 each, and no pair
+// of them passes C_ij + C_ji > 0.5. A pair's move comes first; every move
+// restarts all the diagonal streaks, so the options left in the region get
+// `reports_needed` reports to separate before the next one goes.
 class MergedOptionRule {
  public:
-  MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports = 0);
-  bool enabled() const { return threshold_ > 0.0; }
+  MergedOptionRule(int max_options, double threshold, int reports_needed, int cooldown_reports = 0,
+                   double diagonal_threshold = 0.0);
+  bool enabled() const { return threshold_ > 0.0 || diagonal_threshold_ > 0.0; }
   // After a report; returns the option to move, or -1.
   int after_report(const ConfusionReport& report);
   // The option was moved: its pairs start over, after its cooldown.
   void forget(int option);
 
-  // As "merged_rule.streaks", "merged_rule.cooldowns" and "merged_rule.num_options".
+  // As "merged_rule.streaks", "merged_rule.diagonal_streaks", "merged_rule.cooldowns"
+  // and "merged_rule.num_options".
   void save(rollout::MethodState& state) const;
   void restore(const rollout::MethodState& state);
 
@@ -64,8 +72,10 @@ class MergedOptionRule {
   double threshold_;
   int reports_needed_;
   int cooldown_reports_;
-  int num_options_ = 0;           // K of the last report
-  std::vector<double> streak_;    // [max_options][max_options], i < j used
+  double diagonal_threshold_;
+  int num_options_ = 0;                 // K of the last report
+  std::vector<double> streak_;          // [max_options][max_options], i < j used
+  std::vector<double> diagonal_streak_;  // [max_options]
   std::vector<double> cooldown_;  // [max_options]: reports left before its pairs count again
 };
 

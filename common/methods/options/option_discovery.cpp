@@ -36,7 +36,7 @@ OptionLearner::OptionLearner(const proto::RunConfig& config)
       beta_(config_),
       confusion_(config_.max_options()),
       merged_rule_(config_.max_options(), config_.merged_option_threshold(), config_.merged_option_reports(),
-                   config_.merged_option_cooldown_reports()),
+                   config_.merged_option_cooldown_reports(), config_.merged_option_diagonal_threshold()),
       decoded_right_(static_cast<size_t>(config_.max_options())) {
   // Built last, so that the other networks' initialization is the same with the bonus as without.
   if (config_.disagreement_bonus() > 0) {

@@ -27,6 +27,9 @@ void validate_options_config(const proto::RunConfig& c) {
   require(std::isfinite(o.merged_option_threshold()) && o.merged_option_threshold() >= 0 &&
               o.merged_option_threshold() < 2,
           "method.options.merged_option_threshold", "must be in [0, 2) (C_ij + C_ji is at most 2; 0: off)");
+  require(std::isfinite(o.merged_option_diagonal_threshold()) && o.merged_option_diagonal_threshold() >= 0 &&
+              o.merged_option_diagonal_threshold() < 1,
+          "method.options.merged_option_diagonal_threshold", "must be in [0, 1) (C_ii is a probability; 0: off)");
   require(o.merged_option_reports() > 0, "method.options.merged_option_reports", "must be positive");
   require(o.merged_option_moves_at_ceiling() >= -1, "method.options.merged_option_moves_at_ceiling",
           "must be >= 0, or -1 for no limit");

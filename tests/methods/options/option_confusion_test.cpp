@@ -105,6 +105,51 @@ TEST(MergedOptionRuleTest, AMovedOptionsPairsWaitOutTheCooldownBeforeTheyCount) 
   EXPECT_EQ(restored.after_report(report_with(4, 0.9)), 1) << "the cooldown survives a checkpoint";
 }
 
+namespace {
+
+// K 7: options 3-6 share one region and decode 0.1-0.3 each; no pair passes 0.5.
+ConfusionReport four_way_merge() {
+  ConfusionReport r;
+  r.num_options = 7;
+  r.matrix.assign(49, 0.0);
+  for (int i = 0; i < 3; ++i) r.matrix[static_cast<size_t>(i) * 7 + i] = 0.9;
+  const double diagonal[] = {0.3, 0.2, 0.1, 0.25};
+  for (int i = 3; i < 7; ++i) {
+    for (int j = 3; j < 7; ++j) r.matrix[static_cast<size_t>(i) * 7 + j] = i == j ? diagonal[i - 3] : 0.2;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(MergedOptionRuleTest, AnOptionDecodedUnderTheDiagonalThresholdMovesOneAtATime) {
+  ConfusionReport merged = four_way_merge();
+  ASSERT_LE(merged.at(3, 5) + merged.at(5, 3), 0.5);
+  MergedOptionRule pairs_only(32, 0.5, 2);
+  for (int r = 0; r < 4; ++r) EXPECT_EQ(pairs_only.after_report(merged), -1) << "no pair passes 0.5";
+
+  MergedOptionRule rule(32, 0.5, 2, 0, 0.4);
+  EXPECT_TRUE(rule.enabled());
+  EXPECT_EQ(rule.after_report(merged), -1);
+  EXPECT_EQ(rule.after_report(merged), 5) << "second report in a row: the lowest C_ii goes";
+  rule.forget(5);
+  EXPECT_EQ(rule.after_report(merged), -1) << "a move restarts every diagonal streak";
+  EXPECT_EQ(rule.after_report(merged), 5);
+
+  MergedOptionRule diagonal_only(32, 0.0, 1, 0, 0.4);
+  EXPECT_TRUE(diagonal_only.enabled());
+  EXPECT_EQ(diagonal_only.after_report(report_with(4, 1.9)), -1) << "the pair rule is off; C_ii >= 0.5";
+  EXPECT_EQ(diagonal_only.after_report(merged), 5);
+
+  MergedOptionRule restored(32, 0.5, 2, 0, 0.4);
+  MergedOptionRule before(32, 0.5, 2, 0, 0.4);
+  before.after_report(merged);
+  rollout::MethodState s;
+  before.save(s);
+  restored.restore(s);
+  EXPECT_EQ(restored.after_report(merged), 5) << "the diagonal streaks survive a checkpoint";
+}
+
 TEST(MergedOptionRuleTest, RestoredRuleKeepsItsStreaks) {
   MergedOptionRule a(32, 0.5, 3), b(32, 0.5, 3);
   a.after_report(report_with(4, 0.9));

@@ -10,7 +10,7 @@
 # Ctrl-C stops every rank (rank 0 checkpoints first). Starting on an existing
 # DIR resumes the run from rank 0's newest checkpoint. Exits with the first
 # failing rank's status, 0 when every rank finished. Across hosts, run
-# deploy/launch.sh on each with the runtime.data_parallel settings (README).
+# deploy/launch.sh on each with the runtime.data_parallel settings (docs/runtime.md).
 set -uo pipefail
 
 usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }

@@ -5,7 +5,7 @@
 // serialization, ZeroMQ and the kernel and a parse at the other end.
 // Measured on MultiRoom-N2-S4 with 2 actor processes over loopback TCP: the
 // learner's median wait for rollouts 2.79 vs 3.06 ms, end to end +3.5%
-// (README, "Runtime throughput").
+// (docs/runtime.md, "Runtime throughput").
 //
 // A segment holds `slots` copies, version v in slot v % slots, each behind a
 // sequence lock, so a reader can tell a slot that was rewritten while it read.

@@ -67,6 +67,7 @@ add_executable(irvic_torch_tests
   methods/goal/goal_policy_forward_test.cpp
   methods/registry_test.cpp
   methods/options/decoder_ensemble_test.cpp
+  methods/options/decoder_thread_test.cpp
   methods/options/option_confusion_test.cpp
   methods/options/option_schedules_test.cpp
   models/option_measures_test.cpp

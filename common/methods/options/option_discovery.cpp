@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <numeric>
 #include <sstream>
 
@@ -75,6 +76,58 @@ int OptionLearner::options_reached() const {
   return n;
 }
 
+DecoderGradients OptionLearner::train_decoders(const torch::Tensor& start, const torch::Tensor& after,
+                                               const torch::Tensor& options, int k_sampled,
+                                               std::promise<DecoderOutputs>& outputs) {
+  const int64_t T = after.size(0);
+  const int64_t B = after.size(1);
+  const int max_k = config_.max_options();
+  bool published = false;
+  try {
+    // Option inference on positions: q(omega | s0, sf), or DIAYN's q(omega | s_t+1).
+    torch::Tensor log_q_all, log_q_taken;
+    DecoderOutputs out;
+    if (diayn_) {
+      log_q_all = models::masked_log_softmax(inference_->logits({after.reshape({T * B, 2})}), k_sampled)
+                      .view({T, B, max_k});
+      log_q_taken = log_q_all.gather(-1, options.view({1, B, 1}).expand({T, B, 1})).squeeze(-1);  // [T, B]
+      out.q_final = log_q_all[T - 1].detach().exp();
+      out.decoded = log_q_all[T - 1].argmax(-1);
+    } else {
+      log_q_all = models::masked_log_softmax(inference_->logits({start, after[T - 1]}), k_sampled);  // [B, K]
+      log_q_taken = log_q_all.gather(-1, options.unsqueeze(-1)).squeeze(-1);                             // [B]
+      out.q_final = log_q_all.detach().exp();
+      out.decoded = log_q_all.argmax(-1);
+    }
+    out.log_q_taken = log_q_taken.detach();
+    // DISDAIN: the ensemble's disagreement at s_f, judged before it trains on these episodes.
+    torch::Tensor ensemble_loss = torch::zeros({});
+    if (ensemble_) {
+      const auto ensemble_log_q = ensemble_->log_q(start, after[T - 1], k_sampled);  // [M, B, K]
+      ensemble_loss = ensemble_->loss(ensemble_log_q, options);
+      out.bonus = ensemble_disagreement(ensemble_log_q.detach());  // [B]
+      out.disagreement = out.bonus.mean().item<double>();
+    }
+    outputs.set_value(std::move(out));
+    published = true;
+
+    const auto inference_loss = -log_q_taken.mean();
+    inference_params_.zero_grad();
+    if (ensemble_) ensemble_->zero_grad();
+    (inference_loss + ensemble_loss).backward();
+    DecoderGradients g;
+    g.loss = (inference_loss + ensemble_loss).detach();
+    g.inference_norm = inference_params_.clip_grad_norm(a2c_.max_grad_norm());
+    if (ensemble_) g.ensemble_norm = ensemble_->clip_grad_norm(a2c_.max_grad_norm());
+    g.inference_loss = inference_loss.item<double>();
+    g.ensemble_loss = ensemble_loss.item<double>();
+    return g;
+  } catch (...) {
+    if (!published) outputs.set_exception(std::current_exception());
+    throw;
+  }
+}
+
 Metrics OptionLearner::update(const Batch& batch) {
   const rollout::Rollout& d = batch.data;
   const int64_t T = d.num_steps();
@@ -99,6 +152,15 @@ Metrics OptionLearner::update(const Batch& batch) {
   // The prior every episode sampled from: p(omega) = 1 / K of that episode.
   const int k_sampled = static_cast<int>(ks.max().item<float>());
   const auto log_prior = -ks.log();  // [B]
+  // The decoders read only positions and the drawn options: their forward and
+  // backward run on a second thread beside the policy's (in a lag-0 run the
+  // embedded actors' core is idle during the update). Each network's
+  // arithmetic is what it was on one thread, so runs are bit-identical.
+  std::promise<DecoderOutputs> decoder_promise;
+  std::future<DecoderOutputs> decoder_outputs = decoder_promise.get_future();
+  std::future<DecoderGradients> decoder_step = std::async(std::launch::async, [&] {
+    return train_decoders(start, after, options, k_sampled, decoder_promise);
+  });
 
   // Encoder over the option episode, from a zero state.
   auto& encoder = agent_->encoder;
@@ -116,20 +178,10 @@ Metrics OptionLearner::update(const Batch& batch) {
   const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
   const auto values = policy->value(features, z);  // [T, B]
 
-  // Option inference on positions: q(omega | s0, sf), or DIAYN's q(omega | s_t+1).
-  torch::Tensor log_q_all, log_q_taken, log_q_final, decoded;
-  if (diayn_) {
-    log_q_all = models::masked_log_softmax(inference_->logits({after.reshape({T * B, 2})}), k_sampled)
-                    .view({T, B, max_k});
-    log_q_taken = log_q_all.gather(-1, options.view({1, B, 1}).expand({T, B, 1})).squeeze(-1);  // [T, B]
-    log_q_final = log_q_taken[T - 1];
-    decoded = log_q_all[T - 1].argmax(-1);
-  } else {
-    log_q_all = models::masked_log_softmax(inference_->logits({start, after[T - 1]}), k_sampled);  // [B, K]
-    log_q_taken = log_q_all.gather(-1, options.unsqueeze(-1)).squeeze(-1);                             // [B]
-    log_q_final = log_q_taken;
-    decoded = log_q_all.argmax(-1);
-  }
+  // The decoders' outputs: q of the drawn options for the VIC reward, the ensemble's disagreement for the bonus.
+  const DecoderOutputs q = decoder_outputs.get();
+  const torch::Tensor& log_q_taken = q.log_q_taken;
+  const auto log_q_final = diayn_ ? log_q_taken[T - 1] : log_q_taken;
 
   // Rewards: max-entropy and bottleneck per step; the VIC reward log q - log p
   // added undiscounted to every step's return (DIAYN: per step instead).
@@ -147,16 +199,7 @@ Metrics OptionLearner::update(const Batch& batch) {
   auto advantages = gae(rewards, torch::cat({values.detach(), torch::zeros({1, B})}, 0), dones, a2c_.gamma(),
                         a2c_.gae_lambda());
   if (!diayn_) advantages = advantages + empowerment_per_episode.unsqueeze(0);
-  // DISDAIN: the ensemble's disagreement at s_f, judged before it trains on these episodes.
-  torch::Tensor ensemble_loss = torch::zeros({});
-  double disagreement = 0;
-  if (ensemble_) {
-    const auto ensemble_log_q = ensemble_->log_q(start, after[T - 1], k_sampled);  // [M, B, K]
-    ensemble_loss = ensemble_->loss(ensemble_log_q, options);
-    const auto bonus = ensemble_disagreement(ensemble_log_q.detach());  // [B]
-    disagreement = bonus.mean().item<double>();
-    advantages = advantages + config_.disagreement_bonus() * bonus.unsqueeze(0);
-  }
+  if (ensemble_) advantages = advantages + config_.disagreement_bonus() * q.bonus.unsqueeze(0);
   const auto returns = advantages + values.detach();
   const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
   const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
@@ -167,18 +210,15 @@ Metrics OptionLearner::update(const Batch& batch) {
   proto::A2CConfig a2c = a2c_;
   if (beta_.noise_on()) a2c.set_entropy_loss_coef(a2c_.entropy_loss_coef() + config_.entropy_loss_after_gate());
   const auto loss = actor_critic_objective(policy_loss, value_loss, entropy, a2c) + kl_loss;
-  const auto inference_loss = -log_q_taken.mean();
 
   params_.zero_grad();
-  inference_params_.zero_grad();
-  if (ensemble_) ensemble_->zero_grad();
-  (loss + inference_loss + ensemble_loss).backward();
+  loss.backward();
   const std::vector<float> norms = params_.clip_grad_norm_per_network(a2c_.max_grad_norm());
-  const float inference_norm = inference_params_.clip_grad_norm(a2c_.max_grad_norm());
+  const DecoderGradients decoder_grads = decoder_step.get();
   std::vector<float> all_norms = norms;
-  all_norms.push_back(inference_norm);
-  if (ensemble_) all_norms.push_back(ensemble_->clip_grad_norm(a2c_.max_grad_norm()));
-  if (!finite_step(loss + inference_loss + ensemble_loss, all_norms)) {
+  all_norms.push_back(decoder_grads.inference_norm);
+  if (ensemble_) all_norms.push_back(decoder_grads.ensemble_norm);
+  if (!finite_step(loss + decoder_grads.loss, all_norms)) {
     // Nothing of this batch is applied: not the steps, not the curriculum or beta schedule.
     params_.zero_grad();
     inference_params_.zero_grad();
@@ -191,12 +231,12 @@ Metrics OptionLearner::update(const Batch& batch) {
 
   ++updates_;
   episodes_ += static_cast<uint64_t>(B);
-  record_decoding(options, decoded);
+  record_decoding(options, q.decoded);
   {
-    const auto q = (diayn_ ? log_q_all[T - 1] : log_q_all).exp().contiguous();  // [B, K_max]
+    const auto q_final = q.q_final.contiguous();  // [B, K_max]
     const auto o = options.contiguous();
     for (int64_t b = 0; b < B; ++b) {
-      confusion_.add(static_cast<int>(o.data_ptr<int64_t>()[b]), q.data_ptr<float>() + b * max_k, k_sampled);
+      confusion_.add(static_cast<int>(o.data_ptr<int64_t>()[b]), q_final.data_ptr<float>() + b * max_k, k_sampled);
     }
   }
   const double mean_log_q = log_q_final.mean().item<double>();
@@ -219,17 +259,17 @@ Metrics OptionLearner::update(const Batch& batch) {
             {"entropy", entropy.item<double>()},
             {"policy_loss", policy_loss.item<double>()},
             {"value_loss", value_loss.item<double>()},
-            {"inference_loss", inference_loss.item<double>()},
+            {"inference_loss", decoder_grads.inference_loss},
             {"grad_norm_encoder", norms.at(0)},
             {"grad_norm_policy", norms.at(1)},
-            {"grad_norm_inference", inference_norm},
+            {"grad_norm_inference", decoder_grads.inference_norm},
             {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
             {"curriculum_decision", static_cast<double>(curriculum_.last_decision())},
             {"curriculum_mean_log_q", curriculum_.window_mean_log_q()},
             {kUpdateSkipped, 0.0}};
   if (ensemble_) {
-    m.push_back({"disagreement", disagreement});
-    m.push_back({"ensemble_loss", ensemble_loss.item<double>()});
+    m.push_back({"disagreement", q.disagreement});
+    m.push_back({"ensemble_loss", decoder_grads.ensemble_loss});
   }
   for (int k = 0; k < max_k; ++k) {
     const auto& w = decoded_right_[static_cast<size_t>(k)];

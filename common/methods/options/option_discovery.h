@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <deque>
+#include <future>
 #include <memory>
 
 #include "common/methods/method.h"
@@ -17,6 +18,23 @@
 #include "common/models/flat_parameters.h"
 
 namespace irvic::methods {
+
+// What the decoders give the policy's update (detached), and what their
+// backward left for the step.
+struct DecoderOutputs {
+  torch::Tensor log_q_taken;  // log q of the drawn option: [B], DIAYN [T, B]
+  torch::Tensor q_final;      // q over the slots at s_f: [B, max_options]
+  torch::Tensor decoded;      // argmax of q at s_f: [B]
+  torch::Tensor bonus;        // DISDAIN's disagreement per episode [B]; with the ensemble only
+  double disagreement = 0;
+};
+struct DecoderGradients {
+  torch::Tensor loss;  // both decoders' losses, for the finite check
+  float inference_norm = 0;
+  float ensemble_norm = 0;
+  double inference_loss = 0;
+  double ensemble_loss = 0;
+};
 
 class OptionLearner final : public LearnerMethod {
  public:
@@ -36,6 +54,10 @@ class OptionLearner final : public LearnerMethod {
   int num_options() const { return curriculum_.num_options(); }
 
  private:
+  // q's and the ensemble's forward (handed to `outputs` as soon as it is
+  // done), then their backward and gradient clipping; on a thread of its own.
+  DecoderGradients train_decoders(const torch::Tensor& start, const torch::Tensor& after, const torch::Tensor& options,
+                                  int k_sampled, std::promise<DecoderOutputs>& outputs);
   void record_decoding(const torch::Tensor& options, const torch::Tensor& decoded);
   int options_reached() const;
   // Every curriculum_interval updates: the decoder's confusion since the

@@ -25,6 +25,7 @@ option(IRVIC_REQUIRE_FIXTURES "Fail configuration when the fixtures are missing 
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Protobuf REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(cppzmq REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -59,7 +59,7 @@ add_library(irvic_wire STATIC
   wire/rollout_codec.cpp
   wire/tensor_codec.cpp
 )
-target_link_libraries(irvic_wire PUBLIC irvic_rollout irvic_proto)
+target_link_libraries(irvic_wire PUBLIC irvic_rollout irvic_proto PRIVATE ZLIB::ZLIB)
 
 # The torch-free parts of the exploration bonus.
 add_library(irvic_bonus STATIC

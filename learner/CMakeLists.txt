@@ -9,6 +9,7 @@ target_link_libraries(irvic_learner_pipeline PUBLIC irvic_wire irvic_config)
 add_library(irvic_learner STATIC
   actor_service.cpp
   batcher.cpp
+  checkpoint_writer.cpp
   checkpoints.cpp
   data_parallel/gloo_group.cpp
   data_parallel/rank_agreement.cpp

@@ -81,7 +81,8 @@ std::string write_checkpoint(const std::string& dir, const wire::CheckpointData&
 }
 
 std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& dir, std::string* loaded_path) {
-  auto files = checkpoint_files(dir);
+  const auto files = checkpoint_files(dir);
+  std::string rejected;
   for (auto it = files.rbegin(); it != files.rend(); ++it) {
     std::ifstream f(*it, std::ios::binary);
     std::stringstream ss;
@@ -91,8 +92,14 @@ std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& di
       if (loaded_path) *loaded_path = it->string();
       return data;
     } catch (const std::exception& e) {
-      spdlog::warn("skipping unreadable checkpoint {}: {}", it->string(), e.what());
+      spdlog::warn("skipping checkpoint {}: {}; trying the one before it", it->string(), e.what());
+      rejected += "\n  " + it->string() + ": " + e.what();
     }
+  }
+  if (!files.empty()) {
+    // Training from scratch would write new checkpoints over the evidence.
+    throw std::runtime_error("no valid checkpoint in " + dir + ":" + rejected +
+                             "\nmove " + dir + " aside to start this run over, or use a new run dir");
   }
   return std::nullopt;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Checkpoint files in <run dir>/checkpoints: written atomically (temp file,
-// fsync, rename), the newest `keep` kept; loading skips unreadable files.
+// fsync, rename), the newest `keep` kept; loading takes the newest that
+// passes its checksum and decodes.
 #include <optional>
 #include <string>
 
@@ -11,6 +12,8 @@ namespace irvic::learner {
 // Returns the path written. On failure (a full disk) throws with the cause and
 // leaves no partial file; the older checkpoints are kept.
 std::string write_checkpoint(const std::string& dir, const wire::CheckpointData& data, int keep);
+// The newest valid checkpoint (each one skipped is logged by name), nullopt
+// if `dir` holds none; throws if it holds checkpoints and none is valid.
 std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& dir, std::string* loaded_path);
 
 }  // namespace irvic::learner

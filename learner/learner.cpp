@@ -18,6 +18,7 @@
 #include "common/wire/frozen_model_codec.h"
 #include "learner/actor_service.h"
 #include "learner/batcher.h"
+#include "learner/checkpoint_writer.h"
 #include "learner/data_parallel/gloo_group.h"
 #include "learner/data_parallel/rank_agreement.h"
 #include "learner/evaluation_schedule.h"
@@ -70,6 +71,7 @@ struct Learner::State {
   LearnerOptions opt;
   proto::RunConfig& config = opt.config;
   std::unique_ptr<RunDirectory> run_dir;  // first made, last released (its lock)
+  std::unique_ptr<CheckpointWriter> checkpoint_writer;  // the writer only; finishes its write before run_dir goes
   std::unique_ptr<GlooGroup> group;       // data-parallel runs only
   std::unique_ptr<methods::LearnerMethod> method;
   std::unique_ptr<ActorService> actors;
@@ -243,7 +245,7 @@ struct Learner::State {
     if (group) row.emplace_back("collective_ms", 1e3 * (group->collective_s() - collective_before_s));
     row.insert(row.end(), m.begin(), m.end());
     metrics->append(row);
-    if (method->checkpoint_requested()) checkpoint();
+    if (method->checkpoint_requested()) requested_checkpoint();
     std::string why;
     if (method->artifact_improved(&why)) run_dir->write_artifact(checkpoint_data(), why);
     return Step::Updated;
@@ -268,26 +270,34 @@ struct Learner::State {
     return d;
   }
 
+  // On this thread (after the periodic write in flight): the final
+  // checkpoint, and the one after a lost rank; throws on failure. The
+  // metrics go to disk first, so that no row a checkpoint covers is lost.
   void checkpoint() {
-    const std::string path = run_dir->write_checkpoint(checkpoint_data(), config.runtime().keep_checkpoints());
     metrics->flush();
+    const std::string path = checkpoint_writer->write_now(checkpoint_data());
     last_checkpoint_s = system::monotonic_s();
     last_checkpoint_updates = updates;
     spdlog::info("checkpoint v{} at {} env steps: {}", version, env_steps, path);
   }
 
-  // A failed periodic checkpoint (a full disk) does not stop training: the
-  // older checkpoints stay, the next interval tries again, and the final
-  // checkpoint's failure ends the run with the cause.
+  // A snapshot for the writer thread, when there is something new to save
+  // and the last one is written. A failed write (a full disk) does not stop
+  // training: the older checkpoints stay and the next interval tries again.
   void periodic_checkpoint() {
-    try {
-      checkpoint();
-    } catch (const std::exception& e) {
+    if (updates == last_checkpoint_updates || checkpoint_writer->busy()) return;
+    wire::CheckpointData snapshot = checkpoint_data();
+    metrics->flush();
+    if (checkpoint_writer->try_write(snapshot)) {
       last_checkpoint_s = system::monotonic_s();
       last_checkpoint_updates = updates;
-      spdlog::error("{}; training goes on from v{}, the checkpoints before it are kept; free space under {}",
-                    e.what(), version, run_dir->path());
     }
+  }
+
+  // The method asked for one (options: K grew): it waits for the write in flight, not for its own.
+  void requested_checkpoint() {
+    checkpoint_writer->wait_idle();
+    periodic_checkpoint();
   }
 
   void resume() {
@@ -398,7 +408,10 @@ std::string Learner::start() {
   s.actors = std::make_unique<ActorService>(std::move(ao));
   s.actors->on_stats([&s](proto::StatsReply* r) { s.fill_stats(r); });
 
-  if (s.writer()) s.resume();
+  if (s.writer()) {
+    s.resume();
+    s.checkpoint_writer = std::make_unique<CheckpointWriter>(*s.run_dir, s.config.runtime().keep_checkpoints());
+  }
   if (s.group) s.share_state();
   // Only after the resume check: a refused start must leave the run's config as it was.
   s.run_dir->save_config(s.config);
@@ -423,7 +436,9 @@ int Learner::run() {
   State& s = *s_;
   if (!s.actors) start();
   s.started_s = system::monotonic_s();
-  s.last_checkpoint_s = s.last_progress_s = s.last_housekeeping_s = s.last_busy_end_s = s.started_s;
+  s.last_progress_s = s.last_housekeeping_s = s.last_busy_end_s = s.started_s;
+  // The first checkpoint comes right after the first update of this start.
+  s.last_checkpoint_s = s.started_s - s.config.runtime().checkpoint_interval_s();
   s.step_rate.sample(s.started_s, s.env_steps);
   s.update_rate.sample(s.started_s, s.updates);
   const auto& rt = s.config.runtime();
@@ -459,7 +474,7 @@ int Learner::run() {
       }
       const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
                                s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
-      const bool checkpoint_due = updates_due || now - s.last_checkpoint_s > rt.checkpoint_interval_s();
+      const bool checkpoint_due = updates_due || now - s.last_checkpoint_s >= rt.checkpoint_interval_s();
       if (s.writer() && checkpoint_due) s.periodic_checkpoint();
       if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
     }

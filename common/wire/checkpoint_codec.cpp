@@ -1,12 +1,41 @@
 #include "common/wire/checkpoint_codec.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <cstring>
 
 #include "common/wire/tensor_codec.h"
 #include "irvic/checkpoint.pb.h"
 
 namespace irvic::wire {
 namespace {
+
+// A checkpoint file: this magic (a protobuf message never starts with a zero
+// byte), the payload's length and CRC-32, both little-endian, then the payload.
+constexpr char kMagic[8] = {'\0', 'I', 'R', 'V', 'C', 'K', 'P', '1'};
+constexpr size_t kHeaderBytes = sizeof(kMagic) + 8 + 4;
+
+uint32_t crc32_of(const char* data, size_t n) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes a uInt length
+    const uInt chunk = static_cast<uInt>(std::min<size_t>(n, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk;
+    n -= chunk;
+  }
+  return static_cast<uint32_t>(crc);
+}
+
+void put_le(std::string& out, uint64_t v, int bytes) {
+  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+
+uint64_t get_le(const char* p, int bytes) {
+  uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v |= static_cast<uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  return v;
+}
 
 // Before best_by_validation: "evaluation.best" = [version (2 floats),
 // env steps (2 floats), episodes, success, return, length(, rooms reached)]
@@ -76,14 +105,36 @@ std::string encode_checkpoint(const CheckpointData& d) {
     p->set_rooms_reached(b.validation.rooms_reached);
     encode_tensor(p->mutable_parameters(), {static_cast<int64_t>(b.parameters.size())}, b.parameters.data());
   }
-  std::string out;
-  c.SerializeToString(&out);
+  std::string payload;
+  c.SerializeToString(&payload);
+  std::string out(kMagic, sizeof(kMagic));
+  out.reserve(kHeaderBytes + payload.size());
+  put_le(out, payload.size(), 8);
+  put_le(out, crc32_of(payload.data(), payload.size()), 4);
+  out += payload;
   return out;
 }
 
 CheckpointData decode_checkpoint(const std::string& bytes) {
   proto::Checkpoint c;
-  if (!c.ParseFromString(bytes)) throw WireError("undecodable", "not a checkpoint (cannot parse)");
+  bool parsed = false;
+  if (bytes.size() >= sizeof(kMagic) && std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) == 0) {
+    if (bytes.size() < kHeaderBytes) throw WireError("truncated", "checkpoint is truncated (in its header)");
+    const uint64_t length = get_le(bytes.data() + sizeof(kMagic), 8);
+    const uint32_t crc = static_cast<uint32_t>(get_le(bytes.data() + sizeof(kMagic) + 8, 4));
+    if (bytes.size() - kHeaderBytes != length) {
+      throw WireError("truncated", "checkpoint is truncated or overlong: " + std::to_string(bytes.size() - kHeaderBytes) +
+                                       " payload bytes where its header says " + std::to_string(length));
+    }
+    if (crc32_of(bytes.data() + kHeaderBytes, length) != crc) {
+      throw WireError("checksum", "checkpoint fails its checksum (the file was altered or corrupted)");
+    }
+    parsed = c.ParseFromArray(bytes.data() + kHeaderBytes, static_cast<int>(length));
+  } else {
+    // Written before checkpoints carried a checksum: read, unverified.
+    parsed = c.ParseFromString(bytes);
+  }
+  if (!parsed) throw WireError("undecodable", "not a checkpoint (cannot parse)");
   if (!c.has_parameters() || !c.has_version() || c.rng_state_size() != 4) {
     throw WireError("incomplete", "checkpoint is missing fields");
   }

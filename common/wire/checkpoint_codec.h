@@ -35,8 +35,12 @@ struct CheckpointData {
   std::optional<BestByValidation> best_by_validation;
 };
 
+// The bytes of a checkpoint file: a header with the payload's length and
+// CRC-32, then the protobuf payload.
 std::string encode_checkpoint(const CheckpointData& data);
-// Throws WireError for bytes that are not a complete checkpoint. A checkpoint
+// Throws WireError for bytes that are not a complete checkpoint: truncated,
+// failing the checksum, undecodable or missing fields. Files from before the
+// header (a bare payload) are read unverified. A checkpoint
 // from before best_by_validation had a field has it read from its
 // method_state arrays (and removed from there).
 CheckpointData decode_checkpoint(const std::string& bytes);

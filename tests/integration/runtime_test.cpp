@@ -201,8 +201,8 @@ TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
 }
 
 TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes) {
-  const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000", "--set",
-                                         "runtime.checkpoint_interval_s=1"};
+  // The default interval (5 s), with the first checkpoint after the first update.
+  const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000"};
   auto l = learner(opts);
   auto a0 = actor(0);
   auto a1 = actor(1);
@@ -217,6 +217,8 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
     }
     return best;
   };
+  ASSERT_TRUE(wait_for([&] { return latest_checkpoint() >= 1; }, 60));
+  EXPECT_EQ(latest_checkpoint(), 1u) << "the first checkpoint comes right after the first update";
   ASSERT_TRUE(wait_for([&] { return latest_checkpoint() >= 100; }, 120));
   l->signal(SIGKILL);
   ASSERT_EQ(l->wait(10), 128 + SIGKILL);

@@ -13,9 +13,11 @@
 #include <sstream>
 
 #include "common/config/run_config.h"
+#include "learner/checkpoint_writer.h"
 #include "learner/checkpoints.h"
 #include "learner/learner.h"
 #include "learner/metrics_log.h"
+#include "learner/run_directory.h"
 
 using namespace irvic;
 namespace fs = std::filesystem;
@@ -104,6 +106,92 @@ TEST(Checkpoints, AFullDiskFailsWithItsCauseLeavesNoPartialFileAndKeepsTheLastGo
   const auto loaded = learner::load_latest_checkpoint(dir, &path);
   ASSERT_TRUE(loaded.has_value());
   EXPECT_EQ(loaded->version, 1u);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+wire::CheckpointData checkpoint_of_version(uint64_t version) {
+  wire::CheckpointData d;
+  d.version = version;
+  d.model_signature = "test";
+  d.parameters.assign(1000, static_cast<float>(version));
+  d.rng_state = {1, 2, 3, 4};
+  return d;
+}
+
+void corrupt(const std::string& path, const std::string& how) {
+  std::string bytes = read_file(path);
+  if (how == "truncated") bytes.resize(bytes.size() / 2);
+  if (how == "zero-length") bytes.clear();
+  if (how == "a flipped byte") bytes[bytes.size() - 100] = static_cast<char>(bytes[bytes.size() - 100] ^ 0x01);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+}  // namespace
+
+TEST(Checkpoints, ATruncatedEmptyOrAlteredNewestCheckpointIsSkippedForThePreviousOne) {
+  for (const std::string how : {"truncated", "zero-length", "a flipped byte"}) {
+    const std::string dir = fresh_dir("checkpoint_corrupt");
+    learner::write_checkpoint(dir, checkpoint_of_version(1), 3);
+    const std::string newest = learner::write_checkpoint(dir, checkpoint_of_version(2), 3);
+    corrupt(newest, how);
+    std::string path;
+    const auto loaded = learner::load_latest_checkpoint(dir, &path);
+    ASSERT_TRUE(loaded.has_value()) << how;
+    EXPECT_EQ(loaded->version, 1u) << how;
+    EXPECT_EQ(loaded->parameters, checkpoint_of_version(1).parameters) << how;
+    EXPECT_NE(path.find("ckpt-000000000001.pb"), std::string::npos) << how << ": " << path;
+    fs::remove_all(dir);
+  }
+}
+
+TEST(Checkpoints, ARunDirWhoseCheckpointsAreAllInvalidStopsTheLearnerNamingThem) {
+  const std::string dir = fresh_dir("checkpoint_none_valid");
+  const std::string only = learner::write_checkpoint(dir + "/checkpoints", checkpoint_of_version(3), 2);
+  corrupt(only, "a flipped byte");
+  learner::Learner l(options(dir, "inproc://none-valid"));
+  try {
+    l.start();
+    ADD_FAILURE() << "the learner started from scratch over an invalid checkpoint";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no valid checkpoint"), std::string::npos) << what;
+    EXPECT_NE(what.find("ckpt-000000000003.pb"), std::string::npos) << what;
+    EXPECT_NE(what.find("checksum"), std::string::npos) << what;
+  }
+  EXPECT_TRUE(fs::exists(only)) << "the evidence stays";
+  fs::remove_all(dir);
+}
+
+TEST(CheckpointWriter, WritesOffTheCallersThreadOneAtATimeAndFinishesOnDestruction) {
+  const std::string dir = fresh_dir("checkpoint_writer");
+  {
+    learner::RunDirectory run_dir(dir);
+    learner::CheckpointWriter writer(run_dir, 2);
+    wire::CheckpointData first = checkpoint_of_version(1);
+    first.parameters.assign(8 << 20, 1.0f);  // 32 MB: still being written when the second comes
+    ASSERT_TRUE(writer.try_write(first));
+    EXPECT_TRUE(first.parameters.empty()) << "the writer took the snapshot";
+    wire::CheckpointData second = checkpoint_of_version(2);
+    if (writer.busy()) {
+      EXPECT_FALSE(writer.try_write(second)) << "one write in flight, none queued";
+      EXPECT_EQ(second.parameters.size(), 1000u) << "a refused snapshot is left to the caller";
+    }
+    writer.wait_idle();
+    EXPECT_FALSE(writer.busy());
+    EXPECT_TRUE(fs::exists(dir + "/checkpoints/ckpt-000000000001.pb"));
+    EXPECT_EQ(writer.write_now(checkpoint_of_version(4)), dir + "/checkpoints/ckpt-000000000004.pb");
+    wire::CheckpointData last = checkpoint_of_version(5);
+    ASSERT_TRUE(writer.try_write(last));
+  }  // the destructor waits for version 5
+  std::string path;
+  const auto loaded = learner::load_latest_checkpoint(dir + "/checkpoints", &path);
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->version, 5u);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints")) files += e.path().extension() == ".pb";
+  EXPECT_EQ(files, 2) << "keep_checkpoints as before";
   fs::remove_all(dir);
 }
 

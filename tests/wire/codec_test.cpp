@@ -243,6 +243,39 @@ TEST(CheckpointCodecTest, RoundTripKeepsEverything) {
   EXPECT_THROW(wire::decode_checkpoint("garbage\xff"), wire::WireError);
 }
 
+// A checkpoint file is a header (magic, payload length, CRC-32) and the
+// payload: a cut, an empty file or one flipped bit anywhere is refused.
+TEST(CheckpointCodecTest, ATruncatedEmptyOrBitFlippedCheckpointIsRefusedAndABarePayloadStillReads) {
+  wire::CheckpointData d;
+  d.version = 7;
+  d.parameters.assign(1000, 0.5f);
+  d.rng_state = {1, 2, 3, 4};
+  const std::string bytes = wire::encode_checkpoint(d);
+  auto reason = [](const std::string& b) {
+    try {
+      wire::decode_checkpoint(b);
+    } catch (const wire::WireError& e) {
+      return e.reason();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(reason(bytes.substr(0, bytes.size() - 1)), "truncated");
+  EXPECT_EQ(reason(bytes.substr(0, 10)), "truncated");
+  EXPECT_EQ(reason(""), "incomplete") << "an empty file parses as an empty message without the required fields";
+  for (size_t at : {size_t{25}, bytes.size() / 2, bytes.size() - 1}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    EXPECT_EQ(reason(flipped), "checksum") << "byte " << at;
+  }
+  std::string flipped_length = bytes;
+  flipped_length[8] = static_cast<char>(flipped_length[8] ^ 0x01);
+  EXPECT_EQ(reason(flipped_length), "truncated") << "the header's length no longer matches";
+  // Checkpoints written before the header: the bare protobuf payload.
+  const auto legacy = wire::decode_checkpoint(bytes.substr(20));
+  EXPECT_EQ(legacy.version, 7u);
+  EXPECT_EQ(legacy.parameters, d.parameters);
+}
+
 TEST(CheckpointCodecTest, KeepsTheBestByValidationWithItsCountsAsIntegers) {
   wire::CheckpointData d;
   d.version = 5;

@@ -5,15 +5,18 @@ for a while under faults, then the figures that say whether the run survived.
     tools/soak/soak.py [--duration-s 600] [--actors 64] [--actor-kills 100]
                        [--learner-kills 10] [--json] [--run-dir DIR]
 
-Faults, spread evenly over the duration: actors killed with SIGKILL (launch.sh
-restarts them), the learner killed with SIGKILL (launch.sh then stops; the
-soak starts it again on the same run dir, which resumes from its newest
-checkpoint), and a hello flood (irvic-hello-flood, 40 sockets) at mid-run.
+Faults, spread over the duration: actors killed with SIGKILL (launch.sh
+restarts them), the learner killed with SIGKILL at a random moment of each
+of --learner-kills equal slots (launch.sh then stops; the soak starts it again
+on the same run dir, which resumes from its newest checkpoint), and a hello
+flood (irvic-hello-flood, 40 sockets) at mid-run. The learner checkpoints at
+its default interval (runtime.checkpoint_interval_s).
 At the end the learner is stopped with SIGTERM (it checkpoints).
 
 Figures: updates trained, duplicated and missing versions in metrics.csv
 (a resume truncates the rows after its checkpoint, so both must be 0),
-updates redone per learner kill (the work lost), unexpected exits (a learner
+updates redone per learner kill (the work lost) and the seconds of training
+they are at the update rate before the kill, unexpected exits (a learner
 or launch.sh exit the soak did not cause), messages rejected by reason (summed
 over the learner's incarnations), the peak resident memory of the learner
 and of one actor, and env steps/s over the whole soak.
@@ -60,6 +63,18 @@ def resident_mb(pid):
     return 0.0
 
 
+def update_rate(rows, window_s=10.0):
+    """Updates per second over the last window_s of training in the rows (elapsed_s runs on across resumes)."""
+    if len(rows) < 2:
+        return 0.0
+    last_v, last_t = int(rows[-1]["version"]), float(rows[-1]["elapsed_s"])
+    for r in reversed(rows[:-1]):
+        v, t = int(r["version"]), float(r["elapsed_s"])
+        if last_t - t >= window_s or r is rows[0]:
+            return (last_v - v) / (last_t - t) if last_t > t else 0.0
+    return 0.0
+
+
 def metrics_rows(run_dir):
     path = os.path.join(run_dir, "metrics.csv")
     if not os.path.exists(path):
@@ -81,11 +96,12 @@ class Soak:
         self.peak_learner_mb = 0.0
         self.peak_actor_mb = 0.0
         self.redone = []
+        self.redone_s = []
 
     def start(self):
         cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, self.a.config), "--actors",
                str(self.a.actors), "--run-dir", self.run_dir, "--url", "tcp://127.0.0.1:*",
-               "--set", "runtime.total_env_steps=100000000000", "--set", "runtime.checkpoint_interval_updates=200",
+               "--set", "runtime.total_env_steps=100000000000",
                "--set", f"runtime.max_actors={max(1024, 2 * self.a.actors)}"]
         env = dict(os.environ, IRVIC_BIN=self.bin)
         log = open(os.path.join(self.run_dir, "soak-launch.log"), "a")
@@ -139,7 +155,9 @@ class Soak:
         if stats:
             for k, v in stats.get("rejected", {}).items():
                 self.rejected[k] = self.rejected.get(k, 0) + v
-        version_at_kill = len(metrics_rows(self.run_dir))
+        rows = metrics_rows(self.run_dir)
+        version_at_kill = max(int(rows[-1]["version"]) if rows else 0, stats["version"] if stats else 0)
+        rate = update_rate(rows)
         lp = self.learner_pid()
         if not lp:
             return
@@ -151,6 +169,7 @@ class Soak:
             resumed = self.resumed_versions()
             if len(resumed) > resumes_before:
                 self.redone.append(max(0, version_at_kill - resumed[-1]))
+                self.redone_s.append(round(self.redone[-1] / rate, 2) if rate > 0 else None)
                 return
             time.sleep(0.1)
         self.unexpected_exits.append("the restarted learner did not log its resume")
@@ -181,7 +200,7 @@ class Soak:
         self.start()
         t0 = time.time()
         events = [(a.duration_s * (i + 0.5) / a.actor_kills, "actor") for i in range(a.actor_kills)]
-        events += [(a.duration_s * (i + 0.5) / a.learner_kills, "learner") for i in range(a.learner_kills)]
+        events += [(a.duration_s * (i + random.random()) / a.learner_kills, "learner") for i in range(a.learner_kills)]
         events.append((a.duration_s * 0.5 + 1.0, "flood"))
         events.sort()
         for at, what in events + [(a.duration_s, "end")]:
@@ -217,7 +236,8 @@ class Soak:
             "learner_kills": a.learner_kills, "learner_starts": self.launches, "updates": len(versions),
             "duplicated_versions": len(versions) - len(set(versions)),
             "missing_versions": (max(versions) - len(set(versions))) if versions else 0,
-            "updates_redone_per_learner_kill": self.redone, "unexpected_exits": self.unexpected_exits,
+            "updates_redone_per_learner_kill": self.redone, "seconds_redone_per_learner_kill": self.redone_s,
+            "unexpected_exits": self.unexpected_exits,
             "rejected": self.rejected, "peak_learner_rss_mb": round(self.peak_learner_mb),
             "peak_actor_rss_mb": round(self.peak_actor_mb), "env_steps": env_steps,
             "env_steps_per_s": round(env_steps / elapsed) if elapsed > 0 else 0, "run_dir": self.run_dir,
@@ -245,7 +265,9 @@ def main():
     p.add_argument("--run-dir", default="", help="default: a new temporary directory")
     p.add_argument("--bin", default=os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build/bin")))
     p.add_argument("--json", action="store_true", help="one JSON object instead of lines")
+    p.add_argument("--seed", type=int, default=0, help="the kills' moments and victims")
     a = p.parse_args()
+    random.seed(a.seed)
     if a.duration_s <= 0 or a.actors < 1 or a.actor_kills < 0 or a.learner_kills < 0:
         p.error("--duration-s and --actors must be positive, the kill counts not negative")
     figures = Soak(a).run()

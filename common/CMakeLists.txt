@@ -127,7 +127,7 @@ add_library(irvic_methods STATIC
   methods/options/options_learner_entry.cpp
   methods/options/random_network.cpp
 )
-target_link_libraries(irvic_methods PUBLIC irvic_models irvic_method_actors)
+target_link_libraries(irvic_methods PUBLIC irvic_models irvic_method_actors PRIVATE nlohmann_json::nlohmann_json)
 target_precompile_headers(irvic_methods PRIVATE <torch/torch.h>)
 
 # Envs + actor policy + rollout: how every process samples (no torch).

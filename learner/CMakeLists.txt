@@ -22,7 +22,7 @@ add_library(irvic_learner STATIC
   run_directory.cpp
 )
 target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_methods irvic_sampling irvic_net irvic_wire spdlog::spdlog
-  irvic_system)
+  irvic_system PRIVATE nlohmann_json::nlohmann_json)
 # c10d's Gloo backend is declared only under this definition.
 set_source_files_properties(data_parallel/gloo_group.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)
 target_include_directories(irvic_learner PRIVATE ${GLOO_INCLUDE_DIR})

@@ -1,10 +1,10 @@
 #include "learner/evaluation_schedule.h"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "common/env/seed_streams.h"
 
@@ -60,27 +60,29 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
   const EvaluationResult final_r = tester_.run(current, seed);
   append("test", "final", current.version, env_steps, final_r);
   auto result_json = [](const EvaluationResult& r) {
-    std::ostringstream o;
-    o << "{\"episodes\": " << r.episodes << ", \"success_rate\": " << r.success_rate
-      << ", \"average_return\": " << r.average_return << ", \"episode_length\": " << r.episode_length
-      << ", \"rooms_reached\": " << r.rooms_reached << "}";
-    return o.str();
+    return nlohmann::json{{"episodes", r.episodes},
+                          {"success_rate", r.success_rate},
+                          {"average_return", r.average_return},
+                          {"episode_length", r.episode_length},
+                          {"rooms_reached", r.rooms_reached}};
   };
-  std::ostringstream json;
-  json << "{\"run\": \"" << config_.name() << "\", \"env_steps\": " << env_steps << ", \"elapsed_s\": " << elapsed_s_()
-       << ", \"final\": {\"version\": " << current.version << ", \"test\": " << result_json(final_r) << "}";
+  nlohmann::json json{{"run", config_.name()},
+                      {"env_steps", env_steps},
+                      {"elapsed_s", elapsed_s_()},
+                      {"final", {{"version", current.version}, {"test", result_json(final_r)}}}};
   if (best_) {
     methods::ParameterView best = current;
     best.version = best_->version;
     best.flat = best_->parameters.data();
     const EvaluationResult best_r = tester_.run(best, seed);
     append("test", "best_validation", best_->version, best_->env_steps, best_r);
-    json << ", \"best\": {\"version\": " << best_->version << ", \"env_steps\": " << best_->env_steps
-         << ", \"validation\": " << result_json(best_->validation) << ", \"test\": " << result_json(best_r) << "}";
+    json["best"] = {{"version", best_->version},
+                    {"env_steps", best_->env_steps},
+                    {"validation", result_json(best_->validation)},
+                    {"test", result_json(best_r)}};
   }
-  json << "}\n";
   const std::string path = run_dir_ + "/evaluation.json";
-  std::ofstream(path + ".tmp") << json.str();
+  std::ofstream(path + ".tmp") << json.dump() << "\n";
   fs::rename(path + ".tmp", path);
   spdlog::info("test: final success {:.3f}, return {:.3f}; written to {}", final_r.success_rate,
                final_r.average_return, path);

@@ -1,5 +1,6 @@
 #include "learner/learner.h"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -294,7 +295,8 @@ struct Learner::State {
     }
   }
 
-  // The method asked for one (options: K grew): it waits for the write in flight, not for its own.
+  // Due now (the method asked, as options do when K grew, or by updates): it
+  // waits for the write in flight, not for its own.
   void requested_checkpoint() {
     checkpoint_writer->wait_idle();
     periodic_checkpoint();
@@ -472,10 +474,15 @@ int Learner::run() {
         s.actors->housekeeping(now, now - s.last_busy_end_s);
         s.last_housekeeping_s = now;
       }
-      const bool updates_due = rt.checkpoint_interval_updates() > 0 &&
-                               s.updates - s.last_checkpoint_updates >= rt.checkpoint_interval_updates();
-      const bool checkpoint_due = updates_due || now - s.last_checkpoint_s >= rt.checkpoint_interval_s();
-      if (s.writer() && checkpoint_due) s.periodic_checkpoint();
+      // By updates: at every multiple of the interval, waiting for the write
+      // in flight, so that a kill redoes at most that many.
+      const uint64_t every = rt.checkpoint_interval_updates();
+      const bool updates_due = every > 0 && s.updates / every > s.last_checkpoint_updates / every;
+      if (s.writer() && updates_due) {
+        s.requested_checkpoint();
+      } else if (s.writer() && now - s.last_checkpoint_s >= rt.checkpoint_interval_s()) {
+        s.periodic_checkpoint();
+      }
       if (s.opt.progress && now - s.last_progress_s > rt.progress_interval_s()) s.progress_line();
     }
   } catch (const methods::LearnerGroupError&) {
@@ -494,11 +501,9 @@ int Learner::run() {
   if (s.opt.progress) s.progress_line();
   if (s.writer()) s.checkpoint();
   if (s.writer() && s.env_steps >= rt.total_env_steps()) {
-    char json[256];
-    std::snprintf(json, sizeof(json), "{\"version\": %llu, \"env_steps\": %llu, \"elapsed_s\": %.1f}\n",
-                  static_cast<unsigned long long>(s.version), static_cast<unsigned long long>(s.env_steps),
-                  s.elapsed());
-    s.run_dir->write_done(json);
+    const double elapsed_s = std::round(10 * s.elapsed()) / 10;
+    s.run_dir->write_done(
+        nlohmann::json{{"version", s.version}, {"env_steps", s.env_steps}, {"elapsed_s", elapsed_s}}.dump() + "\n");
   }
   s.actors->shutdown_actors(reason);
   spdlog::info("run {} ends: {} ({} env steps, version {})", s.config.name(), reason, s.env_steps, s.version);

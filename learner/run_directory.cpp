@@ -1,5 +1,6 @@
 #include "learner/run_directory.h"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -65,8 +66,10 @@ void RunDirectory::write_artifact(const wire::CheckpointData& data, const std::s
   const std::string json = dir + "/artifact.json";
   {
     std::ofstream f(json + ".tmp");
-    f << "{\"version\": " << data.version << ", \"env_steps\": " << data.env_steps << ", \"method\": " << description
-      << "}\n";
+    f << nlohmann::json{{"version", data.version}, {"env_steps", data.env_steps},
+                        {"method", nlohmann::json::parse(description)}}
+             .dump()
+      << "\n";
   }
   fs::rename(json + ".tmp", json);
   spdlog::info("transfer artifact v{}: {}", data.version, description);

@@ -41,8 +41,6 @@ constexpr Cell kWallCell{ObjectType::Wall, Colour::Grey, DoorState::Open};
 constexpr Cell kGoalCell{ObjectType::Goal, Colour::Green, DoorState::Open};
 constexpr Cell door_cell(Colour colour, DoorState state) { return Cell{ObjectType::Door, colour, state}; }
 
-constexpr bool is_door(Cell c) { return c.type == ObjectType::Door; }
-
 // Sight passes through everything except walls and doors that are not open.
 constexpr bool is_transparent(Cell c) {
   if (c.type == ObjectType::Wall) return false;

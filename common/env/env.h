@@ -26,7 +26,6 @@ class Env {
   const EnvSpec& spec() const { return spec_; }
   const LayoutGenerator& generator() const { return *generator_; }
   const GridWorld& world() const { return world_; }
-  GridWorld& mutable_world() { return world_; }
   int max_steps() const { return max_steps_; }
   // The layout of the current episode, as generated (before the variants).
   const Layout& layout() const { return layout_; }

@@ -83,7 +83,6 @@ class LayoutPool {
   const LayoutChoice& choice() const { return choice_; }
   const LayoutGenerator& generator() const { return *generator_; }
   // Train draws rejected because they equalled a held-out layout.
-  bool filters_held_out() const { return filter_held_out_; }
   uint64_t skipped_held_out() const { return skipped_; }
 
  private:

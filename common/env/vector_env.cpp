@@ -19,7 +19,6 @@ VectorEnv::VectorEnv(const VectorEnvOptions& options)
     envs_.push_back(std::make_unique<Env>(spec_, mix_seed(options.seed, 2 * i + 1)));
     pick_rngs_.emplace_back(mix_seed(options.seed, 2 * i + 2));
   }
-  layout_seeds_.assign(m, 0);
   running_returns_.assign(m, 0.0f);
   observations_.assign(m * static_cast<size_t>(encoder_.size()), 0.0f);
   final_observations_.assign(m * static_cast<size_t>(encoder_.size()), 0.0f);
@@ -36,9 +35,7 @@ VectorEnv::VectorEnv(const VectorEnvOptions& options)
 }
 
 void VectorEnv::start_episode(int i) {
-  const uint64_t seed = pool_.next_seed(pick_rngs_[i]);
-  layout_seeds_[i] = seed;
-  envs_[i]->reset(pool_.layout(seed));
+  envs_[i]->reset(pool_.layout(pool_.next_seed(pick_rngs_[i])));
   running_returns_[i] = 0.0f;
 }
 

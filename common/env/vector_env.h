@@ -59,7 +59,6 @@ class VectorEnv {
   const int32_t* episode_lengths() const { return episode_lengths_.data(); }
 
   const Env& env(int i) const { return *envs_[i]; }
-  uint64_t layout_seed_of(int i) const { return layout_seeds_[i]; }
   LayoutPool& layouts() { return pool_; }
 
  private:
@@ -71,7 +70,6 @@ class VectorEnv {
   LayoutPool pool_;
   std::vector<std::unique_ptr<Env>> envs_;
   std::vector<Rng> pick_rngs_;
-  std::vector<uint64_t> layout_seeds_;
   std::vector<float> running_returns_;
 
   std::vector<float> observations_;

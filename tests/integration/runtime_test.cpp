@@ -230,7 +230,7 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   const std::string log = read_text(run_dir_ + "/learner-restarted.log");
   EXPECT_NE(log.find("version " + std::to_string(saved) + ","), std::string::npos) << log;
   EXPECT_NE(log.find("the step budget is reached"), std::string::npos) << log;
-  EXPECT_NE(read_text(run_dir_ + "/done.json").find("\"env_steps\": 25"), std::string::npos)
+  EXPECT_GE(nlohmann::json::parse(read_text(run_dir_ + "/done.json")).at("env_steps").get<uint64_t>(), 250000u)
       << "done.json after the resumed run's budget";
   EXPECT_NE(log.find("removed 1 shared-memory segment(s) left by earlier learners"), std::string::npos)
       << "the killed learner's segment is cleaned up: " << log;
@@ -391,8 +391,9 @@ TEST_F(RuntimeTest, ACheckpointIntervalInUpdatesWritesOneEveryNUpdates) {
     if (std::regex_match(name, m, std::regex(R"(ckpt-(\d+)\.pb)"))) versions.push_back(std::stoull(m[1]));
   }
   std::sort(versions.begin(), versions.end());
-  ASSERT_GE(versions.size(), 3u);
-  for (size_t i = 0; i + 1 < versions.size(); ++i) EXPECT_EQ(versions[i], 40 * (i + 1)) << "checkpoint " << i;
+  ASSERT_GE(versions.size(), 4u);
+  EXPECT_EQ(versions[0], 1u) << "the first checkpoint comes right after the first update";
+  for (size_t i = 1; i + 1 < versions.size(); ++i) EXPECT_EQ(versions[i], 40 * i) << "checkpoint " << i;
 }
 
 // Two data-parallel learner processes (Gloo over loopback), each with one
@@ -425,7 +426,7 @@ TEST_F(RuntimeTest, TwoDataParallelLearnersTrainAsOneRunResumeFromRankZeroAndSto
   ASSERT_EQ(m.rows.size(), 100u) << "32000 steps of 64 envs x 5 steps";
   EXPECT_EQ(m.rows.back()[m.column("env_steps")], 32000);
   for (const auto& r : m.rows) EXPECT_EQ(r[m.column("batch_envs")], 64);
-  EXPECT_NE(read_text(rank0 + "/done.json").find("\"env_steps\": 32000"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(read_text(rank0 + "/done.json")).at("env_steps").get<uint64_t>(), 32000u);
   EXPECT_FALSE(fs::exists(rank1 + "/metrics.csv")) << "rank 1 writes no metrics";
   EXPECT_FALSE(fs::exists(rank1 + "/checkpoints")) << "rank 1 writes no checkpoints";
 
@@ -496,7 +497,7 @@ TEST_F(RuntimeTest, DataParallelLaunchScriptRunsTwoRanksAsOneRun) {
   const MetricRows m = read_metrics(dir + "/rank-0");
   ASSERT_EQ(m.rows.size(), 100u);
   EXPECT_EQ(m.rows.back()[m.column("batch_envs")], 64);
-  EXPECT_NE(read_text(dir + "/rank-0/done.json").find("\"env_steps\": 32000"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir + "/rank-0/done.json")).at("env_steps").get<uint64_t>(), 32000u);
   EXPECT_FALSE(fs::exists(dir + "/rank-1/metrics.csv"));
   EXPECT_NE(read_text(run_dir_ + "/launch.log").find("[rank 1] launch: done"), std::string::npos)
       << read_text(run_dir_ + "/launch.log");

@@ -10,6 +10,7 @@
 // so on the machine that ran it the final test of a finished run is
 // reproduced exactly.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -126,11 +127,11 @@ int main(int argc, char** argv) {
                                              ? learner::Evaluator(cfg, env::split_from_name(split_name))
                                              : learner::Evaluator(cfg, layouts);
     const learner::EvaluationResult r = evaluator.run(view, seed);
-    std::printf(
-        "{\"run_dir\": \"%s\", \"checkpoint\": \"%s\", \"env_steps\": %llu, \"parameters\": \"%s\", \"split\": \"%s\", "
-        "\"episodes\": %d, \"success_rate\": %g, \"average_return\": %g, \"episode_length\": %g, \"rooms_reached\": %g}\n",
-        run_dir.c_str(), path.c_str(), static_cast<unsigned long long>(ckpt->env_steps), which.c_str(),
-        layouts_name.c_str(), r.episodes, r.success_rate, r.average_return, r.episode_length, r.rooms_reached);
+    const nlohmann::json out{{"run_dir", run_dir},         {"checkpoint", path},          {"env_steps", ckpt->env_steps},
+                             {"parameters", which},        {"split", layouts_name},       {"episodes", r.episodes},
+                             {"success_rate", r.success_rate}, {"average_return", r.average_return},
+                             {"episode_length", r.episode_length}, {"rooms_reached", r.rooms_reached}};
+    std::printf("%s\n", out.dump().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-evaluate: %s\n", e.what());
     return 1;

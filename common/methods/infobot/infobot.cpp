@@ -1,7 +1,7 @@
 #include "common/methods/infobot/infobot.h"
 
+#include <nlohmann/json.hpp>
 #include <algorithm>
-#include <sstream>
 
 #include "common/config/run_config.h"
 #include "common/methods/a2c.h"
@@ -81,10 +81,12 @@ Metrics InfoBotLearner::update(const Batch& batch) {
 
 bool InfoBotLearner::artifact_improved(std::string* description) {
   if (infobot_beta_weight(config_, env_steps_) < 1.0 || updates_ % 50 != 0) return false;
-  std::ostringstream o;
-  o << "{\"update\": " << updates_ << ", \"env_steps\": " << env_steps_ << ", \"beta\": " << config_.beta()
-    << ", \"kl\": " << last_kl_ << ", \"objective\": \"infobot\"}";
-  *description = o.str();
+  *description = nlohmann::json{{"update", updates_},
+                                 {"env_steps", env_steps_},
+                                 {"beta", config_.beta()},
+                                 {"kl", last_kl_},
+                                 {"objective", "infobot"}}
+                     .dump();
   return true;
 }
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <numeric>
-#include <sstream>
 
 #include "common/config/run_config.h"
 #include "common/methods/a2c.h"
@@ -354,11 +354,13 @@ bool OptionLearner::artifact_improved(std::string* description) {
   if (reached < best_reached_ || (reached == best_reached_ && emp <= best_empowerment_)) return false;
   best_reached_ = reached;
   best_empowerment_ = emp;
-  std::ostringstream os;
-  os << "{\"update\": " << updates_ << ", \"K\": " << curriculum_.num_options() << ", \"options_reached\": " << reached
-     << ", \"empowerment\": " << emp << ", \"beta\": " << beta_.beta(updates_, episodes_)
-     << ", \"objective\": \"" << (diayn_ ? "diayn" : "irvic") << "\"}";
-  *description = os.str();
+  *description = nlohmann::json{{"update", updates_},
+                                 {"K", curriculum_.num_options()},
+                                 {"options_reached", reached},
+                                 {"empowerment", emp},
+                                 {"beta", beta_.beta(updates_, episodes_)},
+                                 {"objective", diayn_ ? "diayn" : "irvic"}}
+                     .dump();
   return true;
 }
 

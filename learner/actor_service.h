@@ -1,5 +1,5 @@
 #pragma once
-// The learner's side of the actor protocol (ARCHITECTURE.md "Protocol"):
+// The learner's side of the actor protocol (docs/protocol.md):
 // admits actors (hello / welcome), validates their rollouts into the rollout
 // queue, grants rollout credits, sends each parameter version once to each
 // actor (over the socket or as a notice for the shared-memory segment),

@@ -7,8 +7,8 @@
 // declared in method_configs.h and dispatched by validate_method_config).
 // Adding a method: a oneof case in proto/irvic/config.proto, a folder with its
 // networks, actor policy, learner, validation and entries, the entries'
-// declarations and a case in method_entry and learner_entry (ARCHITECTURE.md
-// section 4, "A method"). The bonus models stay in namespace irvic::bonus,
+// declarations and a case in method_entry and learner_entry (docs/adding_things.md,
+// "A method"). The bonus models stay in namespace irvic::bonus,
 // wherever their folder.
 #include <cstdint>
 #include <memory>

@@ -201,8 +201,9 @@ TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
 }
 
 TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes) {
-  // The default interval (5 s), with the first checkpoint after the first update.
-  const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000"};
+  // A checkpoint every second (the run takes a few): the first right after the first update.
+  const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000", "--set",
+                                         "runtime.checkpoint_interval_s=1"};
   auto l = learner(opts);
   auto a0 = actor(0);
   auto a1 = actor(1);

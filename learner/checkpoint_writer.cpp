@@ -45,11 +45,6 @@ bool CheckpointWriter::busy() const {
   return busy_;
 }
 
-int CheckpointWriter::failures() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return failures_;
-}
-
 void CheckpointWriter::loop() {
   while (true) {
     wire::CheckpointData data;
@@ -60,18 +55,15 @@ void CheckpointWriter::loop() {
       data = std::move(*pending_);
       pending_.reset();
     }
-    bool failed = false;
     try {
       const std::string path = run_dir_.write_checkpoint(data, keep_);
       spdlog::debug("checkpoint v{} at {} env steps: {}", data.version, data.env_steps, path);
     } catch (const std::exception& e) {
-      failed = true;
       spdlog::error("{}; training goes on from v{}, the checkpoints before it are kept; free space under {}",
                     e.what(), data.version, run_dir_.path());
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      failures_ += failed;
       busy_ = false;
     }
     changed_.notify_all();

@@ -31,8 +31,6 @@ class CheckpointWriter {
   bool busy() const;
   // Blocks until no write is in flight.
   void wait_idle();
-  // Periodic writes that failed so far.
-  int failures() const;
 
  private:
   void loop();
@@ -44,7 +42,6 @@ class CheckpointWriter {
   std::optional<wire::CheckpointData> pending_;
   bool busy_ = false;  // a snapshot pending or being written
   bool stopping_ = false;
-  int failures_ = 0;
   std::thread thread_;  // last: started once the rest is set up
 };
 

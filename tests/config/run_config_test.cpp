@@ -112,6 +112,8 @@ TEST(RunConfigTest, ValidationNamesTheInvalidField) {
     EXPECT_NO_THROW(config::validate(c)) << "IR-VIC with the reference schedule";
     c = config::parse_run_config(options + "curriculum_patience_updates: -1 } }", "test");
     EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_patience_updates"));
+    c = config::parse_run_config(options + "curriculum_growth_options: -1 } }", "test");
+    EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_growth_options"));
     c = config::parse_run_config(options + "curriculum_max_options: 33 } }", "test");
     EXPECT_TRUE(contains(error_of([&] { config::validate(c); }), "method.options.curriculum_max_options"));
     c = config::parse_run_config(options + "curriculum_max_options: 1 } }", "test");

@@ -38,7 +38,9 @@ bool OptionCurriculum::after_update(uint64_t update, double mean_log_q, int opti
   const int slack = options_ > config_.initial_options() ? config_.curriculum_reached_slack() : 0;
   const bool all_reached = config_.curriculum_when_all_reached() && options_reached >= options_ - slack;
   if (!decoded && !stalled_one_short && !all_reached) return false;
-  options_ = std::min(static_cast<int>(1.5 * options_ + 1), ceiling());
+  const int grown = config_.curriculum_growth_options() > 0 ? options_ + config_.curriculum_growth_options()
+                                                            : static_cast<int>(1.5 * options_ + 1);
+  options_ = std::min(grown, ceiling());
   restart_window();  // the next decision judges the new K only
   decision_ = Decision::kGrew;
   return true;

@@ -51,6 +51,24 @@ TEST(OptionCurriculumTest, GrowsOnlyAtIntervalsWithAFullWindowAboveLogTheta) {
   EXPECT_EQ(c.num_options(), 7);
 }
 
+TEST(OptionCurriculumTest, GrowsByTheConfiguredNumberOfOptionsUpToTheCeiling) {
+  auto cfg = small_config();  // interval 10, window 20
+  cfg.set_curriculum_growth_options(2);
+  cfg.set_curriculum_max_options(5);
+  OptionCurriculum c(cfg);
+  uint64_t u = 0;
+  const auto grow = [&] {
+    for (int i = 0; i < 19; ++i) EXPECT_FALSE(c.after_update(++u, std::log(0.9), 0)) << "update " << u;
+    EXPECT_TRUE(c.after_update(++u, std::log(0.9), 0)) << "update " << u;
+  };
+  grow();
+  EXPECT_EQ(c.num_options(), 4);
+  grow();
+  EXPECT_EQ(c.num_options(), 5) << "4 + 2 stops at the ceiling";
+  EXPECT_FALSE(c.after_update(++u, std::log(0.9), 0));
+  EXPECT_EQ(c.last_decision(), OptionCurriculum::Decision::kAtCeiling);
+}
+
 TEST(OptionCurriculumTest, SaysWhyKDidNotGrow) {
   using D = OptionCurriculum::Decision;
   OptionCurriculum c(small_config());  // interval 10, window 20

@@ -7,26 +7,25 @@
 
 namespace irvic::bonus {
 
-ObservationValueCache::ObservationValueCache(int observation_size, int64_t max_bytes)
-    : observation_size_(observation_size) {
-  if (observation_size <= 0) throw std::invalid_argument("observation cache: the observation size must be positive");
-  const int64_t entry_bytes = static_cast<int64_t>(observation_size) * static_cast<int64_t>(sizeof(float)) + 24;
+ObservationValueCache::ObservationValueCache(int key_size, int64_t max_bytes) : key_size_(key_size) {
+  if (key_size <= 0) throw std::invalid_argument("observation cache: the key size must be positive");
+  const int64_t entry_bytes = static_cast<int64_t>(key_size) * static_cast<int64_t>(sizeof(float)) + 24;
   const int64_t entries = std::max<int64_t>(1, max_bytes / entry_bytes);
   slots_ = 2;
   while (slots_ < 2 * entries) slots_ *= 2;
   capacity_ = slots_ / 2;
   hashes_.assign(static_cast<size_t>(slots_), 0);
   entry_.assign(static_cast<size_t>(slots_), -1);
-  keys_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)) * observation_size);
+  keys_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)) * key_size);
   values_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)));
 }
 
-uint64_t ObservationValueCache::hash(const float* obs) const {
+uint64_t ObservationValueCache::hash(const float* key) const {
   // FNV-1a over the 32-bit words, then a 64-bit finalizer (splitmix64).
   uint64_t h = 1469598103934665603ull;
-  for (int i = 0; i < observation_size_; ++i) {
+  for (int i = 0; i < key_size_; ++i) {
     uint32_t w;
-    std::memcpy(&w, obs + i, sizeof(w));
+    std::memcpy(&w, key + i, sizeof(w));
     h = (h ^ w) * 1099511628211ull;
   }
   h ^= h >> 30;
@@ -37,49 +36,81 @@ uint64_t ObservationValueCache::hash(const float* obs) const {
   return h == 0 ? 1 : h;
 }
 
-int64_t ObservationValueCache::slot_of(const float* obs, uint64_t h) const {
-  const size_t bytes = sizeof(float) * static_cast<size_t>(observation_size_);
+int64_t ObservationValueCache::slot_of(const float* key, uint64_t h) const {
+  const size_t bytes = sizeof(float) * static_cast<size_t>(key_size_);
   for (int64_t s = static_cast<int64_t>(h & static_cast<uint64_t>(slots_ - 1));; s = (s + 1) & (slots_ - 1)) {
     const uint64_t stored = hashes_[static_cast<size_t>(s)];
     if (stored == 0) return s;
     if (stored == h &&
-        std::memcmp(keys_.data() + entry_[static_cast<size_t>(s)] * observation_size_, obs, bytes) == 0) {
+        std::memcmp(keys_.data() + entry_[static_cast<size_t>(s)] * key_size_, key, bytes) == 0) {
       return s;
     }
   }
 }
 
-bool ObservationValueCache::find(const float* obs, float* value) const {
-  const int64_t s = slot_of(obs, hash(obs));
+void ObservationValueCache::clear() {
+  if (size_ == 0) return;
+  std::fill(hashes_.begin(), hashes_.end(), 0);
+  keys_.clear();
+  values_.clear();
+  size_ = 0;
+}
+
+bool ObservationValueCache::find(const float* key, float* value) const {
+  const int64_t s = slot_of(key, hash(key));
   if (hashes_[static_cast<size_t>(s)] == 0) return false;
   *value = values_[static_cast<size_t>(entry_[static_cast<size_t>(s)])];
   return true;
 }
 
-void ObservationValueCache::insert(const float* obs, float value) {
+void ObservationValueCache::insert(const float* key, float value) {
   if (size_ >= capacity_) return;
-  const uint64_t h = hash(obs);
-  const int64_t s = slot_of(obs, h);
+  const uint64_t h = hash(key);
+  const int64_t s = slot_of(key, h);
   if (hashes_[static_cast<size_t>(s)] != 0) return;
   hashes_[static_cast<size_t>(s)] = h;
   entry_[static_cast<size_t>(s)] = size_;
-  keys_.insert(keys_.end(), obs, obs + observation_size_);
+  keys_.insert(keys_.end(), key, key + key_size_);
   values_.push_back(value);
   ++size_;
 }
 
-MemoizedStateBonus::MemoizedStateBonus(std::unique_ptr<StateBonusModel> model, int observation_size,
+MemoizedStateBonus::MemoizedStateBonus(std::unique_ptr<StateBonusModel> model, int observation_size, int key_floats,
                                        int64_t max_bytes)
-    : model_(std::move(model)), observation_size_(observation_size), cache_(observation_size, max_bytes) {
+    : model_(std::move(model)),
+      observation_size_(observation_size),
+      cache_(key_floats, max_bytes),
+      batch_misses_(key_floats, 1) {
   if (!model_) throw std::invalid_argument("MemoizedStateBonus needs a model");
+  if (key_floats <= 0 || key_floats > observation_size) {
+    throw std::invalid_argument("MemoizedStateBonus: the key (" + std::to_string(key_floats) +
+                                " floats) must be a non-empty prefix of the observation (" +
+                                std::to_string(observation_size) + " floats)");
+  }
 }
 
 void MemoizedStateBonus::compute(const float* obs, int n, float* out) {
   const size_t obs_size = static_cast<size_t>(observation_size_);
   misses_.clear();
-  for (int i = 0; i < n; ++i) {
-    if (!cache_.find(obs + i * obs_size, out + i)) misses_.push_back(i);
+  repeats_.clear();
+  if (batch_misses_.capacity() < n) {
+    const int64_t entry_bytes = static_cast<int64_t>(cache_.key_size()) * static_cast<int64_t>(sizeof(float)) + 24;
+    batch_misses_ = ObservationValueCache(cache_.key_size(), entry_bytes * n);
   }
+  batch_misses_.clear();
+  for (int i = 0; i < n; ++i) {
+    const float* key = obs + i * obs_size;
+    if (cache_.find(key, out + i)) continue;
+    float first = 0.0f;
+    if (batch_misses_.find(key, &first)) {
+      repeats_.emplace_back(i, static_cast<int>(first));
+      continue;
+    }
+    batch_misses_.insert(key, static_cast<float>(misses_.size()));
+    misses_.push_back(i);
+  }
+  lookups_ += n;
+  hits_ += n - static_cast<int64_t>(misses_.size());
   if (misses_.empty()) return;
   const int k = static_cast<int>(misses_.size());
   miss_obs_.resize(static_cast<size_t>(k) * obs_size);
@@ -92,6 +123,7 @@ void MemoizedStateBonus::compute(const float* obs, int n, float* out) {
     out[misses_[j]] = miss_values_[j];
     cache_.insert(miss_obs_.data() + j * obs_size, miss_values_[j]);
   }
+  for (const auto& [i, j] : repeats_) out[i] = miss_values_[static_cast<size_t>(j)];
 }
 
 }  // namespace irvic::bonus

@@ -71,7 +71,7 @@ TEST(ObservationValueCache, StopsStoringAtItsCapacityAndStillFindsWhatItHolds) {
 
 TEST(MemoizedStateBonus, GivesTheModelsValuesAndRunsItOnNewObservationsOnly) {
   int computed = 0;
-  bonus::MemoizedStateBonus memo(std::make_unique<SumModel>(&computed), kObsSize);
+  bonus::MemoizedStateBonus memo(std::make_unique<SumModel>(&computed), kObsSize, kObsSize);
   std::vector<float> batch;
   for (int hot : {0, 3, 5, 3}) {
     const auto v = one_hot(hot);
@@ -80,15 +80,36 @@ TEST(MemoizedStateBonus, GivesTheModelsValuesAndRunsItOnNewObservationsOnly) {
   std::vector<float> out(4);
   memo.compute(batch.data(), 4, out.data());
   EXPECT_EQ(out, (std::vector<float>{1.0f, 4.0f, 6.0f, 4.0f}));
-  EXPECT_EQ(computed, 4) << "the first batch is all misses";
+  EXPECT_EQ(computed, 3) << "the first batch's 3 distinct observations, the repeated one once";
   std::fill(out.begin(), out.end(), 0.0f);
   memo.compute(batch.data(), 4, out.data());
   EXPECT_EQ(out, (std::vector<float>{1.0f, 4.0f, 6.0f, 4.0f}));
-  EXPECT_EQ(computed, 4) << "seen observations come from the cache";
+  EXPECT_EQ(computed, 3) << "seen observations come from the cache";
   const auto fresh = one_hot(1);
   float b = 0.0f;
   memo.compute(fresh.data(), 1, &b);
   EXPECT_EQ(b, 2.0f);
-  EXPECT_EQ(computed, 5);
+  EXPECT_EQ(computed, 4);
   EXPECT_EQ(memo.cache().size(), 4);
+  EXPECT_EQ(memo.lookups(), 9);
+  EXPECT_EQ(memo.hits(), 5);
+}
+
+TEST(MemoizedStateBonus, KeysOnTheLeadingFloatsTheModelReads) {
+  // A model of the first 4 floats: observations that differ only after them
+  // share one entry (the first one's value).
+  int computed = 0;
+  bonus::MemoizedStateBonus memo(std::make_unique<SumModel>(&computed), kObsSize, 4);
+  auto a = one_hot(1), b = one_hot(1);
+  b[5] = 1.0f;  // outside the key
+  float va = 0.0f, vb = 0.0f;
+  memo.compute(a.data(), 1, &va);
+  memo.compute(b.data(), 1, &vb);
+  EXPECT_EQ(vb, va);
+  EXPECT_EQ(computed, 1);
+  EXPECT_EQ(memo.lookups(), 2);
+  EXPECT_EQ(memo.hits(), 1);
+  EXPECT_THROW(bonus::MemoizedStateBonus(std::make_unique<SumModel>(&computed), kObsSize, kObsSize + 1),
+               std::invalid_argument);
+  EXPECT_THROW(bonus::MemoizedStateBonus(std::make_unique<SumModel>(&computed), kObsSize, 0), std::invalid_argument);
 }

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
+#include "common/bonus/memoized_bonus.h"
+#include "common/env/env.h"
 #include "common/methods/options/option_bonus_models.h"
 #include "common/methods/options/random_network.h"
 #include "common/methods/registry.h"
@@ -148,6 +151,44 @@ TEST(FrozenModelBonus, IsMemoizedPerObservationAndKeepsTheModelsValues) {
     EXPECT_EQ(again[n - 1 - r], first[r]) << "a seen observation gets its stored value";
   }
   EXPECT_NE(first[0], first[1]) << "the rows differ, so the check above compares different values";
+}
+
+TEST(FrozenModelBonus, IsMemoizedOnTheViewAndDirectionAloneWithTheModelsValues) {
+  // Real N6S25 observations over fresh layouts: the same view and direction
+  // comes back at other positions and with other goals, and the frozen
+  // encoder reads neither, so those are cache hits with the model's value.
+  proto::BonusConfig config;
+  config.set_kind(proto::BonusConfig::RANDOM_NETWORK);
+  const auto frozen = bonus::make_random_option_encoder(config, 3);
+  const env::ObservationLayout layout(3);
+  const env::ObservationEncoder encoder(3);
+  env::Env world(env::env_spec_from_name("MultiRoom-N6-S25-V3"), 4);
+  std::mt19937 rng(5);
+  std::vector<float> obs;
+  for (uint64_t layout_seed = 0; layout_seed < 20; ++layout_seed) {
+    world.reset(layout_seed);
+    for (int t = 0; t < 50; ++t) {
+      obs.resize(obs.size() + static_cast<size_t>(layout.size));
+      encoder.encode(world.world(), obs.data() + obs.size() - layout.size);
+      const auto outcome = world.step(static_cast<env::Action>(rng() % 3));  // left, right, forward
+      if (outcome.terminated || outcome.truncated) world.reset(layout_seed);
+    }
+  }
+  const int n = static_cast<int>(obs.size() / layout.size);
+  bonus::OptionInformationBonus direct(frozen, layout);
+  auto model = methods::make_state_bonus_model(config, &frozen, layout);
+  auto* memoized = dynamic_cast<bonus::MemoizedStateBonus*>(model.get());
+  ASSERT_NE(memoized, nullptr);
+  std::vector<float> memo(static_cast<size_t>(n));
+  for (int i = 0; i < n; i += 64) memoized->compute(obs.data() + i * layout.size, std::min(64, n - i), memo.data() + i);
+  for (int i = 0; i < n; ++i) {
+    float alone = 0.0f;
+    direct.compute(obs.data() + i * layout.size, 1, &alone);
+    ASSERT_NEAR(memo[i], alone, 1e-6f * std::abs(alone) + 1e-7f) << "observation " << i;
+  }
+  EXPECT_EQ(memoized->lookups(), n);
+  EXPECT_GT(memoized->hits(), n / 2) << "few distinct views and directions among " << n << " observations";
+  EXPECT_EQ(memoized->hits(), n - memoized->cache().size()) << "each miss stored its key";
 }
 
 namespace {

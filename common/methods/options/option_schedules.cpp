@@ -35,7 +35,10 @@ bool OptionCurriculum::after_update(uint64_t update, double mean_log_q, int opti
   const auto patience = static_cast<uint64_t>(config_.curriculum_patience_updates());
   const bool stalled_one_short =
       patience > 0 && updates_at_k_ >= patience && options_ >= 3 && options_reached >= options_ - 1;
-  const int slack = options_ > config_.initial_options() ? config_.curriculum_reached_slack() : 0;
+  const int slack_from = config_.curriculum_reached_slack_from_options() > 0
+                             ? config_.curriculum_reached_slack_from_options()
+                             : config_.initial_options() + 1;
+  const int slack = options_ >= slack_from ? config_.curriculum_reached_slack() : 0;
   const bool all_reached = config_.curriculum_when_all_reached() && options_reached >= options_ - slack;
   if (!decoded && !stalled_one_short && !all_reached) return false;
   const int grown = config_.curriculum_growth_options() > 0 ? options_ + config_.curriculum_growth_options()

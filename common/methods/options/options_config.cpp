@@ -21,6 +21,8 @@ void validate_options_config(const proto::RunConfig& c) {
   require(o.curriculum_window() > 0, "method.options.curriculum_window", "must be positive");
   require(o.curriculum_patience_updates() >= 0, "method.options.curriculum_patience_updates",
           "must be >= 0 (0: the VALOR rule only)");
+  require(o.curriculum_reached_slack_from_options() >= 0, "method.options.curriculum_reached_slack_from_options",
+          "must be >= 0 (0: from initial_options + 1)");
   require(o.curriculum_growth_options() >= 0, "method.options.curriculum_growth_options",
           "must be >= 0 (0: VALOR's K = int(1.5 K + 1))");
   require(o.curriculum_max_options() == 0 ||

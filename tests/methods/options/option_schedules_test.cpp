@@ -179,6 +179,17 @@ TEST(OptionCurriculumTest, AllOptionsReachedGrowsKAtAChecksFullWindowWhateverThe
   for (uint64_t u = 51; u < 70; ++u) slack.after_update(u, noisy, 3);
   EXPECT_TRUE(slack.after_update(70, noisy, 3)) << "3 of 4 reached with a slack of 1";
   EXPECT_EQ(slack.num_options(), 7);
+  cfg.set_curriculum_reached_slack_from_options(7);
+  OptionCurriculum slack_from_7(cfg);
+  for (uint64_t u = 1; u < 20; ++u) slack_from_7.after_update(u, noisy, 2);
+  EXPECT_TRUE(slack_from_7.after_update(20, noisy, 2));
+  for (uint64_t u = 21; u <= 60; ++u) EXPECT_FALSE(slack_from_7.after_update(u, noisy, 3)) << "K 4: update " << u;
+  for (uint64_t u = 61; u < 70; ++u) slack_from_7.after_update(u, noisy, 4);
+  EXPECT_TRUE(slack_from_7.after_update(70, noisy, 4)) << "all 4 reached";
+  for (uint64_t u = 71; u < 90; ++u) slack_from_7.after_update(u, noisy, 6);
+  EXPECT_TRUE(slack_from_7.after_update(90, noisy, 6)) << "6 of 7 reached: the slack applies from K 7";
+  EXPECT_EQ(slack_from_7.num_options(), 11);
+  cfg.set_curriculum_reached_slack_from_options(0);
   cfg.set_curriculum_reached_slack(0);
   cfg.set_curriculum_when_all_reached(false);
   OptionCurriculum off(cfg);

@@ -22,6 +22,8 @@ class ExplorationBonus {
   // Before the first step: the episodes the envs are in now.
   void start(const env::VectorEnv& envs);
   bool started() const { return counts_ != nullptr; }
+  // The frozen model's cache counts (zeros for COUNT and HEURISTIC).
+  BonusCacheCounts cache_counts() const { return model_ ? model_->cache_counts() : BonusCacheCounts{}; }
   // After start(), before envs.step(): obs [n][size], the observations the
   // actions are chosen on.
   void before_step(const float* obs, int n);

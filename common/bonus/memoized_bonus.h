@@ -58,6 +58,7 @@ class MemoizedStateBonus final : public StateBonusModel {
   // Observations scored, and how many of them came from the cache.
   int64_t lookups() const { return lookups_; }
   int64_t hits() const { return hits_; }
+  BonusCacheCounts cache_counts() const override { return {lookups_, hits_}; }
 
  private:
   std::unique_ptr<StateBonusModel> model_;

@@ -3,6 +3,7 @@
 // observations. Torch stays behind this interface: the models are in their
 // method's folder (common/methods/options/, common/methods/infobot/), made by
 // methods::make_state_bonus_model (common/methods/registry.h).
+#include <cstdint>
 #include <memory>
 
 #include "common/bonus/frozen_model.h"
@@ -10,9 +11,16 @@
 
 namespace irvic::bonus {
 
+// How often a memoized model served b from its cache (the runtime benchmark's hit rate).
+struct BonusCacheCounts {
+  int64_t lookups = 0;
+  int64_t hits = 0;
+};
+
 class StateBonusModel {
  public:
   virtual ~StateBonusModel() = default;
+  virtual BonusCacheCounts cache_counts() const { return {}; }
   // obs [n][layout size]: one observation per env, in env order -> out [n]
   // (a recurrent model advances each env's state by it).
   virtual void compute(const float* obs, int n, float* out) = 0;

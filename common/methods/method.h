@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/bonus/frozen_model.h"
+#include "common/bonus/state_bonus.h"
 #include "common/env/encoding.h"
 #include "common/env/vector_env.h"
 #include "common/methods/learner_group.h"
@@ -35,9 +36,17 @@ using Metrics = std::vector<std::pair<std::string, double>>;
 // (1: a non-finite loss or gradient, nothing applied) or applied (0).
 inline constexpr const char* kUpdateSkipped = "update_skipped";
 
+// What an actor policy's exploration bonus has cost so far (the runtime
+// benchmark's split of the actors' time).
+struct BonusCosts {
+  double seconds = 0;
+  bonus::BonusCacheCounts cache;
+};
+
 class ActorPolicy {
  public:
   virtual ~ActorPolicy() = default;
+  virtual BonusCosts bonus_costs() const { return {}; }
   // Rollout fields beyond rollout::common_fields().
   virtual std::vector<rollout::FieldSpec> extra_fields() const = 0;
   virtual std::string model_signature() const = 0;

@@ -1,5 +1,7 @@
 #include "common/sampling/sampler.h"
 
+#include <chrono>
+
 #include "common/config/run_config.h"
 
 namespace irvic::sampling {
@@ -38,12 +40,24 @@ const rollout::Rollout& Sampler::collect(uint64_t param_version) {
   rollout_.episodes.clear();
   recorder_.record_observation(0);
   policy_->begin_rollout(envs_, rollout_);
+  // Six clock reads per step of all M envs: noise next to the step itself.
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   for (int t = 0; t < rollout_.num_steps(); ++t) {
+    const auto t0 = Clock::now();
     policy_->act(envs_.observations(), t, actions_.data(), rollout_);
+    const auto t1 = Clock::now();
     envs_.step(actions_.data());
+    const auto t2 = Clock::now();
     recorder_.record_step(t, actions_.data());
+    const auto t3 = Clock::now();
     policy_->after_step(envs_, t, rollout_);
+    const auto t4 = Clock::now();
     recorder_.record_observation(t + 1);
+    const auto t5 = Clock::now();
+    times_.policy_s += seconds(t0, t1) + seconds(t3, t4);
+    times_.env_s += seconds(t1, t2);
+    times_.record_s += seconds(t2, t3) + seconds(t4, t5);
   }
   return rollout_;
 }

@@ -27,6 +27,13 @@ struct SamplerOptions {
   const bonus::FrozenModel* frozen_model = nullptr;
 };
 
+// Where collect()'s time went, summed over its calls.
+struct SamplingTimes {
+  double policy_s = 0;  // the policy's act and after_step (its bonus included)
+  double env_s = 0;     // the envs' steps
+  double record_s = 0;  // writing the rollout
+};
+
 class Sampler {
  public:
   // The envs of config's env spec, reset, and methods::make_actor_policy's policy for config.
@@ -50,6 +57,7 @@ class Sampler {
   methods::ActorPolicy& policy() { return *policy_; }
   const methods::ActorPolicy& policy() const { return *policy_; }
   rollout::Rollout& rollout() { return rollout_; }
+  const SamplingTimes& times() const { return times_; }
   // The rollout's fields: rollout::common_fields and the policy's extra ones.
   const std::vector<rollout::FieldSpec>& fields() const { return fields_; }
 
@@ -60,6 +68,7 @@ class Sampler {
   rollout::Rollout rollout_;
   RolloutRecorder recorder_;
   std::vector<int32_t> actions_;
+  SamplingTimes times_;
 };
 
 // The VectorEnv options of config's env spec.

@@ -5,10 +5,13 @@
 //   actor:   sampling (envs + batched inference + rollout recording, and the
 //            exploration bonus: a transfer config's frozen model is loaded as
 //            the learner serves it) and the rollout encoding, without the
-//            network.
+//            network; the sampling split per env step (env step, policy
+//            forward, bonus, recording, encoding) and the bonus cache's hit rate.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -135,13 +138,28 @@ int run(int argc, char** argv) {
   }
   const double learner_full = updates * steps_per_update / since(t0);
 
+  // The sampling loop's split: the sampler's own clocks and the bonus's.
+  const sampling::SamplingTimes times_before = a.times();
+  const methods::BonusCosts bonus_before = a.policy().bonus_costs();
   int rollouts = 0;
   t0 = Clock::now();
   while (since(t0) < seconds) {
     a.collect(0);
     ++rollouts;
   }
-  const double sampling = static_cast<double>(rollouts) * T * M / since(t0);
+  const double sampling_s = since(t0);
+  const double sampling = static_cast<double>(rollouts) * T * M / sampling_s;
+  const double sampled_steps = static_cast<double>(rollouts) * T * M;
+  const methods::BonusCosts bonus_after = a.policy().bonus_costs();
+  const double bonus_s = bonus_after.seconds - bonus_before.seconds;
+  // Per env step, in microseconds.
+  const double env_us = (a.times().env_s - times_before.env_s) / sampled_steps * 1e6;
+  const double bonus_us = bonus_s / sampled_steps * 1e6;
+  const double policy_us = (a.times().policy_s - times_before.policy_s - bonus_s) / sampled_steps * 1e6;
+  const double record_us = (a.times().record_s - times_before.record_s) / sampled_steps * 1e6;
+  const int64_t lookups = bonus_after.cache.lookups - bonus_before.cache.lookups;
+  const double hit_rate =
+      lookups > 0 ? static_cast<double>(bonus_after.cache.hits - bonus_before.cache.hits) / lookups : NAN;
 
   rollouts = 0;
   t0 = Clock::now();
@@ -153,13 +171,17 @@ int run(int argc, char** argv) {
     ++rollouts;
   }
   const double actor_full = static_cast<double>(rollouts) * T * M / since(t0);
+  const double encoding_us = std::max(0.0, 1e6 / actor_full - 1e6 / sampling);
 
   if (json) {
     std::printf("{\"env\": \"%s\", \"batch_envs\": %d, \"rollout_steps\": %d, \"envs_per_actor\": %d, "
                 "\"parameters\": %lld, \"learner_update_steps_per_s\": %.0f, \"learner_with_intake_steps_per_s\": "
-                "%.0f, \"actor_sampling_steps_per_s\": %.0f, \"actor_with_encoding_steps_per_s\": %.0f}\n",
+                "%.0f, \"actor_sampling_steps_per_s\": %.0f, \"actor_with_encoding_steps_per_s\": %.0f, "
+                "\"actor_us_per_step\": {\"env_step\": %.3f, \"policy_forward\": %.3f, \"bonus\": %.3f, "
+                "\"recording\": %.3f, \"encoding\": %.3f}, \"bonus_cache_hit_rate\": %s}\n",
                 cfg.env().name().c_str(), B, T, M, static_cast<long long>(learner_method->parameter_count()),
-                update_only, learner_full, sampling, actor_full);
+                update_only, learner_full, sampling, actor_full, env_us, policy_us, bonus_us, record_us, encoding_us,
+                std::isnan(hit_rate) ? "null" : std::to_string(hit_rate).c_str());
   } else {
     std::printf("%s, batch %d envs x %d steps, actors of %d envs, %lld parameters\n", cfg.env().name().c_str(), B, T,
                 M, static_cast<long long>(learner_method->parameter_count()));
@@ -167,6 +189,10 @@ int run(int argc, char** argv) {
     std::printf("learner, update + intake        %10.0f env steps/s\n", learner_full);
     std::printf("actor, sampling                 %10.0f env steps/s\n", sampling);
     std::printf("actor, sampling + encoding      %10.0f env steps/s\n", actor_full);
+    std::printf("actor, per env step: env %.2f us, policy forward %.2f us, bonus %.2f us, recording %.2f us, "
+                "encoding %.2f us\n",
+                env_us, policy_us, bonus_us, record_us, encoding_us);
+    if (!std::isnan(hit_rate)) std::printf("bonus cache hit rate            %10.4f\n", hit_rate);
   }
   return 0;
 }

@@ -1,12 +1,17 @@
 #include "common/methods/goal/goal_actor_policy.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 #include "common/inference/action_sampling.h"
 #include "common/methods/registry.h"
 
 namespace irvic::methods {
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
 
 // A GRU state is a convex mix of tanh outputs: |h| <= 1. Bonuses are O(1)
 // (count 1/sqrt(n), models' rescaled to mean 1); 1e6 only bars the extreme.
@@ -46,7 +51,11 @@ void GoalActorPolicy::begin_rollout(const env::VectorEnv& envs, rollout::Rollout
 }
 
 void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) {
-  if (bonus_) bonus_->before_step(obs, num_envs_);
+  if (bonus_) {
+    const auto t0 = Clock::now();
+    bonus_->before_step(obs, num_envs_);
+    bonus_s_ += seconds_since(t0);
+  }
   forward_.step(obs, num_envs_, state_, log_probs_);
   inference::sample_actions(log_probs_.data(), num_envs_, env::kNumActions, rng_, actions,
                             rollout.field(rollout::field::kBehaviourLogp).as<float>() +
@@ -56,7 +65,9 @@ void GoalActorPolicy::act(const float* obs, int t, int32_t* actions, rollout::Ro
 void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) {
   float* bonus = rollout.field(kExplorationBonus).as<float>() + static_cast<size_t>(t) * num_envs_;
   if (bonus_) {
+    const auto t0 = Clock::now();
     bonus_->after_step(envs, bonus);
+    bonus_s_ += seconds_since(t0);
   } else {
     std::fill(bonus, bonus + num_envs_, 0.0f);
   }
@@ -64,6 +75,10 @@ void GoalActorPolicy::after_step(const env::VectorEnv& envs, int t, rollout::Rol
     starts_episode_[i] = envs.done()[i];
     if (envs.done()[i]) state_.row(i).setZero();
   }
+}
+
+BonusCosts GoalActorPolicy::bonus_costs() const {
+  return {bonus_s_, bonus_ ? bonus_->cache_counts() : bonus::BonusCacheCounts{}};
 }
 
 }  // namespace irvic::methods

@@ -31,6 +31,7 @@ class GoalActorPolicy final : public ActorPolicy {
   void begin_rollout(const env::VectorEnv& envs, rollout::Rollout& rollout) override;
   void act(const float* obs, int t, int32_t* actions, rollout::Rollout& rollout) override;
   void after_step(const env::VectorEnv& envs, int t, rollout::Rollout& rollout) override;
+  BonusCosts bonus_costs() const override;
 
  private:
   env::ObservationLayout layout_;
@@ -44,6 +45,7 @@ class GoalActorPolicy final : public ActorPolicy {
   std::vector<uint8_t> starts_episode_;  // [M]: the next step is an episode's first
   env::Rng rng_;
   std::unique_ptr<bonus::ExplorationBonus> bonus_;  // none without a bonus
+  double bonus_s_ = 0;  // time in bonus_'s calls
 };
 
 }  // namespace irvic::methods

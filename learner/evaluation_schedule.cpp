@@ -23,7 +23,47 @@ EvaluationSchedule::EvaluationSchedule(const proto::RunConfig& config, std::stri
       run_dir_(std::move(run_dir)),
       elapsed_s_(std::move(elapsed_s)),
       validator_(config, env::LayoutSplit::Validation),
-      tester_(config, env::LayoutSplit::Test) {}
+      tester_(config, env::LayoutSplit::Test),
+      worker_([this] { work(); }) {}
+
+EvaluationSchedule::~EvaluationSchedule() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return in_line_.empty() || failure_; });
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  worker_.join();
+}
+
+void EvaluationSchedule::work() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (true) {
+    changed_.wait(lock, [this] { return stopping_ || (!in_line_.empty() && !failure_); });
+    if (stopping_) return;
+    const Validation& v = in_line_.front();  // deque: stays put while others are pushed behind it
+    lock.unlock();
+    std::exception_ptr failure;
+    try {
+      validate(v);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    lock.lock();
+    if (failure) {
+      failure_ = failure;
+    } else {
+      in_line_.pop_front();
+    }
+    changed_.notify_all();
+  }
+}
+
+void EvaluationSchedule::wait_idle() const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return in_line_.empty() || failure_; });
+  if (failure_) std::rethrow_exception(failure_);
+}
 
 void EvaluationSchedule::start_at(uint64_t env_steps) {
   const uint64_t interval = config_.evaluation().interval_env_steps();
@@ -31,7 +71,7 @@ void EvaluationSchedule::start_at(uint64_t env_steps) {
 }
 
 void EvaluationSchedule::append(const std::string& split, const std::string& parameters, uint64_t version,
-                                uint64_t env_steps, const EvaluationResult& r) const {
+                                uint64_t env_steps, double elapsed_s, const EvaluationResult& r) const {
   const std::string path = run_dir_ + "/evaluation.csv";
   const bool fresh = !fs::exists(path);
   std::ofstream f(path, std::ios::app);
@@ -40,25 +80,42 @@ void EvaluationSchedule::append(const std::string& split, const std::string& par
          "rooms_reached\n";
   }
   f << env_steps << ',' << version << ',' << split << ',' << parameters << ',' << r.episodes << ',' << r.success_rate
-    << ',' << r.average_return << ',' << r.episode_length << ',' << elapsed_s_() << ',' << r.rooms_reached << '\n';
+    << ',' << r.average_return << ',' << r.episode_length << ',' << elapsed_s << ',' << r.rooms_reached << '\n';
 }
 
 void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, uint64_t env_steps) {
   if (env_steps < next_validation_steps_) return;
   start_at(env_steps);
-  const EvaluationResult r = validator_.run(current, env::seed_streams::validation_actions(config_.seed(), env_steps));
-  append("validation", "current", current.version, env_steps, r);
+  Validation v;
+  v.parameters.assign(current.flat, current.flat + current.size);
+  v.view = current;
+  v.view.flat = v.parameters.data();  // a vector's buffer stays put when the vector moves
+  v.env_steps = env_steps;
+  v.elapsed_s = elapsed_s_();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (failure_) std::rethrow_exception(failure_);
+    in_line_.push_back(std::move(v));
+  }
+  changed_.notify_all();
+}
+
+void EvaluationSchedule::validate(const Validation& v) {
+  const EvaluationResult r = validator_.run(v.view, env::seed_streams::validation_actions(config_.seed(), v.env_steps));
+  append("validation", "current", v.view.version, v.env_steps, v.elapsed_s, r);
   spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
-               env_steps, current.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
+               v.env_steps, v.view.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
+  std::lock_guard<std::mutex> lock(mutex_);
   if (!best_ || r.average_return > best_->validation.average_return) {
-    best_ = wire::BestByValidation{current.version, env_steps, r, {current.flat, current.flat + current.size}};
+    best_ = wire::BestByValidation{v.view.version, v.env_steps, r, v.parameters};
   }
 }
 
 void EvaluationSchedule::final_test(const methods::ParameterView& current, uint64_t env_steps) {
+  wait_idle();
   const uint64_t seed = final_test_seed(config_);
   const EvaluationResult final_r = tester_.run(current, seed);
-  append("test", "final", current.version, env_steps, final_r);
+  append("test", "final", current.version, env_steps, elapsed_s_(), final_r);
   auto result_json = [](const EvaluationResult& r) {
     return nlohmann::json{{"episodes", r.episodes},
                           {"success_rate", r.success_rate},
@@ -75,7 +132,7 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
     best.version = best_->version;
     best.flat = best_->parameters.data();
     const EvaluationResult best_r = tester_.run(best, seed);
-    append("test", "best_validation", best_->version, best_->env_steps, best_r);
+    append("test", "best_validation", best_->version, best_->env_steps, elapsed_s_(), best_r);
     json["best"] = {{"version", best_->version},
                     {"env_steps", best_->env_steps},
                     {"validation", result_json(best_->validation)},
@@ -88,10 +145,15 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
                final_r.average_return, path);
 }
 
-std::optional<wire::BestByValidation> EvaluationSchedule::checkpoint_state() const { return best_; }
+std::optional<wire::BestByValidation> EvaluationSchedule::checkpoint_state() const {
+  wait_idle();
+  std::lock_guard<std::mutex> lock(mutex_);
+  return best_;
+}
 
 void EvaluationSchedule::restore(const std::optional<wire::BestByValidation>& best, int64_t parameter_count) {
   if (!best || static_cast<int64_t>(best->parameters.size()) != parameter_count) return;
+  std::lock_guard<std::mutex> lock(mutex_);
   best_ = best;
 }
 

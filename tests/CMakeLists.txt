@@ -80,6 +80,7 @@ add_executable(irvic_torch_tests
   learner/data_parallel_test.cpp
   learner/entropy_loss_test.cpp
   learner/evaluator_test.cpp
+  learner/evaluation_schedule_test.cpp
   learner/bad_input_test.cpp
   learner/learner_start_test.cpp
   learner/run_dir_files_test.cpp

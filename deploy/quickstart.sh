@@ -28,6 +28,6 @@ if [ ${#expect[@]} -gt 0 ]; then
   verdict=$(tail -n 1 "$run_dir/heatmap.txt")
   case "$verdict" in
     "in the expected range"*) echo "quickstart: the run found the doorways: $verdict" ;;
-    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config landed 9 of 20 confirmatory seeds (README, results/README.md \"Confirmatory seeds\"): try another seed: deploy/quickstart.sh --set seed=N" ;;
+    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config landed 9 of 20 confirmatory seeds (README, results/log.md \"Confirmatory seeds\"): try another seed: deploy/quickstart.sh --set seed=N" ;;
   esac
 fi

@@ -8,7 +8,7 @@ at each K, from a run's metrics (metrics.jsonl or an archived metrics.jsonl.xz).
 
 On the FourRooms quick start, a growth K 4 -> 7 with 3 of 4 options reached
 (one pair merged) was followed by repeated merges at K 7 and a late K 11
-(results/README.md, "Tuning round 2").
+(results/log.md, "Tuning round 2").
 """
 import json
 import lzma

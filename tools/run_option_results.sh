@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the option-discovery results (results/README.md): pretraining
+# Regenerates the option-discovery results (results/log.md): pretraining
 # runs on FourRooms and the maze (IR-VIC beta 1e-3, beta 1, DIAYN) and on
 # MultiRoom N2S6 / N2S10 (the transfer artifacts: IR-VIC, DIAYN and InfoBot's),
 # then the heatmaps of the option runs.

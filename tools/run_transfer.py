@@ -592,15 +592,45 @@ def write_beta_sweep(root, betas, seeds, overrides, kappa_rule, results, command
     print(f"wrote {path} ({command})")
 
 
+def cpu_times():
+    """(busy, total) jiffies over all cores since boot (/proc/stat)."""
+    with open("/proc/stat") as f:
+        fields = [int(x) for x in f.readline().split()[1:]]
+    idle = fields[3] + fields[4]  # idle + iowait
+    return sum(fields) - idle, sum(fields)
+
+
+def utilization(since):
+    busy, total = cpu_times()
+    return (busy - since[0]) / max(1, total - since[1])
+
+
+def job_env_steps(job):
+    """The env steps a run_job tuple asks for (root, env, method, seed, scale, ...)."""
+    _, env, _, _, scale = job[:5]
+    return max(1, int(ENVS[env][1] * scale))
+
+
 def run_all(jobs, a):
-    started = time.time()
+    """Runs the jobs a.jobs at a time, printing each as it finishes with the
+    study's ETA (the env steps left at the rate the jobs ran so far) and the
+    cores' utilization since the start (all processes on the machine)."""
+    started, cpu_at_start = time.time(), cpu_times()
+    left = sum(job_env_steps(j) for j in jobs)
+    ran_steps = 0
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
         futures = {pool.submit(run_job, *job): job for job in jobs}
         for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
             d, what, wall = fut.result()
-            print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else ""),
-                  flush=True)
-    print(f"all jobs finished in {(time.time() - started) / 60:.1f} min")
+            steps = job_env_steps(futures[fut])
+            left -= steps
+            ran_steps += steps if what == "ran" else 0
+            elapsed = time.time() - started
+            eta = f", ETA {left * elapsed / ran_steps / 60:.0f} min" if ran_steps and left else ""
+            print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else "") +
+                  f"; cores {100 * utilization(cpu_at_start):.0f}% busy{eta}", flush=True)
+    print(f"all jobs finished in {(time.time() - started) / 60:.1f} min, the {os.cpu_count()} cores "
+          f"{100 * utilization(cpu_at_start):.0f}% busy")
 
 
 def main():

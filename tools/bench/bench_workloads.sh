@@ -9,19 +9,21 @@
 # the actors' time per env step in env step, policy forward, bonus, recording
 # and encoding, and the bonus cache's hit rate). With --json one object with
 # the CPU model.
-#   tools/bench/bench_workloads.sh [--json] [--scale X] [--only "NAME ..."]
-# --scale multiplies every workload's env steps (default 1). The transfer jobs'
+#   tools/bench/bench_workloads.sh [--json] [--scale X] [--only "NAME ..."] [--set KEY=VALUE ...]
+# --scale multiplies every workload's env steps (default 1); --set overrides a
+# config field in every workload (e.g. evaluation.interval_env_steps=0). The transfer jobs'
 # configs are those archived in results/jobs/transfer/ (seed 1), their frozen
 # models those of results/encoders/. IRVIC_BIN picks another build's binaries.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="${IRVIC_BIN:-$root/build/bin}"
-json=0 scale=1 only=""
+json=0 scale=1 only="" extra_sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --json) json=1; shift ;;
     --scale) scale="$2"; shift 2 ;;
     --only) only="$2"; shift 2 ;;
+    --set) extra_sets+=(--set "$2"); shift 2 ;;
     *) echo "bench_workloads: unknown argument $1 (see the header of $0)" >&2; exit 2 ;;
   esac
 done
@@ -62,6 +64,7 @@ for w in "${workloads[@]}"; do
     "$root/$config" > "$cfg"
   set_args=(--set "runtime.total_env_steps=$steps")
   for s in $sets; do set_args+=(--set "$s"); done
+  set_args+=("${extra_sets[@]}")
   dir="$tmp/$name"
   start=$(date +%s.%N)
   if [ "$kind" = transfer ]; then
@@ -79,7 +82,17 @@ for w in "${workloads[@]}"; do
   if [ "$json" = 0 ]; then
     printf '%-24s %9d steps %7.1f s wall %7d env steps/s  update %6.2f ms  wait %6.2f ms\n' \
       "$name" "$steps" "$wall_s" "$rate" "$update_ms" "$wait_ms"
-    printf '%-24s %s\n' "" "$(/usr/bin/python3 -c 'import json,sys; p=json.loads(sys.argv[1]); a=p["actor_us_per_step"]; h=p["bonus_cache_hit_rate"]; print("actor per env step: env %.2f us, policy %.2f us, bonus %.2f us, encoding %.2f us%s" % (a["env_step"], a["policy_forward"], a["bonus"], a["encoding"], "" if h is None else ", bonus cache hits %.4f" % h))' "$parts")"
+    printf '%-24s %s\n' "" "$(/usr/bin/python3 - "$parts" <<'PY'
+import json, sys
+p = json.loads(sys.argv[1])
+a, h = p.get("actor_us_per_step"), p.get("bonus_cache_hit_rate")
+line = "actor alone %.0f env steps/s" % p["actor_sampling_steps_per_s"]
+if a:  # builds before the split report only the rate
+    line += ", per env step: env %.2f us, policy %.2f us, bonus %.2f us, encoding %.2f us" % (
+        a["env_step"], a["policy_forward"], a["bonus"], a["encoding"])
+print(line + ("" if h is None else ", bonus cache hits %.4f" % h))
+PY
+)"
   fi
   rm -rf "$dir"
 done

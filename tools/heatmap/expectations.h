@@ -1,6 +1,6 @@
 #pragma once
 // Expected ranges for a heatmap's figures, checked after a run (the quick
-// start says whether it landed in the verdict of results/README.md):
+// start says whether it landed in the verdict of results/log.md):
 // "NAME>=VALUE" or "NAME<=VALUE", NAME one of the figures irvic-heatmap
 // writes (K, empowerment, doorway_ratio, doorway_percentile and their _exact
 // forms).

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   std::string run_dir, out_path, checkpoint_dir;
   // The doorway ratio divides by (mean - min) of the normalized map, so a noisy
   // minimum cell pulls it down: 2048 episodes gave 1.41-2.25 for one artifact,
-  // 262144 gave 1.94-2.03 (results/README.md).
+  // 262144 gave 1.94-2.03 (results/log.md).
   int episodes = 262144;
   int empowerment_episodes = 16384;
   uint64_t seed = 12345;

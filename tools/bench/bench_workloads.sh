@@ -77,7 +77,8 @@ for w in "${workloads[@]}"; do
   fi
   wall_s=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   read -r rate update_ms wait_ms <<< "$(medians "$dir")"
-  parts="$("$bin/irvic-bench-runtime" --config "$cfg" "${set_args[@]}" --seconds 3 --json)"
+  # The JSON is the last line (a model may log before it).
+  parts="$("$bin/irvic-bench-runtime" --config "$cfg" "${set_args[@]}" --seconds 3 --json | tail -n 1)"
   rows+=("{\"workload\": \"$name\", \"env_steps\": $steps, \"wall_s\": $wall_s, \"env_steps_per_s\": $rate, \"update_ms_median\": $update_ms, \"wait_ms_median\": $wait_ms, \"parts\": $parts}")
   if [ "$json" = 0 ]; then
     printf '%-24s %9d steps %7.1f s wall %7d env steps/s  update %6.2f ms  wait %6.2f ms\n' \

@@ -7,9 +7,12 @@
 
 namespace irvic::bonus {
 
-ObservationValueCache::ObservationValueCache(int key_size, int64_t max_bytes) : key_size_(key_size) {
-  if (key_size <= 0) throw std::invalid_argument("observation cache: the key size must be positive");
-  const int64_t entry_bytes = static_cast<int64_t>(key_size) * static_cast<int64_t>(sizeof(float)) + 24;
+ObservationValueCache::ObservationValueCache(int key_size, int64_t max_bytes, int value_size)
+    : key_size_(key_size), value_size_(value_size) {
+  if (key_size <= 0 || value_size <= 0) {
+    throw std::invalid_argument("observation cache: the key and value sizes must be positive");
+  }
+  const int64_t entry_bytes = static_cast<int64_t>(key_size + value_size) * static_cast<int64_t>(sizeof(float)) + 24;
   const int64_t entries = std::max<int64_t>(1, max_bytes / entry_bytes);
   slots_ = 2;
   while (slots_ < 2 * entries) slots_ *= 2;
@@ -17,7 +20,7 @@ ObservationValueCache::ObservationValueCache(int key_size, int64_t max_bytes) : 
   hashes_.assign(static_cast<size_t>(slots_), 0);
   entry_.assign(static_cast<size_t>(slots_), -1);
   keys_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)) * key_size);
-  values_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)));
+  values_.reserve(static_cast<size_t>(std::min<int64_t>(capacity_, 4096)) * value_size);
 }
 
 uint64_t ObservationValueCache::hash(const float* key) const {
@@ -59,11 +62,12 @@ void ObservationValueCache::clear() {
 bool ObservationValueCache::find(const float* key, float* value) const {
   const int64_t s = slot_of(key, hash(key));
   if (hashes_[static_cast<size_t>(s)] == 0) return false;
-  *value = values_[static_cast<size_t>(entry_[static_cast<size_t>(s)])];
+  const float* stored = values_.data() + entry_[static_cast<size_t>(s)] * value_size_;
+  std::copy(stored, stored + value_size_, value);
   return true;
 }
 
-void ObservationValueCache::insert(const float* key, float value) {
+void ObservationValueCache::insert(const float* key, const float* value) {
   if (size_ >= capacity_) return;
   const uint64_t h = hash(key);
   const int64_t s = slot_of(key, h);
@@ -71,7 +75,7 @@ void ObservationValueCache::insert(const float* key, float value) {
   hashes_[static_cast<size_t>(s)] = h;
   entry_[static_cast<size_t>(s)] = size_;
   keys_.insert(keys_.end(), key, key + key_size_);
-  values_.push_back(value);
+  values_.insert(values_.end(), value, value + value_size_);
   ++size_;
 }
 
@@ -106,7 +110,8 @@ void MemoizedStateBonus::compute(const float* obs, int n, float* out) {
       repeats_.emplace_back(i, static_cast<int>(first));
       continue;
     }
-    batch_misses_.insert(key, static_cast<float>(misses_.size()));
+    const float index = static_cast<float>(misses_.size());
+    batch_misses_.insert(key, &index);
     misses_.push_back(i);
   }
   lookups_ += n;
@@ -121,7 +126,7 @@ void MemoizedStateBonus::compute(const float* obs, int n, float* out) {
   model_->compute(miss_obs_.data(), k, miss_values_.data());
   for (int j = 0; j < k; ++j) {
     out[misses_[j]] = miss_values_[j];
-    cache_.insert(miss_obs_.data() + j * obs_size, miss_values_[j]);
+    cache_.insert(miss_obs_.data() + j * obs_size, &miss_values_[j]);
   }
   for (const auto& [i, j] : repeats_) out[i] = miss_values_[static_cast<size_t>(j)];
 }

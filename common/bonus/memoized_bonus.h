@@ -16,17 +16,18 @@
 
 namespace irvic::bonus {
 
-// Open-addressing map from a key's exact bytes (key_size floats) to a float. Fixed
+// Open-addressing map from a key's exact bytes (key_size floats) to
+// value_size floats. Fixed
 // capacity: once the table is half full, new observations are looked up but
 // not stored (their values are computed every time), so memory stays bounded
 // whatever the view size.
 class ObservationValueCache {
  public:
-  ObservationValueCache(int key_size, int64_t max_bytes);
-  // The stored value of key, or false.
+  ObservationValueCache(int key_size, int64_t max_bytes, int value_size = 1);
+  // The stored value of key (value_size floats into value), or false.
   bool find(const float* key, float* value) const;
-  // Stores key -> value unless key is already there or the table is full.
-  void insert(const float* key, float value);
+  // Stores key -> value (value_size floats) unless key is already there or the table is full.
+  void insert(const float* key, const float* value);
   int64_t size() const { return size_; }
   int64_t capacity() const { return capacity_; }
   int key_size() const { return key_size_; }
@@ -37,13 +38,14 @@ class ObservationValueCache {
   int64_t slot_of(const float* key, uint64_t h) const;  // key's slot, or the empty one where it would go
 
   int key_size_;
+  int value_size_;
   int64_t slots_;  // a power of two, twice the capacity
   int64_t capacity_;
   int64_t size_ = 0;
   std::vector<uint64_t> hashes_;  // per slot; 0 marks an empty slot (a hash of 0 is stored as 1)
   std::vector<int64_t> entry_;    // per slot: index into keys_ / values_
   std::vector<float> keys_;       // [capacity][key size]
-  std::vector<float> values_;
+  std::vector<float> values_;     // [capacity][value size]
 };
 
 class MemoizedStateBonus final : public StateBonusModel {

@@ -149,12 +149,18 @@ void GruCell::read(ParameterReader& reader, int64_t input_size, int64_t hidden_s
 
 void GruCell::step(const Matrix& x, Matrix& h) {
   input_.forward(x, gi_);
+  step_from_input_gates(gi_, h);
+}
+
+void GruCell::input_gates(const Matrix& x, Matrix& gi) const { input_.forward(x, gi); }
+
+void GruCell::step_from_input_gates(const Matrix& gi, Matrix& h) {
   recurrent_.forward(h, gh_);
   const int64_t H = hidden_;
-  const auto r = (gi_.leftCols(H) + gh_.leftCols(H)).array().logistic();
+  const auto r = (gi.leftCols(H) + gh_.leftCols(H)).array().logistic();
   // Into members: same shape every step, so no allocation on the actor's step.
-  z_ = (gi_.middleCols(H, H) + gh_.middleCols(H, H)).array().logistic().matrix();
-  n_ = (gi_.rightCols(H).array() + r * gh_.rightCols(H).array()).tanh().matrix();
+  z_ = (gi.middleCols(H, H) + gh_.middleCols(H, H)).array().logistic().matrix();
+  n_ = (gi.rightCols(H).array() + r * gh_.rightCols(H).array()).tanh().matrix();
   h.array() = n_.array() + z_.array() * (h.array() - n_.array());
 }
 

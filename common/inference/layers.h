@@ -101,6 +101,10 @@ class GruCell {
   void read(ParameterReader& reader, int64_t input_size, int64_t hidden_size);
   // x [N, in], h [N, H] updated in place.
   void step(const Matrix& x, Matrix& h);
+  // step() in two halves: the input's gate pre-activations gi [N, 3H] (a
+  // function of x alone, so a caller may keep them per input), then the step.
+  void input_gates(const Matrix& x, Matrix& gi) const;
+  void step_from_input_gates(const Matrix& gi, Matrix& h);
   int64_t hidden_size() const { return hidden_; }
 
  private:

@@ -42,8 +42,9 @@ TEST(ObservationValueCache, FindsOnlyTheExactObservationsStored) {
   bonus::ObservationValueCache cache(kObsSize, 1 << 16);
   float v = -1.0f;
   EXPECT_FALSE(cache.find(one_hot(2).data(), &v));
-  cache.insert(one_hot(2).data(), 7.5f);
-  cache.insert(one_hot(2).data(), 9.0f);
+  const float first = 7.5f, second = 9.0f;
+  cache.insert(one_hot(2).data(), &first);
+  cache.insert(one_hot(2).data(), &second);
   ASSERT_TRUE(cache.find(one_hot(2).data(), &v));
   EXPECT_EQ(v, 7.5f) << "the first value stays";
   EXPECT_EQ(cache.size(), 1);
@@ -58,7 +59,8 @@ TEST(ObservationValueCache, StopsStoringAtItsCapacityAndStillFindsWhatItHolds) {
   std::vector<float> obs(kObsSize, 0.0f);
   for (int i = 0; i < 10; ++i) {
     obs[0] = static_cast<float>(i);
-    cache.insert(obs.data(), static_cast<float>(10 * i));
+    const float value = static_cast<float>(10 * i);
+    cache.insert(obs.data(), &value);
   }
   EXPECT_EQ(cache.size(), 4);
   float v = 0.0f;
@@ -67,6 +69,16 @@ TEST(ObservationValueCache, StopsStoringAtItsCapacityAndStillFindsWhatItHolds) {
   EXPECT_EQ(v, 30.0f);
   obs[0] = 4.0f;
   EXPECT_FALSE(cache.find(obs.data(), &v));
+}
+
+TEST(ObservationValueCache, StoresVectorValues) {
+  bonus::ObservationValueCache cache(kObsSize, 1 << 16, 3);
+  const float value[3] = {1.0f, -2.0f, 3.5f};
+  cache.insert(one_hot(4).data(), value);
+  float out[3] = {0, 0, 0};
+  ASSERT_TRUE(cache.find(one_hot(4).data(), out));
+  EXPECT_EQ(std::vector<float>(out, out + 3), std::vector<float>(value, value + 3));
+  EXPECT_FALSE(cache.find(one_hot(3).data(), out));
 }
 
 TEST(MemoizedStateBonus, GivesTheModelsValuesAndRunsItOnNewObservationsOnly) {

@@ -16,7 +16,9 @@ const proto::InfoBotConfig& infobot_config(const FrozenModel& frozen) {
 }  // namespace
 
 InfoBotBonus::InfoBotBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
-    : layout_(layout), forward_(layout, infobot_config(frozen).hidden(), infobot_config(frozen).z_dim()) {
+    : layout_(layout),
+      forward_(layout, infobot_config(frozen).hidden(), infobot_config(frozen).z_dim()),
+      gates_cache_(inference::InfoBotForward::floats_read(layout), 32 << 20, 3 * infobot_config(frozen).hidden()) {
   const int source_view = config::env_spec(frozen.source).view_size;
   if (source_view != layout.view_size) {
     throw std::invalid_argument("the frozen InfoBot was trained on a " + std::to_string(source_view) + "x" +
@@ -38,6 +40,29 @@ void InfoBotBonus::score(const float* obs, int k, const inference::Matrix& h, fl
   inference::kl_to_standard_normal(mu_, sigma_, out);
 }
 
+void InfoBotBonus::advance(const float* obs, int k, inference::Matrix& h) {
+  const int gate_width = 3 * forward_.hidden();
+  const auto obs_size = static_cast<size_t>(layout_.size);
+  gates_.resize(k, gate_width);
+  misses_.clear();
+  for (int r = 0; r < k; ++r) {
+    if (!gates_cache_.find(obs + r * obs_size, gates_.row(r).data())) misses_.push_back(r);
+  }
+  lookups_ += k;
+  hits_ += k - static_cast<int64_t>(misses_.size());
+  if (!misses_.empty()) {
+    const auto m = static_cast<int64_t>(misses_.size());
+    miss_obs_.resize(static_cast<size_t>(m) * obs_size);
+    for (int64_t j = 0; j < m; ++j) std::copy_n(obs + misses_[j] * obs_size, obs_size, miss_obs_.data() + j * obs_size);
+    forward_.input_gates(miss_obs_.data(), m, miss_gates_);
+    for (int64_t j = 0; j < m; ++j) {
+      gates_.row(misses_[j]) = miss_gates_.row(j);
+      gates_cache_.insert(miss_obs_.data() + j * obs_size, miss_gates_.row(j).data());
+    }
+  }
+  forward_.advance_from_gates(gates_, h);
+}
+
 void InfoBotBonus::start_episodes(const float* obs, const uint8_t* starting, int n) {
   ensure_envs(n);
   rows_.clear();
@@ -51,7 +76,7 @@ void InfoBotBonus::start_episodes(const float* obs, const uint8_t* starting, int
     std::copy_n(obs + static_cast<size_t>(rows_[r]) * layout_.size, layout_.size, rows_obs_.data() + r * layout_.size);
   }
   rows_state_.setZero(k, forward_.hidden());
-  forward_.advance(rows_obs_.data(), k, rows_state_);
+  advance(rows_obs_.data(), static_cast<int>(k), rows_state_);
   for (int64_t r = 0; r < k; ++r) state_.row(rows_[r]) = rows_state_.row(r);
 }
 
@@ -59,7 +84,7 @@ void InfoBotBonus::score_final(const float* obs, const int* env_index, int k, fl
   if (k == 0) return;
   rows_state_.resize(k, forward_.hidden());
   for (int r = 0; r < k; ++r) rows_state_.row(r) = state_.row(env_index[r]);
-  forward_.advance(obs, k, rows_state_);
+  advance(obs, k, rows_state_);
   score(obs, k, rows_state_, out);
 }
 
@@ -72,7 +97,7 @@ void InfoBotBonus::reset_episodes(const uint8_t* starting, int n) {
 
 void InfoBotBonus::compute(const float* obs, int n, float* out) {
   ensure_envs(n);
-  forward_.advance(obs, n, state_);
+  advance(obs, n, state_);
   score(obs, n, state_, out);
 }
 

@@ -38,11 +38,16 @@ void InfoBotForward::load(const float* flat, int64_t n) {
 }
 
 void InfoBotForward::advance(const float* obs, int64_t n, Matrix& h) {
+  input_gates(obs, n, gates_);
+  advance_from_gates(gates_, h);
+}
+
+void InfoBotForward::input_gates(const float* obs, int64_t n, Matrix& gi) {
   const ConstMatrixMap x(obs, n, layout_.size);
   trunk_.forward(obs + layout_.image_offset, n, layout_.size, trunk_out_);
   gru_in_.resize(n, hidden_ + env::kNumDirections);
   gru_in_ << trunk_out_, x.middleCols(layout_.direction_offset, env::kNumDirections);
-  gru_.step(gru_in_, h);
+  gru_.input_gates(gru_in_, gi);
 }
 
 void InfoBotForward::code(const float* obs, int64_t n, const Matrix& h, Matrix& mu, Matrix& sigma) {

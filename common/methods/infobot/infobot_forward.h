@@ -24,6 +24,12 @@ class InfoBotForward {
   void step(const float* obs, int64_t n, Matrix& h, const float* noise, Matrix& log_probs);
   // The recurrent half of step(): h [N, hidden] advanced by obs in place.
   void advance(const float* obs, int64_t n, Matrix& h);
+  // advance() in two halves: the GRU's input gates gi [N, 3 hidden], a
+  // function of the view and the direction alone (floats_read(layout) leading
+  // floats of obs), then the step from them.
+  void input_gates(const float* obs, int64_t n, Matrix& gi);
+  void advance_from_gates(const Matrix& gi, Matrix& h) { gru_.step_from_input_gates(gi, h); }
+  static int floats_read(const env::ObservationLayout& layout) { return layout.direction_offset + env::kNumDirections; }
   // p(z | h, goal of obs): mu, sigma [N, z_dim].
   void code(const float* obs, int64_t n, const Matrix& h, Matrix& mu, Matrix& sigma);
   int hidden() const { return hidden_; }
@@ -35,7 +41,7 @@ class InfoBotForward {
   ConvTrunk trunk_;
   GruCell gru_;
   Linear z_hidden_, mu_, std_, actor_hidden_, actor_out_;
-  Matrix trunk_out_, gru_in_, z_in_, u_, mu_out_, std_out_, actor_in_, actor_hidden_out_;
+  Matrix trunk_out_, gru_in_, gates_, z_in_, u_, mu_out_, std_out_, actor_in_, actor_hidden_out_;
 };
 
 }  // namespace irvic::inference

@@ -8,6 +8,7 @@
 
 #include "common/methods/infobot/infobot.h"
 #include "common/methods/infobot/infobot_bonus.h"
+#include "common/methods/infobot/infobot_forward.h"
 #include "common/models/option_measures.h"
 #include "tests/methods/forward_comparison.h"
 
@@ -142,4 +143,46 @@ TEST(InfoBotBonus, EigenMatchesTheLibTorchModuleOverEpisodes) {
     }
     EXPECT_GT(h.abs().max().item<float>(), 0.1f) << "a state far from 0, so the comparison means something";
   }
+}
+
+TEST(InfoBotBonus, KeepsTheInputGatesPerViewAndDirectionWithTheForwardsValues) {
+  // The same views and directions at other positions and with other goals:
+  // the gates come from the cache, the values are the uncached forward's.
+  const env::ObservationLayout layout(3);
+  torch::manual_seed(8);
+  models::InfoBotNet net(layout, 16, 4);
+  models::FlatParameters flat(*net);
+  irvic::testing::perturb(flat);
+  bonus::FrozenModel frozen;
+  auto* c = frozen.source.mutable_method()->mutable_infobot();
+  c->set_hidden(16);
+  c->set_z_dim(4);
+  frozen.source.mutable_env()->set_view_size(3);
+  frozen.signature = "infobot:" + flat.signature();
+  frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+  bonus::InfoBotBonus memoized(frozen, layout);
+  inference::InfoBotForward direct(layout, 16, 4);
+  direct.load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));
+
+  const int n = 5;
+  const auto x_tensor = irvic::testing::random_observations(layout, n);
+  std::vector<float> x(x_tensor.data_ptr<float>(), x_tensor.data_ptr<float>() + n * layout.size);
+  std::vector<float> y = x;  // elsewhere, towards another goal
+  for (int i = 0; i < n; ++i) {
+    for (int k = layout.position_offset; k < layout.size; ++k) y[i * layout.size + k] += 0.25f * (i + 1);
+  }
+  const std::vector<uint8_t> all(n, 1);
+  memoized.start_episodes(x.data(), all.data(), n);
+  inference::Matrix h = inference::Matrix::Zero(n, 16), mu, sigma;
+  direct.advance(x.data(), n, h);
+  for (const std::vector<float>* obs : {&y, &x, &y}) {
+    std::vector<float> got(n), expected(n);
+    memoized.compute(obs->data(), n, got.data());
+    direct.advance(obs->data(), n, h);
+    direct.code(obs->data(), n, h, mu, sigma);
+    inference::kl_to_standard_normal(mu, sigma, expected.data());
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(got[i], expected[i], 1e-6f * std::abs(expected[i]) + 1e-7f) << i;
+  }
+  EXPECT_EQ(memoized.cache_counts().lookups, 4 * n);
+  EXPECT_EQ(memoized.cache_counts().hits, 3 * n) << "every step after the first reuses the first step's gates";
 }

@@ -1,5 +1,7 @@
 #include "learner/metrics_log.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -73,9 +75,20 @@ double field(const std::string& csv_line, size_t column, const std::string& path
 
 // The version of a metrics.jsonl line ({"version": N, ...}).
 double jsonl_version(const std::string& line, const std::string& path) {
-  const std::string key = "\"version\": ";
-  const size_t at = line.find(key);
-  return number_in(at == std::string::npos ? line : line.substr(at + key.size()), path);
+  const auto row = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+  if (!row.is_object() || !row.contains("version") || !row["version"].is_number()) {
+    throw std::runtime_error(path + " holds a line that is not a metrics row ('" + line.substr(0, 40) +
+                             "'); move the file aside to resume");
+  }
+  return row["version"].get<double>();
+}
+
+// A metric as metrics.jsonl holds it: integers as integers, others to 6
+// significant digits (the CSV's), non-finite values as null.
+nlohmann::ordered_json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  if (v == std::floor(v) && std::fabs(v) < 1e15) return static_cast<int64_t>(v);
+  return std::stod(number(v));
 }
 
 }  // namespace
@@ -132,9 +145,9 @@ void MetricsLog::append(const MetricRow& row) {
     csv_ << (c ? "," : "") << value;
   }
   csv_ << "\n";
-  jsonl_ << "{";
-  for (size_t i = 0; i < row.size(); ++i) jsonl_ << (i ? ", " : "") << "\"" << row[i].first << "\": " << number(row[i].second);
-  jsonl_ << "}\n";
+  nlohmann::ordered_json line = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : row) line[k] = json_number(v);
+  jsonl_ << line.dump() << "\n";
 }
 
 void MetricsLog::flush() {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/process.h"
@@ -54,8 +55,10 @@ TEST(OptionsTest, VicReachesAtLeastThreeOptionsReliablyInASmallRoom) {
   EXPECT_EQ(h["options_reached"].get<double>(), artifact["method"]["options_reached"].get<double>())
       << "the heatmap tool reads the options reached from the artifact's decoding windows";
   // Every 100 updates the decoder's confusion: the whole matrix in metrics.jsonl.
-  const std::string jsonl = read_text(run_dir + "/metrics.jsonl");
-  EXPECT_NE(jsonl.find("\"confusion_7_7\": "), std::string::npos);
+  std::istringstream jsonl(read_text(run_dir + "/metrics.jsonl"));
+  int reports = 0;
+  for (std::string line; std::getline(jsonl, line);) reports += nlohmann::json::parse(line).contains("confusion_7_7");
+  EXPECT_GT(reports, 0);
   EXPECT_NE(read_text(run_dir + "/metrics.csv").find("curriculum_decision"), std::string::npos);
   // Its own 256 episodes against the run's batches: 0.02-0.03 nats apart on seeds 2-4.
   EXPECT_NEAR(h["empowerment"].get<double>(), artifact["method"]["empowerment"].get<double>(), 0.15)

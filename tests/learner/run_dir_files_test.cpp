@@ -208,7 +208,8 @@ TEST(MetricsLog, AResumeCutsTheRowsAfterItsCheckpointAndAPartialLine) {
   }
   EXPECT_EQ(read_file(dir + "/metrics.csv"), "version,loss\n1,0.5\n2,0.25\n3,0.75\n");
   EXPECT_EQ(read_file(dir + "/metrics.jsonl"),
-            "{\"version\": 1, \"loss\": 0.5}\n{\"version\": 2, \"loss\": 0.25}\n{\"version\": 3, \"loss\": 0.75}\n");
+            "{\"version\": 1, \"loss\": 0.5}\n{\"version\": 2, \"loss\": 0.25}\n{\"version\":3,\"loss\":0.75}\n")
+      << "the kept rows as they were (an older learner's spacing), the new one as nlohmann_json writes it";
   fs::remove_all(dir);
 }
 

@@ -4,6 +4,9 @@
 // every episode (bound by generation); VectorEnv with M = 64; and layout
 // generation rates.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -161,21 +164,23 @@ int main(int argc, char** argv) {
   }
 
   if (json) {
-    std::printf("{\"cases\": [");
-    for (size_t i = 0; i < results.size(); ++i) {
-      const Result& r = results[i];
-      std::printf("%s{\"case\": \"%s\", \"env\": \"%s\", \"view\": %d, \"encode\": %s, \"num_envs\": %d, "
-                  "\"steps_per_s\": %.0f, \"episodes_per_s\": %.0f}",
-                  i ? ", " : "", r.name.c_str(), r.env.c_str(), r.view, r.encode ? "true" : "false", r.num_envs,
-                  r.steps_per_s, r.episodes_per_s);
+    nlohmann::ordered_json out{{"cases", nlohmann::ordered_json::array()},
+                               {"layout_generation", nlohmann::ordered_json::array()}};
+    for (const Result& r : results) {
+      out["cases"].push_back({{"case", r.name},
+                              {"env", r.env},
+                              {"view", r.view},
+                              {"encode", r.encode},
+                              {"num_envs", r.num_envs},
+                              {"steps_per_s", std::llround(r.steps_per_s)},
+                              {"episodes_per_s", std::llround(r.episodes_per_s)}});
     }
-    std::printf("], \"layout_generation\": [");
-    for (size_t i = 0; i < generation.size(); ++i) {
-      const GenerationResult& g = generation[i];
-      std::printf("%s{\"env\": \"%s\", \"layouts_per_s\": %.1f, \"draws_per_layout\": %.0f}", i ? ", " : "",
-                  g.env.c_str(), g.layouts_per_s, g.draws_per_layout);
+    for (const GenerationResult& g : generation) {
+      out["layout_generation"].push_back({{"env", g.env},
+                                          {"layouts_per_s", std::round(g.layouts_per_s * 10) / 10},
+                                          {"draws_per_layout", std::llround(g.draws_per_layout)}});
     }
-    std::printf("]}\n");
+    std::printf("%s\n", out.dump().c_str());
   } else {
     std::printf("%-18s %-18s %5s %5s %14s\n", "case", "env", "view", "envs", "steps/s");
     for (const Result& r : results) {

@@ -8,6 +8,7 @@
 //            network; the sampling split per env step (env step, policy
 //            forward, bonus, recording, encoding) and the bonus cache's hit rate.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -174,14 +175,25 @@ int run(int argc, char** argv) {
   const double encoding_us = std::max(0.0, 1e6 / actor_full - 1e6 / sampling);
 
   if (json) {
-    std::printf("{\"env\": \"%s\", \"batch_envs\": %d, \"rollout_steps\": %d, \"envs_per_actor\": %d, "
-                "\"parameters\": %lld, \"learner_update_steps_per_s\": %.0f, \"learner_with_intake_steps_per_s\": "
-                "%.0f, \"actor_sampling_steps_per_s\": %.0f, \"actor_with_encoding_steps_per_s\": %.0f, "
-                "\"actor_us_per_step\": {\"env_step\": %.3f, \"policy_forward\": %.3f, \"bonus\": %.3f, "
-                "\"recording\": %.3f, \"encoding\": %.3f}, \"bonus_cache_hit_rate\": %s}\n",
-                cfg.env().name().c_str(), B, T, M, static_cast<long long>(learner_method->parameter_count()),
-                update_only, learner_full, sampling, actor_full, env_us, policy_us, bonus_us, record_us, encoding_us,
-                std::isnan(hit_rate) ? "null" : std::to_string(hit_rate).c_str());
+    const auto us = [](double v) { return std::round(v * 1000) / 1000; };
+    const nlohmann::ordered_json out{
+        {"env", cfg.env().name()},
+        {"batch_envs", B},
+        {"rollout_steps", T},
+        {"envs_per_actor", M},
+        {"parameters", learner_method->parameter_count()},
+        {"learner_update_steps_per_s", std::llround(update_only)},
+        {"learner_with_intake_steps_per_s", std::llround(learner_full)},
+        {"actor_sampling_steps_per_s", std::llround(sampling)},
+        {"actor_with_encoding_steps_per_s", std::llround(actor_full)},
+        {"actor_us_per_step",
+         {{"env_step", us(env_us)},
+          {"policy_forward", us(policy_us)},
+          {"bonus", us(bonus_us)},
+          {"recording", us(record_us)},
+          {"encoding", us(encoding_us)}}},
+        {"bonus_cache_hit_rate", std::isnan(hit_rate) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(hit_rate)}};
+    std::printf("%s\n", out.dump().c_str());
   } else {
     std::printf("%s, batch %d envs x %d steps, actors of %d envs, %lld parameters\n", cfg.env().name().c_str(), B, T,
                 M, static_cast<long long>(learner_method->parameter_count()));

@@ -11,6 +11,7 @@
 // bound). COUNT and HEURISTIC have b = 1 everywhere (their ratio is
 // 1); their bonus differs only through kappa and the visit count.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -112,14 +113,22 @@ int main(int argc, char** argv) {
     const auto quantile = [&](double q) {
       return every_b.empty() ? 0.0 : every_b[static_cast<size_t>(q * static_cast<double>(every_b.size() - 1))];
     };
-    std::printf(
-        "{\"config\": \"%s\", \"bonus\": \"%s\", \"layouts\": %d, \"states\": %ld, \"mean_b\": %.6g, "
-        "\"doorway_mean_b\": %.6g, \"beside_door_mean_b\": %.6g, \"interior_mean_b\": %.6g, "
-        "\"doorway_interior_ratio\": %.4g, \"b_p50\": %.6g, \"b_p90\": %.6g, \"b_p99\": %.6g, \"b_max\": %.6g, "
-        "\"kappa\": %g}\n",
-        config_path.c_str(), proto::BonusConfig::Kind_Name(b.kind()).c_str(), layouts, all.n, all.mean(),
-        doorway.mean(), beside_door.mean(), interior.mean(), interior.mean() > 0 ? doorway.mean() / interior.mean() : 0.0,
-        quantile(0.5), quantile(0.9), quantile(0.99), quantile(1.0), b.kappa());
+    const nlohmann::ordered_json out{
+        {"config", config_path},
+        {"bonus", proto::BonusConfig::Kind_Name(b.kind())},
+        {"layouts", layouts},
+        {"states", all.n},
+        {"mean_b", all.mean()},
+        {"doorway_mean_b", doorway.mean()},
+        {"beside_door_mean_b", beside_door.mean()},
+        {"interior_mean_b", interior.mean()},
+        {"doorway_interior_ratio", interior.mean() > 0 ? doorway.mean() / interior.mean() : 0.0},
+        {"b_p50", quantile(0.5)},
+        {"b_p90", quantile(0.9)},
+        {"b_p99", quantile(0.99)},
+        {"b_max", quantile(1.0)},
+        {"kappa", b.kappa()}};
+    std::printf("%s\n", out.dump().c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-bonus-map: %s\n", e.what());
     return 1;

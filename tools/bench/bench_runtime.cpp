@@ -5,22 +5,27 @@
 //   actor:   sampling (envs + batched inference + rollout recording, and the
 //            exploration bonus: a transfer config's frozen model is loaded as
 //            the learner serves it) and the rollout encoding, without the
-//            network; the sampling split per env step (env step, policy
-//            forward, bonus, recording, encoding) and the bonus cache's hit rate.
+//            network, and with each rollout sent over tcp loopback to a
+//            receiving thread as an actor streams to its learner; the split
+//            per env step (env step, policy forward, bonus, recording,
+//            encoding, messaging) and the bonus cache's hit rate.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/config/run_config.h"
 #include "common/methods/learner_registry.h"
 #include "common/methods/method.h"
 #include "common/models/threads.h"
+#include "common/net/sockets.h"
 #include "common/sampling/sampler.h"
 #include "common/system/allocator.h"
 #include "common/wire/envelope.h"
@@ -35,6 +40,44 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct SendingRate {
+  double steps_per_s = 0;
+  double send_s = 0;  // in the sends themselves (the actor's thread; ZeroMQ's I/O thread not counted)
+  double steps = 0;
+};
+
+// Rollouts sampled, encoded and sent over tcp loopback to a thread that
+// receives them, for `seconds`.
+SendingRate rate_with_sending(sampling::Sampler& a, double seconds) {
+  net::ControlServer server(uint64_t{1} << 30);
+  const std::string url = server.bind("tcp://127.0.0.1:*");
+  std::atomic<bool> done{false};
+  std::thread receiver([&] {
+    net::Received r;
+    while (!done.load()) server.receive(50, r);
+  });
+  net::ControlClient client;
+  client.connect(url);
+  int rollouts = 0;
+  SendingRate r;
+  const auto t0 = Clock::now();
+  while (since(t0) < seconds) {
+    a.collect(0);
+    proto::Envelope e = wire::make_envelope("bench");
+    wire::encode_rollout(a.rollout(), e.mutable_rollout());
+    const std::string bytes = wire::encode_envelope(e);
+    const auto sent = Clock::now();
+    client.send(bytes);
+    r.send_s += since(sent);
+    ++rollouts;
+  }
+  r.steps = static_cast<double>(rollouts) * a.rollout().num_steps() * a.rollout().num_envs();
+  r.steps_per_s = r.steps / since(t0);
+  done = true;
+  receiver.join();
+  return r;
+}
 
 sampling::Sampler make_sampler(const proto::RunConfig& cfg, int envs, uint64_t seed,
                                const bonus::FrozenModel* frozen) {
@@ -163,16 +206,22 @@ int run(int argc, char** argv) {
       lookups > 0 ? static_cast<double>(bonus_after.cache.hits - bonus_before.cache.hits) / lookups : NAN;
 
   rollouts = 0;
+  double encode_s = 0;
   t0 = Clock::now();
   while (since(t0) < seconds) {
     a.collect(0);
+    const auto encoding = Clock::now();
     proto::Envelope e = wire::make_envelope("bench");
     wire::encode_rollout(a.rollout(), e.mutable_rollout());
     const std::string bytes = wire::encode_envelope(e);
+    encode_s += since(encoding);
     ++rollouts;
   }
   const double actor_full = static_cast<double>(rollouts) * T * M / since(t0);
-  const double encoding_us = std::max(0.0, 1e6 / actor_full - 1e6 / sampling);
+  const double encoding_us = encode_s / (static_cast<double>(rollouts) * T * M) * 1e6;
+  const SendingRate sending = rate_with_sending(a, seconds);
+  const double actor_sending = sending.steps_per_s;
+  const double messaging_us = sending.send_s / sending.steps * 1e6;
 
   if (json) {
     const auto us = [](double v) { return std::round(v * 1000) / 1000; };
@@ -186,12 +235,14 @@ int run(int argc, char** argv) {
         {"learner_with_intake_steps_per_s", std::llround(learner_full)},
         {"actor_sampling_steps_per_s", std::llround(sampling)},
         {"actor_with_encoding_steps_per_s", std::llround(actor_full)},
+        {"actor_with_sending_steps_per_s", std::llround(actor_sending)},
         {"actor_us_per_step",
          {{"env_step", us(env_us)},
           {"policy_forward", us(policy_us)},
           {"bonus", us(bonus_us)},
           {"recording", us(record_us)},
-          {"encoding", us(encoding_us)}}},
+          {"encoding", us(encoding_us)},
+          {"messaging", us(messaging_us)}}},
         {"bonus_cache_hit_rate", std::isnan(hit_rate) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(hit_rate)}};
     std::printf("%s\n", out.dump().c_str());
   } else {
@@ -201,9 +252,10 @@ int run(int argc, char** argv) {
     std::printf("learner, update + intake        %10.0f env steps/s\n", learner_full);
     std::printf("actor, sampling                 %10.0f env steps/s\n", sampling);
     std::printf("actor, sampling + encoding      %10.0f env steps/s\n", actor_full);
+    std::printf("actor, + sending (tcp loopback) %10.0f env steps/s\n", actor_sending);
     std::printf("actor, per env step: env %.2f us, policy forward %.2f us, bonus %.2f us, recording %.2f us, "
-                "encoding %.2f us\n",
-                env_us, policy_us, bonus_us, record_us, encoding_us);
+                "encoding %.2f us, messaging %.2f us\n",
+                env_us, policy_us, bonus_us, record_us, encoding_us, messaging_us);
     if (!std::isnan(hit_rate)) std::printf("bonus cache hit rate            %10.4f\n", hit_rate);
   }
   return 0;

@@ -6,8 +6,8 @@
 # encoder and the quick start's run (learner + 2 embedded actors). Reports
 # per workload env steps/s end to end, the learner's median update and wait
 # per update (metrics.csv), and its parts from irvic-bench-runtime (one core:
-# the actors' time per env step in env step, policy forward, bonus, recording
-# and encoding, and the bonus cache's hit rate). With --json one object with
+# the actors' time per env step in env step, policy forward, bonus, recording,
+# encoding and messaging, and the bonus cache's hit rate). With --json one object with
 # the CPU model.
 #   tools/bench/bench_workloads.sh [--json] [--scale X] [--only "NAME ..."] [--set KEY=VALUE ...]
 # --scale multiplies every workload's env steps (default 1); --set overrides a
@@ -89,8 +89,9 @@ p = json.loads(sys.argv[1])
 a, h = p.get("actor_us_per_step"), p.get("bonus_cache_hit_rate")
 line = "actor alone %.0f env steps/s" % p["actor_sampling_steps_per_s"]
 if a:  # builds before the split report only the rate
-    line += ", per env step: env %.2f us, policy %.2f us, bonus %.2f us, encoding %.2f us" % (
-        a["env_step"], a["policy_forward"], a["bonus"], a["encoding"])
+    line += ", per env step: env %.2f us, policy %.2f us, bonus %.2f us, encoding %.2f us, messaging %s us" % (
+        a["env_step"], a["policy_forward"], a["bonus"], a["encoding"],
+        "%.2f" % a["messaging"] if "messaging" in a else "n/a")
 print(line + ("" if h is None else ", bonus cache hits %.4f" % h))
 PY
 )"

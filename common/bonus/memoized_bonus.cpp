@@ -5,7 +5,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/env/geometry.h"
+
 namespace irvic::bonus {
+
+int view_and_direction_floats(const env::ObservationLayout& layout) {
+  if (layout.image_offset != 0 || layout.direction_offset != layout.image_size) {
+    throw std::logic_error("bonus memo: the observation no longer starts with the view and the direction");
+  }
+  return layout.direction_offset + env::kNumDirections;
+}
 
 ObservationValueCache::ObservationValueCache(int key_size, int64_t max_bytes, int value_size)
     : key_size_(key_size), value_size_(value_size) {

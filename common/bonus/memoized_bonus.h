@@ -16,6 +16,11 @@
 
 namespace irvic::bonus {
 
+// How many leading floats of an observation hold the view and the direction
+// (all a frozen option encoder's first step, or InfoBot's GRU input, reads):
+// the memo key of the models that read only those.
+int view_and_direction_floats(const env::ObservationLayout& layout);
+
 // Open-addressing map from a key's exact bytes (key_size floats) to
 // value_size floats. Fixed
 // capacity: once the table is half full, new observations are looked up but

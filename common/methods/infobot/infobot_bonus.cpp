@@ -18,7 +18,7 @@ const proto::InfoBotConfig& infobot_config(const FrozenModel& frozen) {
 InfoBotBonus::InfoBotBonus(const FrozenModel& frozen, const env::ObservationLayout& layout)
     : layout_(layout),
       forward_(layout, infobot_config(frozen).hidden(), infobot_config(frozen).z_dim()),
-      gates_cache_(inference::InfoBotForward::floats_read(layout), 32 << 20, 3 * infobot_config(frozen).hidden()) {
+      gates_cache_(view_and_direction_floats(layout), 32 << 20, 3 * infobot_config(frozen).hidden()) {
   const int source_view = config::env_spec(frozen.source).view_size;
   if (source_view != layout.view_size) {
     throw std::invalid_argument("the frozen InfoBot was trained on a " + std::to_string(source_view) + "x" +

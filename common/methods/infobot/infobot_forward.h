@@ -25,11 +25,9 @@ class InfoBotForward {
   // The recurrent half of step(): h [N, hidden] advanced by obs in place.
   void advance(const float* obs, int64_t n, Matrix& h);
   // advance() in two halves: the GRU's input gates gi [N, 3 hidden], a
-  // function of the view and the direction alone (floats_read(layout) leading
-  // floats of obs), then the step from them.
+  // function of the view and the direction alone, then the step from them.
   void input_gates(const float* obs, int64_t n, Matrix& gi);
   void advance_from_gates(const Matrix& gi, Matrix& h) { gru_.step_from_input_gates(gi, h); }
-  static int floats_read(const env::ObservationLayout& layout) { return layout.direction_offset + env::kNumDirections; }
   // p(z | h, goal of obs): mu, sigma [N, z_dim].
   void code(const float* obs, int64_t n, const Matrix& h, Matrix& mu, Matrix& sigma);
   int hidden() const { return hidden_; }

@@ -40,15 +40,6 @@ OptionModelBonus::OptionModelBonus(const FrozenModel& frozen, const env::Observa
   }
 }
 
-int OptionModelBonus::floats_read(const env::ObservationLayout& layout) {
-  // OptionAgentForward's trunks read the image, its GRU and policy the
-  // direction; the image comes first and the direction right after it.
-  if (layout.image_offset != 0 || layout.direction_offset != layout.image_size) {
-    throw std::logic_error("option bonus: the observation no longer starts with the image and the direction");
-  }
-  return layout.direction_offset + env::kNumDirections;
-}
-
 void OptionModelBonus::option_codes(const float* obs, int n) { forward_.first_step_codes(obs, n, num_options_, mu_, sigma_); }
 
 void OptionInformationBonus::compute(const float* obs, int n, float* out) {
@@ -89,13 +80,13 @@ std::unique_ptr<StateBonusModel> make_option_bonus_model(const proto::BonusConfi
   if (config.kind() == proto::BonusConfig::DIAYN) {
     if (!diayn_model) throw std::invalid_argument("the DIAYN bonus needs a DIAYN pretraining run");
     return std::make_unique<MemoizedStateBonus>(std::make_unique<DiaynBonus>(frozen, layout), layout.size,
-                                                OptionModelBonus::floats_read(layout));
+                                                view_and_direction_floats(layout));
   }
   if (config.kind() == proto::BonusConfig::IRVIC && diayn_model) {
     throw std::invalid_argument("the IRVIC bonus needs an IR-VIC (or VIC) pretraining run, not DIAYN");
   }
   return std::make_unique<MemoizedStateBonus>(std::make_unique<OptionInformationBonus>(frozen, layout), layout.size,
-                                              OptionModelBonus::floats_read(layout));
+                                              view_and_direction_floats(layout));
 }
 
 }  // namespace irvic::bonus

@@ -17,11 +17,6 @@
 namespace irvic::bonus {
 
 class OptionModelBonus : public StateBonusModel {
- public:
-  // How many leading floats of an observation the option models' bonuses
-  // read (the view and the direction): their memo's key.
-  static int floats_read(const env::ObservationLayout& layout);
-
  protected:
   OptionModelBonus(const FrozenModel& frozen, const env::ObservationLayout& layout);
   // The encoder's Gaussian for every (observation, option) into mu_, sigma_:

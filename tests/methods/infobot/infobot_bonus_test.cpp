@@ -37,6 +37,20 @@ bonus::FrozenModel infobot_model(bool zero_weights) {
   return m;
 }
 
+// net's weights perturbed in place (hidden 16, z 4), as a frozen model for a view x view run.
+bonus::FrozenModel perturbed_model(models::InfoBotNet& net, int view) {
+  models::FlatParameters flat(*net);
+  irvic::testing::perturb(flat);
+  bonus::FrozenModel frozen;
+  auto* c = frozen.source.mutable_method()->mutable_infobot();
+  c->set_hidden(16);
+  c->set_z_dim(4);
+  frozen.source.mutable_env()->set_view_size(view);
+  frozen.signature = "infobot:" + flat.signature();
+  frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+  return frozen;
+}
+
 std::vector<float> observations(int n, int salt) {
   std::vector<float> obs(static_cast<size_t>(n) * env::ObservationLayout(3).size);
   for (size_t i = 0; i < obs.size(); ++i) obs[i] = static_cast<float>((i * 5 + salt) % 4 == 0);
@@ -94,15 +108,7 @@ TEST(InfoBotBonus, EigenMatchesTheLibTorchModuleOverEpisodes) {
     const env::ObservationLayout layout(view);
     torch::manual_seed(6);
     models::InfoBotNet net(layout, 16, 4);
-    models::FlatParameters flat(*net);
-    irvic::testing::perturb(flat);
-    bonus::FrozenModel frozen;
-    auto* c = frozen.source.mutable_method()->mutable_infobot();
-    c->set_hidden(16);
-    c->set_z_dim(4);
-    frozen.source.mutable_env()->set_view_size(view);
-    frozen.signature = "infobot:" + flat.signature();
-    frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+    const bonus::FrozenModel frozen = perturbed_model(net, view);
     bonus::InfoBotBonus b(frozen, layout);
 
     torch::InferenceMode inference;
@@ -151,15 +157,7 @@ TEST(InfoBotBonus, KeepsTheInputGatesPerViewAndDirectionWithTheForwardsValues) {
   const env::ObservationLayout layout(3);
   torch::manual_seed(8);
   models::InfoBotNet net(layout, 16, 4);
-  models::FlatParameters flat(*net);
-  irvic::testing::perturb(flat);
-  bonus::FrozenModel frozen;
-  auto* c = frozen.source.mutable_method()->mutable_infobot();
-  c->set_hidden(16);
-  c->set_z_dim(4);
-  frozen.source.mutable_env()->set_view_size(3);
-  frozen.signature = "infobot:" + flat.signature();
-  frozen.parameters.assign(flat.data(), flat.data() + flat.size());
+  const bonus::FrozenModel frozen = perturbed_model(net, 3);
   bonus::InfoBotBonus memoized(frozen, layout);
   inference::InfoBotForward direct(layout, 16, 4);
   direct.load(frozen.parameters.data(), static_cast<int64_t>(frozen.parameters.size()));

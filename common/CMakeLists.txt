@@ -125,6 +125,7 @@ add_library(irvic_methods STATIC
   methods/options/option_nets.cpp
   methods/options/option_schedules.cpp
   methods/options/options_learner_entry.cpp
+  methods/options/option_restarts.cpp
   methods/options/random_network.cpp
 )
 target_link_libraries(irvic_methods PUBLIC irvic_models irvic_method_actors PRIVATE nlohmann_json::nlohmann_json)

@@ -70,6 +70,7 @@ add_executable(irvic_torch_tests
   methods/options/decoder_thread_test.cpp
   methods/options/option_confusion_test.cpp
   methods/options/option_schedules_test.cpp
+  methods/options/option_restarts_test.cpp
   models/option_measures_test.cpp
   methods/options/option_nets_test.cpp
   methods/options/option_agent_forward_test.cpp

@@ -52,6 +52,8 @@ class OptionLearner final : public LearnerMethod {
   bool artifact_improved(std::string* description) override;
 
   int num_options() const { return curriculum_.num_options(); }
+  int ceiling() const { return curriculum_.ceiling(); }
+  uint64_t updates() const { return updates_; }
 
  private:
   // q's and the ensemble's forward (handed to `outputs` as soon as it is

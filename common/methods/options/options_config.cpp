@@ -49,6 +49,9 @@ void validate_options_config(const proto::RunConfig& c) {
   require(o.disagreement_bonus() == 0 || o.objective() != proto::OptionConfig::DIAYN,
           "method.options.disagreement_bonus",
           "is paid at the option episode's final state, which DIAYN's per-step decoder does not judge: set it to 0");
+  require(o.restart_unless_ceiling_within_updates() >= 0, "method.options.restart_unless_ceiling_within_updates",
+          "must be >= 0 (0: off)");
+  require(o.max_restarts() >= 0, "method.options.max_restarts", "must be >= 0");
   require(o.accuracy_window_episodes() > 0, "method.options.accuracy_window_episodes", "must be positive");
   require(o.beta_schedule().gate_window_updates() > 0, "method.options.beta_schedule.gate_window_updates",
           "must be positive");

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "common/methods/learner_registry.h"
-#include "common/methods/options/option_discovery.h"
+#include "common/methods/options/option_restarts.h"
 #include "common/methods/options/option_schedules.h"
 
 namespace irvic::methods {
@@ -14,7 +14,7 @@ const LearnerEntry& options_learner_entry() {
       [](const proto::RunConfig& config, LearnerGroup* group) -> std::unique_ptr<LearnerMethod> {
         // Config validation refuses world_size > 1 for option discovery first.
         if (group) throw std::invalid_argument("option discovery has no data-parallel learners: use world_size 1");
-        return std::make_unique<OptionLearner>(config);
+        return std::make_unique<RestartingOptionLearner>(config);
       },
       [](const proto::RunConfig& source, const MethodState& state) -> std::vector<NamedArray> {
         OptionCurriculum curriculum(source.method().options());

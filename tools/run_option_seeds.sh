@@ -64,7 +64,9 @@ print("\t".join([str(h["K"]), f("options_reached", 0), f("empowerment"), f("door
     mkdir -p "$archive/seed-$seed"
     xz -9 -c "$dir/metrics.jsonl" > "$archive/seed-$seed/metrics.jsonl.xz"
     cp "$dir/heatmap.json" "$dir/heatmap.png" "$dir/confusion.png" "$dir/artifact/artifact.json" "$archive/seed-$seed/"
-    cp "$table" "$archive/seeds.tsv"
+    # Appended, not copied: two loops over one archive each add their own rows.
+    [ -f "$archive/seeds.tsv" ] || head -n 1 "$table" > "$archive/seeds.tsv"
+    tail -n 1 "$table" >> "$archive/seeds.tsv"
   fi
   echo "seed $seed (${training_s:-done before} s): $(head -n 1 "$dir.heatmap.log"); $verdict"
 done

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "common/config/run_config.h"
 
 using namespace irvic;
@@ -139,10 +141,20 @@ TEST(RunConfigTest, TheAuthorsTransferSettingsReachTheEnvAndItsLayouts) {
       << "held-out layouts stay the fixed lists";
 }
 
-TEST(RunConfigTest, TextRoundTripKeepsEveryValue) {
-  auto c = config::parse_run_config("name: 'r'\na2c { lr: 0.002 }", "test");
-  const auto back = config::parse_run_config(config::to_text(c), "round trip");
-  EXPECT_EQ(back.SerializeAsString(), c.SerializeAsString());
+// Run dirs and checkpoints keep their config as to_text: every committed
+// config must come back from it bit for bit (floats such as 3e-4 included).
+TEST(RunConfigTest, EveryCommittedConfigComesBackFromItsTextUnchanged) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(IRVIC_SOURCE_DIR) + "/configs")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    const auto c = config::load_run_config(entry.path().string());
+    const std::string text = config::to_text(c);
+    const auto back = config::parse_run_config(text, "round trip");
+    EXPECT_EQ(back.SerializeAsString(), c.SerializeAsString()) << entry.path();
+    EXPECT_EQ(config::to_text(back), text) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 9) << "the configs/ folder holds the quick start, transfer and pretraining configs";
 }
 
 TEST(RunConfigTest, EnvSpecAndLayoutChoiceFollowTheConfig) {

@@ -77,18 +77,28 @@ TEST(VectorEnvTest, StepWritesConsistentOutputsAndAutoResets) {
   EXPECT_GT(successes, 10);  // a random agent sometimes finds the goal on N2S4
 }
 
-TEST(VectorEnvTest, SameOptionsGiveTheSameStream) {
-  VectorEnv a(options("MultiRoom-N3-S4", 8, 5)), b(options("MultiRoom-N3-S4", 8, 5));
+TEST(VectorEnvTest, TheSeedAloneDecidesTheStreamOverManyEpisodes) {
+  VectorEnv a(options("MultiRoom-N3-S4", 8, 5)), b(options("MultiRoom-N3-S4", 8, 5)), c(options("MultiRoom-N3-S4", 8, 6));
   a.reset_all();
   b.reset_all();
+  c.reset_all();
   std::vector<int32_t> actions(8);
   Rng rng(3);
+  int episodes_ended = 0;
+  long observations_differing_from_another_seed = 0;
   for (int t = 0; t < 500; ++t) {
     for (auto& x : actions) x = static_cast<int32_t>(rng.below(kNumActions));
     a.step(actions.data());
     b.step(actions.data());
-    for (int k = 0; k < 8 * a.observation_size(); ++k) ASSERT_EQ(a.observations()[k], b.observations()[k]);
+    c.step(actions.data());
+    for (int i = 0; i < 8; ++i) episodes_ended += a.done()[i];
+    for (int k = 0; k < 8 * a.observation_size(); ++k) {
+      ASSERT_EQ(a.observations()[k], b.observations()[k]) << "step " << t;
+      observations_differing_from_another_seed += a.observations()[k] != c.observations()[k];
+    }
   }
+  EXPECT_GT(episodes_ended, 40) << "the streams cross many resets (fresh layouts and spawns)";
+  EXPECT_GT(observations_differing_from_another_seed, 1000) << "another seed gives other layouts and spawns";
 }
 
 TEST(VectorEnvTest, SteppingAllocatesNothingOnceLayoutsAreCached) {

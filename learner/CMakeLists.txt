@@ -9,6 +9,7 @@ target_link_libraries(irvic_learner_pipeline PUBLIC irvic_wire irvic_config)
 add_library(irvic_learner STATIC
   actor_service.cpp
   batcher.cpp
+  checkpoint_schedule.cpp
   checkpoint_writer.cpp
   checkpoints.cpp
   data_parallel/gloo_group.cpp
@@ -17,9 +18,11 @@ add_library(irvic_learner STATIC
   evaluator.cpp
   frozen_models.cpp
   learner.cpp
+  learner_checkpoints.cpp
   metrics_log.cpp
   run_dir_lock.cpp
   run_directory.cpp
+  training_progress.cpp
 )
 target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_methods irvic_sampling irvic_net irvic_wire spdlog::spdlog
   irvic_system PRIVATE nlohmann_json::nlohmann_json)

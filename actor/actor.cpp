@@ -4,20 +4,18 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <optional>
 #include <random>
 #include <thread>
 
+#include "actor/parameter_inbox.h"
 #include "common/config/run_config.h"
 #include "common/env/seed_streams.h"
 #include "common/methods/method.h"
-#include "common/net/shared_parameters.h"
 #include "common/net/sockets.h"
 #include "common/sampling/sampler.h"
 #include "common/system/clock.h"
 #include "common/wire/envelope.h"
 #include "common/wire/frozen_model_codec.h"
-#include "common/wire/parameters_codec.h"
 #include "common/wire/rollout_codec.h"
 
 namespace irvic::actor {
@@ -45,11 +43,8 @@ struct Actor::State {
   proto::RunConfig config;
   std::unique_ptr<sampling::Sampler> sampler;
   bool welcomed = false;
-  uint64_t param_version = 0;  // of the parameters loaded into the policy
-  // The newest parameters the learner sent, loaded into the policy only when
-  // a rollout needs them: an actor without a credit skips the versions it
-  // would never sample with (with 8 actors, 6 of every 8 loads at lag 0).
-  std::optional<proto::Parameters> pending;
+  bool welcomed_before = false;
+  ParameterInbox parameters;
   uint32_t credits = 0;
   uint64_t min_version = 0;
   uint64_t sequence = 0;
@@ -60,241 +55,199 @@ struct Actor::State {
   uint64_t learner_incarnation = 0;
   proto::Envelope inbox;
   proto::Envelope outbox;
-  // The learner's segment, when it is on this host; closed for good after a
-  // failed read.
-  std::unique_ptr<net::SharedParameterReader> shared;
-  bool shared_failed = false;
+  std::string refusal;  // set when the run cannot use this actor as configured
 
   bool stopping() const { return opt.stop && opt.stop->load(); }
   std::string tag() const { return "actor " + std::to_string(actor_id); }
-  uint64_t latest_version() const { return pending ? pending->version() : param_version; }
-  bool ready_to_sample() const { return welcomed && credits > 0 && latest_version() >= min_version; }
-
-  std::string encode(proto::Envelope& e) const {
-    e.set_protocol_version(wire::kProtocolVersion);
-    e.set_run_id(run_id);
-    return wire::encode_envelope(e);
+  bool ready_to_sample() const {
+    return welcomed && credits > 0 && parameters.latest_version() >= min_version;
   }
-  void send(proto::Envelope& e) { client.send(encode(e)); }
-
-  void send_hello() {
-    proto::Envelope e = wire::make_envelope(run_id);
-    auto* h = e.mutable_hello();
-    h->set_actor_id(actor_id >= 0 ? actor_id : opt.actor_id);
-    h->set_actor_incarnation(incarnation);
-    h->set_num_envs(opt.num_envs);
-    h->set_hostname(hostname());
-    h->set_pid(getpid());
-    client.send(wire::encode_envelope(e));
-  }
-
-  void connect() {
-    client.close();
-    client.connect(opt.learner_url, opt.curve ? &*opt.curve : nullptr);
-    welcomed = false;
-    credits = 0;
-    pending.reset();
-  }
-
-  // Returns false when a shared-memory version could not be read.
-  bool load_parameters(const proto::Parameters& p) {
-    const wire::DecodedParameters d = wire::decode_parameters(p);
-    if (d.signature != sampler->policy().model_signature()) {
-      throw std::runtime_error("the learner's model (" + d.signature.substr(0, 60) +
-                               "...) does not match this actor's; are both built from the same source?");
-    }
-    methods::ParameterView view;
-    view.version = d.version;
-    for (const auto& s : d.state) view.state.push_back({s.name, s.shape, std::vector<float>(s.data, s.data + s.size)});
-    if (!d.in_shared_memory) {
-      view.flat = d.flat.data;
-      view.size = d.flat.numel();
-      sampler->policy().set_parameters(view);
-      param_version = d.version;
-      return true;
-    }
-    if (!shared) return false;
-    // Loaded straight from the segment; the sequence lock then says whether
-    // the learner rewrote the slot meanwhile (then the welcome reloads).
-    const auto read = shared->begin_read(d.version);
-    if (!read) return false;
-    view.flat = read->values;
-    view.size = static_cast<int64_t>(shared->floats());
-    wire::require_finite({view.flat, {view.size}}, "parameters");
-    sampler->policy().set_parameters(view);
-    if (!shared->end_read(*read)) return false;
-    param_version = d.version;
-    return true;
-  }
-
-  void open_shared_parameters(const proto::Welcome& w) {
-    shared.reset();
-    if (!opt.shared_memory || shared_failed || !w.has_shared_parameters()) return;
-    const auto& sp = w.shared_parameters();
-    std::string why;
-    shared = net::SharedParameterReader::open(sp.name(), sp.token(), sp.floats(), &why);
-    if (shared) {
-      spdlog::info("{}: parameters from the learner's shared memory {}", tag(), sp.name());
-    } else {
-      spdlog::info("{}: parameters over the socket: {}", tag(), why);
-    }
-  }
-
-  // Until the learner answers with a welcome, this actor does no work.
-  void hello_again() {
-    welcomed = false;
-    credits = 0;
-    pending.reset();
-    send_hello();
-    last_hello_s = system::monotonic_s();
-  }
-
-  // A notice this actor cannot follow: take parameters over the socket from
-  // now on, and get the current ones with a fresh welcome.
-  void fall_back_to_socket(uint64_t version) {
-    spdlog::warn("{}: could not read parameters v{} from shared memory; taking them over the socket", tag(), version);
-    shared.reset();
-    shared_failed = true;
-    hello_again();
-  }
-
-  void on_welcome(const proto::Welcome& w) {
-    const bool same_run = welcomed_before && run_id == inbox.run_id();
-    run_id = inbox.run_id();
-    actor_id = w.actor_id();
-    if (!same_run) {
-      config = w.config();
-      config::validate(config);
-      sampling::SamplerOptions so;
-      so.num_envs = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
-      so.layouts = config::layout_choice(config);
-      const uint64_t seed =
-          env::seed_streams::learner_rank_actors(config.seed(), config.runtime().data_parallel().rank());
-      so.env_seed = env::seed_streams::actor_envs(seed, actor_id);
-      so.policy_seed = env::seed_streams::actor_policy(seed, actor_id);
-      so.rollout_steps = config.a2c().rollout_steps();
-      // Decoded once: the frozen model never changes during a run.
-      std::unique_ptr<bonus::FrozenModel> frozen;
-      if (w.has_frozen_model()) frozen = std::make_unique<bonus::FrozenModel>(wire::decode_frozen_model(w.frozen_model()));
-      so.frozen_model = frozen.get();
-      sampler = std::make_unique<sampling::Sampler>(config, so);
-    }
-    welcomed_before = true;
-    // The learner's state is authoritative: after a restart it may be at an
-    // older version than the credits we last saw.
-    learner_incarnation = w.learner_incarnation();
-    min_version = 0;
-    pending.reset();
-    if (!load_parameters(w.parameters())) throw wire::WireError("bad_parameters", "a welcome must carry its parameters");
-    welcomed = true;
-    credits = 0;
-    spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, sampler->envs().num_envs(),
-                 sampler->envs().spec().name(), param_version);
-    open_shared_parameters(w);
-    // Tells the learner at once whether this actor reads the segment.
-    heartbeat();
-  }
-
+  std::string encode(proto::Envelope& e) const;
+  void send(proto::Envelope& e);
+  void send_hello();
+  void connect();
+  void hello_again();
+  void fall_back_to_socket(uint64_t version);
+  void on_welcome(const proto::Welcome& w);
   // Returns false when the actor must stop (shutdown or fatal reject).
-  bool handle(const net::Received& msg, int& exit_code) {
-    const auto status = wire::decode_envelope(msg.data, msg.size, welcomed ? run_id : "", &inbox);
-    if (status != wire::DecodeStatus::Ok) {
-      spdlog::warn("{}: dropped a message from the learner ({})", tag(), wire::decode_status_name(status));
-      return true;
-    }
-    // Only the learner of this run counts as heard: messages it drops (another
-    // run's learner on the endpoint) must not keep it from reconnecting.
-    last_heard_s = system::monotonic_s();
-    switch (inbox.payload_case()) {
-      case proto::Envelope::kWelcome:
-        on_welcome(inbox.welcome());
-        break;
-      case proto::Envelope::kParameters:
-        if (welcomed && inbox.parameters().learner_incarnation() == learner_incarnation &&
-            inbox.parameters().version() > latest_version()) {
-          if (!pending) pending.emplace();
-          pending->Swap(inbox.mutable_parameters());
-        }
-        break;
-      case proto::Envelope::kCredit:
-        if (welcomed) {
-          credits += inbox.credit().count();
-          min_version = std::max<uint64_t>(min_version, inbox.credit().min_version());
-        }
-        break;
-      case proto::Envelope::kShutdown:
-        spdlog::info("{}: the learner ended the run ({})", tag(), inbox.shutdown().reason());
-        exit_code = 0;
-        return false;
-      case proto::Envelope::kReject: {
-        const std::string& reason = inbox.reject().reason();
-        if (reason.rfind("fatal:", 0) == 0) {
-          spdlog::error("{}: the learner refused this actor: {}", tag(), reason);
-          exit_code = kExitRefused;
-          return false;
-        }
-        // Until the hello is answered, further rejects are echoes of it.
-        if (welcomed) {
-          spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
-          hello_again();
-        }
-        break;
-      }
-      default:
-        break;
-    }
+  bool handle(const net::Received& msg, int& exit_code);
+  bool load_pending();
+  void run_rollout();
+  void heartbeat();
+};
+
+std::string Actor::State::encode(proto::Envelope& e) const {
+  e.set_protocol_version(wire::kProtocolVersion);
+  e.set_run_id(run_id);
+  return wire::encode_envelope(e);
+}
+
+void Actor::State::send(proto::Envelope& e) { client.send(encode(e)); }
+
+void Actor::State::send_hello() {
+  proto::Envelope e = wire::make_envelope(run_id);
+  auto* h = e.mutable_hello();
+  h->set_actor_id(actor_id >= 0 ? actor_id : opt.actor_id);
+  h->set_actor_incarnation(incarnation);
+  h->set_num_envs(opt.num_envs);
+  h->set_hostname(hostname());
+  h->set_pid(getpid());
+  client.send(wire::encode_envelope(e));
+}
+
+void Actor::State::connect() {
+  client.close();
+  client.connect(opt.learner_url, opt.curve ? &*opt.curve : nullptr);
+  welcomed = false;
+  credits = 0;
+  parameters.clear_pending();
+}
+
+// Until the learner answers with a welcome, this actor does no work.
+void Actor::State::hello_again() {
+  welcomed = false;
+  credits = 0;
+  parameters.clear_pending();
+  send_hello();
+  last_hello_s = system::monotonic_s();
+}
+
+// A notice this actor cannot follow: take parameters over the socket from
+// now on, and get the current ones with a fresh welcome.
+void Actor::State::fall_back_to_socket(uint64_t version) {
+  spdlog::warn("{}: could not read parameters v{} from shared memory; taking them over the socket", tag(), version);
+  parameters.stop_shared();
+  hello_again();
+}
+
+void Actor::State::on_welcome(const proto::Welcome& w) {
+  const bool same_run = welcomed_before && run_id == inbox.run_id();
+  run_id = inbox.run_id();
+  actor_id = w.actor_id();
+  if (!same_run) {
+    config = w.config();
+    config::validate(config);
+    sampling::SamplerOptions so;
+    so.num_envs = opt.num_envs > 0 ? opt.num_envs : config.runtime().envs_per_actor();
+    so.layouts = config::layout_choice(config);
+    const uint64_t seed =
+        env::seed_streams::learner_rank_actors(config.seed(), config.runtime().data_parallel().rank());
+    so.env_seed = env::seed_streams::actor_envs(seed, actor_id);
+    so.policy_seed = env::seed_streams::actor_policy(seed, actor_id);
+    so.rollout_steps = config.a2c().rollout_steps();
+    // Decoded once: the frozen model never changes during a run.
+    std::unique_ptr<bonus::FrozenModel> frozen;
+    if (w.has_frozen_model()) frozen = std::make_unique<bonus::FrozenModel>(wire::decode_frozen_model(w.frozen_model()));
+    so.frozen_model = frozen.get();
+    sampler = std::make_unique<sampling::Sampler>(config, so);
+  }
+  welcomed_before = true;
+  // The learner's state is authoritative: after a restart it may be at an
+  // older version than the credits we last saw.
+  learner_incarnation = w.learner_incarnation();
+  min_version = 0;
+  parameters.clear_pending();
+  if (!parameters.load(w.parameters(), sampler->policy())) {
+    throw wire::WireError("bad_parameters", "a welcome must carry its parameters");
+  }
+  welcomed = true;
+  credits = 0;
+  spdlog::info("{}: joined run {} ({} envs of {}), parameters v{}", tag(), run_id, sampler->envs().num_envs(),
+               sampler->envs().spec().name(), parameters.loaded_version());
+  parameters.open_shared(w, opt.shared_memory, tag());
+  // Tells the learner at once whether this actor reads the segment.
+  heartbeat();
+}
+
+bool Actor::State::handle(const net::Received& msg, int& exit_code) {
+  const auto status = wire::decode_envelope(msg.data, msg.size, welcomed ? run_id : "", &inbox);
+  if (status != wire::DecodeStatus::Ok) {
+    spdlog::warn("{}: dropped a message from the learner ({})", tag(), wire::decode_status_name(status));
     return true;
   }
-
-  // Loads the pending parameters; false (and back to the socket) when their
-  // shared-memory slot could not be read.
-  bool load_pending() {
-    if (!pending) return true;
-    const proto::Parameters p = std::move(*pending);
-    pending.reset();
-    if (load_parameters(p)) return true;
-    fall_back_to_socket(p.version());
-    return false;
-  }
-
-  void run_rollout() {
-    const rollout::Rollout& rollout = sampler->collect(param_version);
-    env_steps += static_cast<uint64_t>(rollout.num_steps()) * rollout.num_envs();
-    outbox.Clear();
-    auto* r = outbox.mutable_rollout();
-    wire::encode_rollout(rollout, r);
-    r->set_actor_id(actor_id);
-    r->set_actor_incarnation(incarnation);
-    r->set_sequence(sequence++);
-    const std::string bytes = encode(outbox);
-    if (bytes.size() > config.runtime().max_message_bytes()) {
-      refusal = "a rollout of " + std::to_string(bytes.size()) + " bytes (" + std::to_string(sampler->envs().num_envs()) +
-                " envs) exceeds the run's runtime.max_message_bytes = " +
-                std::to_string(config.runtime().max_message_bytes()) +
-                ": the learner would drop every one; raise the limit or run fewer envs per actor";
-      return;
+  // Only the learner of this run counts as heard: messages it drops (another
+  // run's learner on the endpoint) must not keep it from reconnecting.
+  last_heard_s = system::monotonic_s();
+  switch (inbox.payload_case()) {
+    case proto::Envelope::kWelcome:
+      on_welcome(inbox.welcome());
+      break;
+    case proto::Envelope::kParameters:
+      if (welcomed && inbox.parameters().learner_incarnation() == learner_incarnation) {
+        parameters.offer(*inbox.mutable_parameters());
+      }
+      break;
+    case proto::Envelope::kCredit:
+      if (welcomed) {
+        credits += inbox.credit().count();
+        min_version = std::max<uint64_t>(min_version, inbox.credit().min_version());
+      }
+      break;
+    case proto::Envelope::kShutdown:
+      spdlog::info("{}: the learner ended the run ({})", tag(), inbox.shutdown().reason());
+      exit_code = 0;
+      return false;
+    case proto::Envelope::kReject: {
+      const std::string& reason = inbox.reject().reason();
+      if (reason.rfind("fatal:", 0) == 0) {
+        spdlog::error("{}: the learner refused this actor: {}", tag(), reason);
+        exit_code = kExitRefused;
+        return false;
+      }
+      // Until the hello is answered, further rejects are echoes of it.
+      if (welcomed) {
+        spdlog::info("{}: the learner does not know this actor ({}); saying hello again", tag(), reason);
+        hello_again();
+      }
+      break;
     }
-    client.send(bytes);
-    --credits;
+    default:
+      break;
   }
+  return true;
+}
 
-  // Set when the run cannot use this actor as configured.
-  std::string refusal;
+// Loads the pending parameters; false (and back to the socket) when their
+// shared-memory slot could not be read.
+bool Actor::State::load_pending() {
+  uint64_t failed_version = 0;
+  if (parameters.load_pending(sampler->policy(), &failed_version)) return true;
+  fall_back_to_socket(failed_version);
+  return false;
+}
 
-  void heartbeat() {
-    proto::Envelope e;
-    auto* h = e.mutable_heartbeat();
-    h->set_actor_id(actor_id);
-    h->set_actor_incarnation(incarnation);
-    h->set_env_steps(env_steps);
-    h->set_param_version(latest_version());
-    if (shared) h->set_shared_parameters_token(shared->token());
-    send(e);
-    last_heartbeat_s = system::monotonic_s();
+void Actor::State::run_rollout() {
+  const rollout::Rollout& rollout = sampler->collect(parameters.loaded_version());
+  env_steps += static_cast<uint64_t>(rollout.num_steps()) * rollout.num_envs();
+  outbox.Clear();
+  auto* r = outbox.mutable_rollout();
+  wire::encode_rollout(rollout, r);
+  r->set_actor_id(actor_id);
+  r->set_actor_incarnation(incarnation);
+  r->set_sequence(sequence++);
+  const std::string bytes = encode(outbox);
+  if (bytes.size() > config.runtime().max_message_bytes()) {
+    refusal = "a rollout of " + std::to_string(bytes.size()) + " bytes (" + std::to_string(sampler->envs().num_envs()) +
+              " envs) exceeds the run's runtime.max_message_bytes = " +
+              std::to_string(config.runtime().max_message_bytes()) +
+              ": the learner would drop every one; raise the limit or run fewer envs per actor";
+    return;
   }
+  client.send(bytes);
+  --credits;
+}
 
-  bool welcomed_before = false;
-};
+void Actor::State::heartbeat() {
+  proto::Envelope e;
+  auto* h = e.mutable_heartbeat();
+  h->set_actor_id(actor_id);
+  h->set_actor_incarnation(incarnation);
+  h->set_env_steps(env_steps);
+  h->set_param_version(parameters.latest_version());
+  if (const auto token = parameters.shared_token()) h->set_shared_parameters_token(*token);
+  send(e);
+  last_heartbeat_s = system::monotonic_s();
+}
 
 Actor::Actor(ActorOptions options) : s_(std::make_unique<State>()) {
   s_->opt = std::move(options);

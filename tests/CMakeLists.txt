@@ -89,6 +89,7 @@ add_executable(irvic_torch_tests
   learner/liveness_test.cpp
   actor/shared_memory_fallback_test.cpp
   actor/actor_refusal_test.cpp
+  actor/parameter_inbox_test.cpp
   sampling/sampler_test.cpp
 )
 target_link_libraries(irvic_torch_tests PRIVATE irvic_learner irvic_actor GTest::gtest GTest::gtest_main)

@@ -357,4 +357,14 @@ void ActorService::shutdown_actors(const std::string& reason) {
   while (system::monotonic_s() < until) server_->receive(20, msg);
 }
 
+std::vector<const QueuedRollout*> ActorService::next_batch(uint64_t version) {
+  if (const int stale = queue_.drop_stale(version); stale > 0) count_dropped("stale", static_cast<uint64_t>(stale));
+  return queue_.next_batch();
+}
+
+void ActorService::release_batch(size_t rollouts, bool trained) {
+  if (!trained) count_dropped("non_finite_update", rollouts);
+  queue_.pop_batch(rollouts);
+}
+
 }  // namespace irvic::learner

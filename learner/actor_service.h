@@ -66,10 +66,16 @@ class ActorService {
   // Tells every actor the run is over and lets the notices leave.
   void shutdown_actors(const std::string& reason);
 
-  RolloutQueue& queue() { return queue_; }
+  // The next batch's rollouts, oldest first (empty until a batch is
+  // complete), after dropping those sampled more than max_policy_lag
+  // versions before `version` (counted as "stale"). They stay queued until
+  // release_batch.
+  std::vector<const QueuedRollout*> next_batch(uint64_t version);
+  // After the update: the batch's rollouts leave the queue; `trained` false
+  // (a skipped update) counts them as dropped ("non_finite_update").
+  void release_batch(size_t rollouts, bool trained);
+  bool batch_ready() const { return queue_.ready(); }
   const ActorRegistry& actors() const { return actors_; }
-  // Used-to-be-valid input discarded (stale, queue_full, non_finite_update), by reason.
-  void count_dropped(const std::string& reason, uint64_t rollouts);
   uint64_t dropped_rollouts() const { return dropped_rollouts_; }
   // Episodes that ended in the rollouts accepted (a run's total, with a resumed one's).
   uint64_t episodes() const { return episodes_; }
@@ -83,6 +89,8 @@ class ActorService {
                                    const std::vector<rollout::FieldSpec>& fields);
 
  private:
+  // Used-to-be-valid input discarded (stale, queue_full, non_finite_update), by reason.
+  void count_dropped(const std::string& reason, uint64_t rollouts);
   void handle(const net::Received& msg);
   void on_hello(const net::Received& msg, const proto::Hello& h);
   void on_rollout(const net::Received& msg);

@@ -25,14 +25,9 @@ namespace irvic::learner {
 // joins without a batch, and then no rank updates); the update sums their
 // gradients.
 Learner::State::Step Learner::State::try_update(bool stop_requested) {
-  RolloutQueue& queue = actors->queue();
   RunCounters& c = counters();
-  // Rollouts sampled too many versions ago are dropped, not trained on.
-  if (const int stale = queue.drop_stale(c.version); stale > 0) {
-    actors->count_dropped("stale", static_cast<uint64_t>(stale));
-  }
   std::vector<const QueuedRollout*> parts;
-  if (!stop_requested) parts = queue.next_batch();
+  if (!stop_requested) parts = actors->next_batch(c.version);
   if (parts.empty() && !stop_requested) return Step::Idle;
   BatchSummary local;
   local.stop = stop_requested;
@@ -58,13 +53,13 @@ Learner::State::Step Learner::State::try_update(bool stop_requested) {
   batch.global_envs = static_cast<int64_t>(envs);
   methods::Metrics m = method->update(batch);
   const double t_updated = system::monotonic_s();
-  if (skipped.note(m)) {
-    actors->count_dropped("non_finite_update", parts.size());
+  const bool update_skipped = skipped.note(m);
+  actors->release_batch(parts.size(), !update_skipped);
+  if (update_skipped) {
     spdlog::warn("update {} skipped: its loss or gradient is not finite ({} rollouts dropped)", c.updates + 1,
                  parts.size());
     skipped.stop_if_too_many();
   }
-  queue.pop_batch(parts.size());
   progress->count_update(static_cast<uint64_t>(envs), config.a2c().rollout_steps());
   // The next rollouts first: the actors sample while this update is logged.
   actors->set_version(c.version);
@@ -219,7 +214,7 @@ int Learner::run() {
         if (s.evaluation) s.evaluation->final_test(s.current_parameters(), c.env_steps);
         break;
       }
-      s.actors->poll(s.actors->queue().ready() || stop_requested ? 0 : 20);
+      s.actors->poll(s.actors->batch_ready() || stop_requested ? 0 : 20);
       const State::Step step = s.try_update(stop_requested);
       if (step == State::Step::Stop) {
         reason = "a learner of the data-parallel run was stopped";

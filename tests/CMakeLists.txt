@@ -86,6 +86,7 @@ add_executable(irvic_torch_tests
   learner/learner_start_test.cpp
   learner/run_dir_files_test.cpp
   learner/learner_parts_test.cpp
+  learner/actor_service_test.cpp
   learner/liveness_test.cpp
   actor/shared_memory_fallback_test.cpp
   actor/actor_refusal_test.cpp

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "common/env/seed_streams.h"
+#include "learner/run_paths.h"
 
 namespace irvic::learner {
 namespace fs = std::filesystem;
@@ -72,7 +73,7 @@ void EvaluationSchedule::start_at(uint64_t env_steps) {
 
 void EvaluationSchedule::append(const std::string& split, const std::string& parameters, uint64_t version,
                                 uint64_t env_steps, double elapsed_s, const EvaluationResult& r) const {
-  const std::string path = run_dir_ + "/evaluation.csv";
+  const std::string path = RunPaths(run_dir_).evaluation_csv();
   const bool fresh = !fs::exists(path);
   std::ofstream f(path, std::ios::app);
   if (fresh) {
@@ -138,7 +139,7 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
                     {"validation", result_json(best_->validation)},
                     {"test", result_json(best_r)}};
   }
-  const std::string path = run_dir_ + "/evaluation.json";
+  const std::string path = RunPaths(run_dir_).evaluation_json();
   std::ofstream(path + ".tmp") << json.dump() << "\n";
   fs::rename(path + ".tmp", path);
   spdlog::info("test: final success {:.3f}, return {:.3f}; written to {}", final_r.success_rate,

@@ -13,6 +13,7 @@
 #include "common/methods/registry.h"
 #include "common/sampling/sampler.h"
 #include "learner/checkpoints.h"
+#include "learner/run_paths.h"
 
 namespace irvic::learner {
 
@@ -54,14 +55,15 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
     case proto::BonusConfig::DIAYN:
     case proto::BonusConfig::INFOBOT: {
       const std::string run = b.pretrained_run();
-      const std::string artifact_dir = run + "/artifact";
-      if (!std::filesystem::exists(run + "/config.pbtxt") || !std::filesystem::is_directory(artifact_dir)) {
+      const RunPaths paths(run);
+      const std::string artifact_dir = paths.artifact();
+      if (!std::filesystem::exists(paths.config()) || !std::filesystem::is_directory(artifact_dir)) {
         throw std::runtime_error("method.goal.bonus.pretrained_run: " + run +
                                  " is not a finished pretraining run (it needs config.pbtxt and artifact/); "
                                  "run the pretraining first (tools/run_option_results.sh)");
       }
       bonus::FrozenModel m;
-      m.source = config::load_run_config(run + "/config.pbtxt");
+      m.source = config::load_run_config(paths.config());
       const methods::MethodEntry& source = methods::method_entry(methods::bonus_source_method(b.kind()));
       if (m.source.method().method_case() != source.method) {
         throw std::runtime_error("method.goal.bonus.pretrained_run: " + run + " is not an " + source.label + " run");

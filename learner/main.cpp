@@ -16,6 +16,7 @@
 #include "actor/actor.h"
 #include "common/config/run_config.h"
 #include "learner/learner.h"
+#include "learner/run_paths.h"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     if (config_path.empty()) {
-      config_path = run_dir + "/config.pbtxt";
+      config_path = irvic::learner::RunPaths(run_dir).config();
       if (!std::filesystem::exists(config_path)) {
         throw irvic::config::ConfigError("no --config given and " + config_path + " does not exist");
       }

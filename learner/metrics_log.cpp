@@ -1,4 +1,5 @@
 #include "learner/metrics_log.h"
+#include "learner/run_paths.h"
 
 #include <nlohmann/json.hpp>
 
@@ -94,7 +95,8 @@ nlohmann::ordered_json json_number(double v) {
 }  // namespace
 
 MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
-  csv_path_ = run_dir + "/metrics.csv";
+  const RunPaths paths(run_dir);
+  csv_path_ = paths.metrics_csv();
   const double last = static_cast<double>(resumed_version);
   if (std::filesystem::exists(csv_path_)) {
     const std::vector<std::string> lines = complete_lines(csv_path_);
@@ -113,7 +115,7 @@ MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
     }
     rewrite(csv_path_, kept);
   }
-  const std::string jsonl_path = run_dir + "/metrics.jsonl";
+  const std::string jsonl_path = paths.metrics_jsonl();
   if (std::filesystem::exists(jsonl_path)) {
     std::vector<std::string> kept;
     for (const auto& l : complete_lines(jsonl_path)) {
@@ -122,7 +124,7 @@ MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
     rewrite(jsonl_path, kept);
   }
   csv_.open(csv_path_, std::ios::app);
-  jsonl_.open(run_dir + "/metrics.jsonl", std::ios::app);
+  jsonl_.open(jsonl_path, std::ios::app);
   if (!csv_ || !jsonl_) throw std::runtime_error("cannot write metrics in " + run_dir);
 }
 

@@ -1,4 +1,5 @@
 #include "learner/run_dir_lock.h"
+#include "learner/run_paths.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -12,7 +13,7 @@
 namespace irvic::learner {
 
 RunDirLock::RunDirLock(const std::string& run_dir) {
-  const std::string path = run_dir + "/learner.lock";
+  const std::string path = RunPaths(run_dir).lock();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {

@@ -15,13 +15,14 @@
 
 #include "common/config/run_config.h"
 #include "learner/checkpoints.h"
+#include "learner/run_paths.h"
 
 namespace irvic::learner {
 namespace fs = std::filesystem;
 namespace {
 
 std::string read_or_create_run_id(const std::string& run_dir) {
-  const std::string path = run_dir + "/run_id";
+  const std::string path = RunPaths(run_dir).run_id();
   std::ifstream in(path);
   std::string id;
   if (in && std::getline(in, id) && !id.empty()) return id;
@@ -51,19 +52,19 @@ RunDirectory::RunDirectory(std::string path) : path_(std::move(path)) {
 }
 
 std::optional<wire::CheckpointData> RunDirectory::latest_checkpoint(std::string* loaded_path) const {
-  return load_latest_checkpoint(path_ + "/checkpoints", loaded_path);
+  return load_latest_checkpoint(RunPaths(path_).checkpoints(), loaded_path);
 }
 
 std::string RunDirectory::write_checkpoint(const wire::CheckpointData& data, int keep) const {
   require_finite(data, "checkpoint");
-  return learner::write_checkpoint(path_ + "/checkpoints", data, keep);
+  return learner::write_checkpoint(RunPaths(path_).checkpoints(), data, keep);
 }
 
 void RunDirectory::write_artifact(const wire::CheckpointData& data, const std::string& description) const {
   require_finite(data, "transfer artifact");
-  const std::string dir = path_ + "/artifact";
-  learner::write_checkpoint(dir, data, 1);
-  const std::string json = dir + "/artifact.json";
+  const RunPaths paths(path_);
+  learner::write_checkpoint(paths.artifact(), data, 1);
+  const std::string json = paths.artifact_description();
   {
     std::ofstream f(json + ".tmp");
     f << nlohmann::json{{"version", data.version}, {"env_steps", data.env_steps},
@@ -76,15 +77,15 @@ void RunDirectory::write_artifact(const wire::CheckpointData& data, const std::s
 }
 
 void RunDirectory::save_config(const proto::RunConfig& config) const {
-  config::save_run_config(config, path_ + "/config.pbtxt");
+  config::save_run_config(config, RunPaths(path_).config());
 }
 
 void RunDirectory::write_endpoint(const std::string& endpoint) const {
-  std::ofstream(path_ + "/endpoint") << endpoint << "\n";
+  std::ofstream(RunPaths(path_).endpoint()) << endpoint << "\n";
 }
 
 void RunDirectory::write_done(const std::string& json) const {
-  const std::string path = path_ + "/done.json";
+  const std::string path = RunPaths(path_).done();
   {
     std::ofstream f(path + ".tmp");
     f << json;
@@ -95,7 +96,7 @@ void RunDirectory::write_done(const std::string& json) const {
 
 void RunDirectory::clear_done() const {
   std::error_code ec;
-  fs::remove(path_ + "/done.json", ec);
+  fs::remove(RunPaths(path_).done(), ec);
 }
 
 }  // namespace irvic::learner

@@ -23,6 +23,7 @@
 #include "common/models/threads.h"
 #include "learner/checkpoints.h"
 #include "learner/evaluator.h"
+#include "learner/run_paths.h"
 
 using namespace irvic;
 
@@ -86,7 +87,8 @@ int main(int argc, char** argv) {
   models::use_single_thread();
 
   try {
-    auto cfg = config::load_run_config(run_dir + "/config.pbtxt");
+    const learner::RunPaths paths(run_dir);
+    auto cfg = config::load_run_config(paths.config());
     if (!cfg.method().has_goal() && !cfg.method().has_infobot())
       throw std::runtime_error(run_dir + " is not a goal-driven run (transfer or InfoBot): nothing to evaluate");
     env::LayoutChoice layouts;
@@ -103,12 +105,12 @@ int main(int argc, char** argv) {
     }
     if (episodes > 0) cfg.mutable_evaluation()->set_episodes(episodes);
     std::string path;
-    auto ckpt = learner::load_latest_checkpoint(run_dir + "/checkpoints", &path);
-    if (!ckpt) throw std::runtime_error("no readable checkpoint in " + run_dir + "/checkpoints");
+    auto ckpt = learner::load_latest_checkpoint(paths.checkpoints(), &path);
+    if (!ckpt) throw std::runtime_error("no readable checkpoint in " + paths.checkpoints());
 
     auto method = methods::make_learner_method(cfg);
     if (ckpt->model_signature != method->model_signature())
-      throw std::runtime_error(path + " holds a different model than " + run_dir + "/config.pbtxt builds");
+      throw std::runtime_error(path + " holds a different model than " + paths.config() + " builds");
     method->restore(ckpt->parameters, ckpt->method_state);
     std::vector<float> parameters = ckpt->parameters;
     if (which == "best") {

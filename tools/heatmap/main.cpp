@@ -34,6 +34,7 @@
 #include "tools/heatmap/map_geometry.h"
 #include "tools/heatmap/option_episodes.h"
 #include "tools/heatmap/option_model.h"
+#include "learner/run_paths.h"
 
 using namespace irvic;
 using namespace irvic::heatmap;
@@ -83,8 +84,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   models::use_single_thread();
   torch::manual_seed(seed);  // the z noise: a map is a function of --seed
-  if (checkpoint_dir.empty()) checkpoint_dir = run_dir + "/artifact";
-  if (out_path.empty()) out_path = run_dir + "/heatmap.json";
+  if (checkpoint_dir.empty()) checkpoint_dir = learner::RunPaths(run_dir).artifact();
+  if (out_path.empty()) out_path = learner::RunPaths(run_dir).heatmap_json();
 
   try {
     std::vector<Expectation> expected;

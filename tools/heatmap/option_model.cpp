@@ -6,12 +6,13 @@
 #include "common/env/encoding.h"
 #include "common/methods/options/option_schedules.h"
 #include "learner/checkpoints.h"
+#include "learner/run_paths.h"
 
 namespace irvic::heatmap {
 
 OptionModel load_option_model(const std::string& run_dir, const std::string& checkpoint_dir) {
   OptionModel m;
-  m.config = config::load_run_config(run_dir + "/config.pbtxt");
+  m.config = config::load_run_config(learner::RunPaths(run_dir).config());
   if (!m.config.method().has_options()) throw std::runtime_error(run_dir + " is not an option-discovery run");
   const auto& oc = m.options();
   auto ckpt = learner::load_latest_checkpoint(checkpoint_dir, &m.checkpoint);

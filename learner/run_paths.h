@@ -1,0 +1,36 @@
+#pragma once
+// Where each file of a run directory is (docs/run_directory.md): the one
+// place that names them, for the learner that writes a run and the tools that
+// read one (tools/rundir.py is the same table for the scripts).
+#include <string>
+#include <utility>
+
+namespace irvic::learner {
+
+class RunPaths {
+ public:
+  explicit RunPaths(std::string root) : root_(std::move(root)) {}
+  const std::string& root() const { return root_; }
+
+  std::string config() const { return in("config.pbtxt"); }
+  std::string run_id() const { return in("run_id"); }
+  std::string lock() const { return in("learner.lock"); }
+  std::string endpoint() const { return in("endpoint"); }
+  std::string checkpoints() const { return in("checkpoints"); }
+  // The transfer artifact: the best checkpoint so far and artifact.json saying why.
+  std::string artifact() const { return in("artifact"); }
+  std::string artifact_description() const { return in("artifact/artifact.json"); }
+  std::string metrics_csv() const { return in("metrics.csv"); }
+  std::string metrics_jsonl() const { return in("metrics.jsonl"); }
+  std::string evaluation_csv() const { return in("evaluation.csv"); }
+  std::string evaluation_json() const { return in("evaluation.json"); }
+  // The one marker of a run that reached its step budget.
+  std::string done() const { return in("done.json"); }
+  std::string heatmap_json() const { return in("heatmap.json"); }
+
+ private:
+  std::string in(const char* name) const { return root_ + "/" + name; }
+  std::string root_;
+};
+
+}  // namespace irvic::learner

@@ -39,12 +39,23 @@ add_library(irvic_net STATIC net/context.cpp net/curve_keys.cpp net/handshake_mo
 target_include_directories(irvic_net PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(irvic_net PRIVATE cppzmq)
 
+# Each method folder lists its files in sources.cmake, by the library they
+# go into (method_list.h is the list of methods).
+foreach(list IRVIC_METHOD_CONFIG_SOURCES IRVIC_METHOD_FORWARD_SOURCES IRVIC_METHOD_ACTOR_SOURCES
+        IRVIC_METHOD_LEARNER_SOURCES)
+  set(${list} "")
+endforeach()
+file(GLOB IRVIC_METHOD_SOURCE_LISTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/methods/*/sources.cmake")
+foreach(method_sources ${IRVIC_METHOD_SOURCE_LISTS})
+  get_filename_component(method_dir "${method_sources}" DIRECTORY)
+  file(RELATIVE_PATH method_dir "${CMAKE_CURRENT_SOURCE_DIR}" "${method_dir}")
+  include("${method_sources}")
+endforeach()
+
 # The torch-free half of every method folder: its config validation.
 add_library(irvic_method_configs STATIC
   methods/method_configs.cpp
-  methods/goal/goal_config.cpp
-  methods/infobot/infobot_config.cpp
-  methods/options/options_config.cpp
+  ${IRVIC_METHOD_CONFIG_SOURCES}
 )
 target_link_libraries(irvic_method_configs PUBLIC irvic_env irvic_proto)
 
@@ -73,8 +84,9 @@ target_link_libraries(irvic_bonus PUBLIC irvic_env irvic_rollout irvic_proto)
 
 # The actors' forward passes in Eigen (torch-free): the layers, and each
 # method's actor network beside its torch module.
-add_library(irvic_inference STATIC inference/action_sampling.cpp inference/blas_threads.cpp inference/conv_trunk.cpp inference/layers.cpp methods/goal/goal_policy_forward.cpp
-  methods/infobot/infobot_forward.cpp methods/options/option_agent_forward.cpp)
+add_library(irvic_inference STATIC inference/action_sampling.cpp inference/blas_threads.cpp inference/conv_trunk.cpp inference/layers.cpp
+  ${IRVIC_METHOD_FORWARD_SOURCES}
+)
 target_link_libraries(irvic_inference PUBLIC irvic_env Eigen3::Eigen ${CMAKE_DL_LIBS} PRIVATE BLAS::BLAS)
 
 # The network pieces every method builds from (torch).
@@ -97,14 +109,7 @@ target_precompile_headers(irvic_models PRIVATE <torch/torch.h>)
 add_library(irvic_method_actors STATIC
   methods/method.cpp
   methods/registry.cpp
-  methods/goal/goal_actor_policy.cpp
-  methods/goal/goal_entry.cpp
-  methods/infobot/infobot_actor_policy.cpp
-  methods/infobot/infobot_bonus.cpp
-  methods/infobot/infobot_entry.cpp
-  methods/options/option_actor_policy.cpp
-  methods/options/option_bonus_models.cpp
-  methods/options/options_entry.cpp
+  ${IRVIC_METHOD_ACTOR_SOURCES}
 )
 target_link_libraries(irvic_method_actors PUBLIC irvic_inference irvic_config irvic_rollout irvic_bonus)
 
@@ -114,19 +119,7 @@ add_library(irvic_methods STATIC
   methods/a2c.cpp
   methods/learner_registry.cpp
   methods/goal/goal_a2c.cpp
-  methods/goal/goal_learner_entry.cpp
-  methods/goal/goal_policy_net.cpp
-  methods/infobot/infobot.cpp
-  methods/infobot/infobot_learner_entry.cpp
-  methods/infobot/infobot_net.cpp
-  methods/options/decoder_ensemble.cpp
-  methods/options/option_confusion.cpp
-  methods/options/option_discovery.cpp
-  methods/options/option_nets.cpp
-  methods/options/option_schedules.cpp
-  methods/options/options_learner_entry.cpp
-  methods/options/option_restarts.cpp
-  methods/options/random_network.cpp
+  ${IRVIC_METHOD_LEARNER_SOURCES}
 )
 target_link_libraries(irvic_methods PUBLIC irvic_models irvic_method_actors PRIVATE nlohmann_json::nlohmann_json)
 target_precompile_headers(irvic_methods PRIVATE <torch/torch.h>)

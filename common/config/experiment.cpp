@@ -9,6 +9,7 @@
 
 #include "common/config/run_config.h"
 #include "common/config/text_format.h"
+#include "common/methods/method_configs.h"
 
 namespace irvic::config {
 namespace {
@@ -142,11 +143,11 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       std::vector<std::string> ignored;  // its own problems are reported above
       const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
       if (!c) continue;
-      const bool infobot = m.bonus() == proto::BonusConfig::INFOBOT;
-      const bool fits = infobot ? c->method().has_infobot()
-                                : c->method().has_options() &&
-                                      (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
-                                          (m.bonus() == proto::BonusConfig::DIAYN);
+      // The bonus's source method, and for option discovery the objective the bonus names.
+      const bool fits = c->method().method_case() == methods::bonus_source_method(m.bonus()) &&
+                        (!c->method().has_options() ||
+                         (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
+                             (m.bonus() == proto::BonusConfig::DIAYN));
       if (!fits) {
         problems.push_back(where + ": encoder '" + on.encoder() + "' is not a " +
                            proto::BonusConfig::Kind_Name(m.bonus()) + " pretraining run");

@@ -202,13 +202,13 @@ void validate(const RunConfig& c) {
     store_host_port(dp.store_address());
     require(!dp.interface_address().empty(), "runtime.data_parallel.interface_address",
             "must name an address of this host that the other learners reach");
-    require(c.method().has_goal() || c.method().has_infobot(), "runtime.data_parallel.world_size",
+    require(methods::goal_driven(c), "runtime.data_parallel.world_size",
             "data-parallel learners train the goal A2C and InfoBot only: option discovery's curriculum and beta "
             "schedule read per-update statistics of one learner's batch; use world_size 1");
   }
   require(c.evaluation().episodes() >= 1 && c.evaluation().episodes() <= 4096, "evaluation.episodes",
           "must be in [1, 4096]");
-  require(c.evaluation().interval_env_steps() == 0 || c.method().has_goal() || c.method().has_infobot(),
+  require(c.evaluation().interval_env_steps() == 0 || methods::goal_driven(c),
           "evaluation.interval_env_steps", "held-out evaluation needs a goal-driven method (goal or infobot)");
 }
 

@@ -5,16 +5,10 @@
 namespace irvic::methods {
 
 const LearnerEntry& learner_entry(proto::MethodConfig::MethodCase method) {
-  switch (method) {
-    case proto::MethodConfig::kGoal:
-      return goal_learner_entry();
-    case proto::MethodConfig::kOptions:
-      return options_learner_entry();
-    case proto::MethodConfig::kInfobot:
-      return infobot_learner_entry();
-    case proto::MethodConfig::METHOD_NOT_SET:
-      break;
-  }
+#define IRVIC_LEARNER_CASE(method_case, name) \
+  if (method == proto::MethodConfig::method_case) return name##_learner_entry();
+  IRVIC_METHODS(IRVIC_LEARNER_CASE)
+#undef IRVIC_LEARNER_CASE
   throw std::invalid_argument("config field method: no method chosen");
 }
 

@@ -1,12 +1,13 @@
 #pragma once
-// The learner's side of the method registry (registry.h has the list and the
-// actor's side): the LearnerMethod each method trains with, and what its
+// The learner's side of the method registry (method_list.h has the list,
+// registry.h the actor's side): the LearnerMethod each method trains with, and what its
 // artifact's frozen model carries. Built with torch; actors never link it.
 #include <memory>
 #include <vector>
 
 #include "common/methods/learner_group.h"
 #include "common/methods/method.h"
+#include "common/methods/method_list.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::methods {
@@ -20,9 +21,9 @@ struct LearnerEntry {
   std::vector<NamedArray> (*frozen_state)(const proto::RunConfig& source, const MethodState& state);
 };
 
-const LearnerEntry& goal_learner_entry();
-const LearnerEntry& options_learner_entry();
-const LearnerEntry& infobot_learner_entry();
+#define IRVIC_DECLARE_LEARNER_ENTRY(method_case, name) const LearnerEntry& name##_learner_entry();
+IRVIC_METHODS(IRVIC_DECLARE_LEARNER_ENTRY)
+#undef IRVIC_DECLARE_LEARNER_ENTRY
 
 // The entry of `method`; throws std::invalid_argument for METHOD_NOT_SET.
 const LearnerEntry& learner_entry(proto::MethodConfig::MethodCase method);

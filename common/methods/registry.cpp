@@ -6,38 +6,16 @@
 namespace irvic::methods {
 
 const MethodEntry& method_entry(proto::MethodConfig::MethodCase method) {
-  switch (method) {
-    case proto::MethodConfig::kGoal:
-      return goal_entry();
-    case proto::MethodConfig::kOptions:
-      return options_entry();
-    case proto::MethodConfig::kInfobot:
-      return infobot_entry();
-    case proto::MethodConfig::METHOD_NOT_SET:
-      break;
-  }
+#define IRVIC_ENTRY_CASE(method_case, name) \
+  if (method == proto::MethodConfig::method_case) return name##_entry();
+  IRVIC_METHODS(IRVIC_ENTRY_CASE)
+#undef IRVIC_ENTRY_CASE
   throw std::invalid_argument("config field method: no method chosen");
 }
 
 std::unique_ptr<ActorPolicy> make_actor_policy(const proto::RunConfig& config, int num_envs, uint64_t seed,
                                                const bonus::FrozenModel* frozen) {
   return method_entry(config.method().method_case()).make_actor_policy(config, num_envs, seed, frozen);
-}
-
-proto::MethodConfig::MethodCase bonus_source_method(proto::BonusConfig::Kind kind) {
-  switch (kind) {
-    case proto::BonusConfig::IRVIC:
-    case proto::BonusConfig::DIAYN:
-    case proto::BonusConfig::RANDOM_NETWORK:
-      return proto::MethodConfig::kOptions;
-    case proto::BonusConfig::INFOBOT:
-      return proto::MethodConfig::kInfobot;
-    case proto::BonusConfig::NONE:
-    case proto::BonusConfig::COUNT:
-    case proto::BonusConfig::HEURISTIC:
-      break;
-  }
-  return proto::MethodConfig::METHOD_NOT_SET;
 }
 
 std::unique_ptr<bonus::StateBonusModel> make_state_bonus_model(const proto::BonusConfig& config,

@@ -1,15 +1,9 @@
 #pragma once
-// The method registry: the only list of the methods. Each folder under
-// common/methods/ (goal/, options/, infobot/) defines two entries: what an
-// actor builds, torch-free, in <folder>/<name>_entry.cpp (here), and what a
-// learner builds, in <folder>/<name>_learner_entry.cpp (learner_registry.h).
-// Its torch-free config validation is beside them (<folder>/<name>_config.cpp,
-// declared in method_configs.h and dispatched by validate_method_config).
-// Adding a method: a oneof case in proto/irvic/config.proto, a folder with its
-// networks, actor policy, learner, validation and entries, the entries'
-// declarations and a case in method_entry and learner_entry (docs/adding_things.md,
-// "A method"). The bonus models stay in namespace irvic::bonus,
-// wherever their folder.
+// The actor's side of the method registry (the list is method_list.h): what
+// an actor builds for each method, torch-free, from the method folder's
+// NAME_entry.cpp; learner_registry.h has the learner's side and
+// method_configs.h the config checks. The bonus models stay in namespace
+// irvic::bonus, wherever their folder.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -18,6 +12,8 @@
 #include "common/bonus/state_bonus.h"
 #include "common/env/encoding.h"
 #include "common/methods/method.h"
+#include "common/methods/method_configs.h"
+#include "common/methods/method_list.h"
 #include "irvic/config.pb.h"
 
 namespace irvic::methods {
@@ -38,17 +34,12 @@ struct MethodEntry {
                                                               const env::ObservationLayout& layout);
 };
 
-const MethodEntry& goal_entry();
-const MethodEntry& options_entry();
-const MethodEntry& infobot_entry();
+#define IRVIC_DECLARE_ENTRY(method_case, name) const MethodEntry& name##_entry();
+IRVIC_METHODS(IRVIC_DECLARE_ENTRY)
+#undef IRVIC_DECLARE_ENTRY
 
 // The entry of `method`; throws std::invalid_argument for METHOD_NOT_SET.
 const MethodEntry& method_entry(proto::MethodConfig::MethodCase method);
-
-// The method whose pretrained model a bonus kind reads (IRVIC, DIAYN and
-// RANDOM_NETWORK: options; INFOBOT: infobot); METHOD_NOT_SET for the kinds
-// without a model (NONE, COUNT, HEURISTIC).
-proto::MethodConfig::MethodCase bonus_source_method(proto::BonusConfig::Kind kind);
 
 // b(s) of config.kind() from the frozen model the learner served; nullptr for
 // the kinds without one.

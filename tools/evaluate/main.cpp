@@ -20,6 +20,7 @@
 
 #include "common/config/run_config.h"
 #include "common/methods/learner_registry.h"
+#include "common/methods/method_configs.h"
 #include "common/models/threads.h"
 #include "learner/checkpoints.h"
 #include "learner/evaluator.h"
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
   try {
     const learner::RunPaths paths(run_dir);
     auto cfg = config::load_run_config(paths.config());
-    if (!cfg.method().has_goal() && !cfg.method().has_infobot())
+    if (!methods::goal_driven(cfg))
       throw std::runtime_error(run_dir + " is not a goal-driven run (transfer or InfoBot): nothing to evaluate");
     env::LayoutChoice layouts;
     std::string layouts_name = split_name;

@@ -7,6 +7,8 @@ namespace irvic::methods {
 
 using config::require;
 
+namespace {
+
 void validate_goal_config(const proto::RunConfig& c) {
   require(c.method().goal().hidden() > 0, "method.goal.hidden", "must be positive");
   require(std::isfinite(c.method().goal().reward_scale()), "method.goal.reward_scale", "must be finite");
@@ -23,6 +25,13 @@ void validate_goal_config(const proto::RunConfig& c) {
           "must be in [1, 32]");
   require(b.random_hidden() > 0 && b.random_z_dim() > 0, "method.goal.bonus.random_hidden",
           "random_hidden and random_z_dim must be positive");
+}
+
+}  // namespace
+
+const MethodConfigEntry& goal_config_entry() {
+  static const MethodConfigEntry entry{validate_goal_config, true, {}};
+  return entry;
 }
 
 }  // namespace irvic::methods

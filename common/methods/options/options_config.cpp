@@ -7,6 +7,8 @@ namespace irvic::methods {
 
 using config::require;
 
+namespace {
+
 void validate_options_config(const proto::RunConfig& c) {
   const auto& o = c.method().options();
   require(o.hidden() > 0, "method.options.hidden", "must be positive");
@@ -70,6 +72,13 @@ void validate_options_config(const proto::RunConfig& c) {
   require(!c.env().goal(), "env.goal", "option discovery runs without a goal (env.goal = false)");
   require(c.env().max_steps() == c.a2c().rollout_steps(), "a2c.rollout_steps",
           "must equal env.max_steps: a rollout is one option episode of H steps");
+}
+
+}  // namespace
+
+const MethodConfigEntry& options_config_entry() {
+  static const MethodConfigEntry entry{validate_options_config, false, {proto::BonusConfig::IRVIC, proto::BonusConfig::DIAYN, proto::BonusConfig::RANDOM_NETWORK}};
+  return entry;
 }
 
 }  // namespace irvic::methods

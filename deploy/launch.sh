@@ -47,7 +47,10 @@ fi
 if [ -z "$run_dir" ]; then
   run_dir="$root/runs/$(basename "$config" .pbtxt)-$(date +%Y%m%d-%H%M%S)"
 fi
-mkdir -p "$run_dir/actors"
+source "$root/tools/rundir.sh"
+endpoint_file="$(run_file "$run_dir" endpoint)" learner_log="$(run_file "$run_dir" learner_log)"
+actor_logs="$(run_file "$run_dir" actor_logs)" metrics_csv="$(run_file "$run_dir" metrics_csv)"
+mkdir -p "$actor_logs"
 
 actor_nodes=()
 if [ "$slurm" = 1 ]; then
@@ -63,14 +66,14 @@ if [ "$slurm" = 1 ]; then
     address="$(bash "$root/deploy/node_address.sh" "${nodes[0]}")" || exit 2
     url="tcp://$address:*"
   fi
-  [ -n "$curve_dir" ] || curve_dir="$run_dir/keys"
+  [ -n "$curve_dir" ] || curve_dir="$(run_file "$run_dir" keys)"
   echo "launch: SLURM job $SLURM_JOB_ID: learner on ${nodes[0]}, actors on ${actor_nodes[*]}"
 fi
 # Requests wait for all N actors, so that (with max_policy_lag 0) a run is
 # reproducible from its seed; a later --set runtime.min_actors=... overrides.
 sets=(--set "runtime.min_actors=$actors" "${sets[@]}")
 [ -n "$url" ] && sets+=(--set "runtime.learner_url=$url")
-rm -f "$run_dir/endpoint"
+rm -f "$endpoint_file"
 
 learner_auth=() actor_auth=()
 if [ -n "$curve_dir" ]; then
@@ -86,7 +89,7 @@ fi
 
 echo "launch: run dir $run_dir"
 "$bin/irvic-learner" --config "$config" --run-dir "$run_dir" "${sets[@]}" "${learner_auth[@]}" \
-  > >(tee -a "$run_dir/learner.log") 2> >(tee -a "$run_dir/learner.log" >&2) &
+  > >(tee -a "$learner_log") 2> >(tee -a "$learner_log" >&2) &
 learner=$!
 
 stop_all() {
@@ -107,18 +110,18 @@ trap on_interrupt INT TERM
 # learner binds only once every rank has joined, which may take a while (it
 # gives up by itself after runtime.data_parallel.timeout_s).
 waited=0
-while [ ! -s "$run_dir/endpoint" ] && kill -0 "$learner" 2>/dev/null; do
+while [ ! -s "$endpoint_file" ] && kill -0 "$learner" 2>/dev/null; do
   sleep 0.1
   waited=$((waited + 1))
   [ $((waited % 300)) -eq 0 ] && echo "launch: still waiting for the learner to bind ($((waited / 10)) s; a data-parallel learner waits for its other ranks)" >&2
 done
-if [ ! -s "$run_dir/endpoint" ]; then
+if [ ! -s "$endpoint_file" ]; then
   wait "$learner"; rc=$?
   echo "launch: the learner failed to start (exit $rc); its log ends with:" >&2
-  tail -n 5 "$run_dir/learner.log" >&2
+  tail -n 5 "$learner_log" >&2
   exit $(( rc == 0 ? 1 : rc ))
 fi
-endpoint="$(head -n 1 "$run_dir/endpoint")"
+endpoint="$(head -n 1 "$endpoint_file")"
 echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${actor_auth[*]}"
 
 actor_pids=() actor_log_bytes=() actor_started_s=() quick_failures=() actors_given_up=0 no_actors_left=0
@@ -128,19 +131,19 @@ start_actor() {
     on_node=(srun --nodes=1 --ntasks=1 --overlap --kill-on-bad-exit=0 --job-name="irvic-actor-$1"
              --nodelist="${actor_nodes[$(($1 % ${#actor_nodes[@]}))]}")
   fi
-  actor_log_bytes[$1]=$(wc -c < "$run_dir/actors/actor-$1.log" 2>/dev/null || echo 0)
+  actor_log_bytes[$1]=$(wc -c < "$actor_logs/actor-$1.log" 2>/dev/null || echo 0)
   "${on_node[@]}" "$bin/irvic-actor" --learner "$endpoint" --actor-id "$1" "${actor_auth[@]}" \
-    >> "$run_dir/actors/actor-$1.log" 2>&1 &
+    >> "$actor_logs/actor-$1.log" 2>&1 &
   actor_pids[$1]=$!
   actor_started_s[$1]=$SECONDS
 }
 joined_since_start() {  # actor number: did this incarnation join the run (its log says so)?
   # Not a pipe: grep -q stops at the first match and tail's SIGPIPE would fail it under pipefail.
-  grep -qF ": joined run " < <(tail -c +$((actor_log_bytes[$1] + 1)) "$run_dir/actors/actor-$1.log" 2>/dev/null)
+  grep -qF ": joined run " < <(tail -c +$((actor_log_bytes[$1] + 1)) "$actor_logs/actor-$1.log" 2>/dev/null)
 }
 give_up_actor() {  # actor number, why
   echo "launch: actor $1 $2; not restarting it. Its log ends with:" >&2
-  tail -n 3 "$run_dir/actors/actor-$1.log" >&2
+  tail -n 3 "$actor_logs/actor-$1.log" >&2
   actor_pids[$1]=""
   actors_given_up=$((actors_given_up + 1))
   if [ "$actors_given_up" -ge "$actors" ] && [ "$no_actors_left" = 0 ]; then
@@ -189,16 +192,16 @@ wait "$learner"; rc=$?
 stop_all
 if [ "$rc" -ne 0 ] && [ "$interrupted" = 0 ]; then
   echo "launch: the learner failed (exit $rc); its log ends with:" >&2
-  tail -n 5 "$run_dir/learner.log" >&2
+  tail -n 5 "$learner_log" >&2
   exit "$rc"
 fi
 [ "$interrupted" = 1 ] && exit 130
 if [ "$no_actors_left" = 1 ]; then
-  echo "launch: stopped with no actor left (see the actors' logs above and in $run_dir/actors/)" >&2
+  echo "launch: stopped with no actor left (see the actors' logs above and in $actor_logs/)" >&2
   exit 3
 fi
-if [ -f "$run_dir/metrics.csv" ]; then
-  echo "launch: done; metrics in $run_dir/metrics.csv"
+if [ -f "$metrics_csv" ]; then
+  echo "launch: done; metrics in $metrics_csv"
 else
   echo "launch: done; this learner writes no metrics (a data-parallel rank other than 0: see rank 0's run dir)"
 fi

@@ -12,6 +12,7 @@ bash deploy/build.sh
 config=configs/irvic_fourrooms.pbtxt
 # The verdict of a run that found the doorways: the last line says whether this one did.
 source tools/option_verdict.sh
+source tools/rundir.sh
 expect=("${option_verdict[@]}")
 if [ "${1:-}" = "--config" ]; then config="$2"; expect=(); shift 2; fi
 run_dir="runs/quickstart-$(date +%Y%m%d-%H%M%S)"
@@ -21,11 +22,12 @@ fi
 build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \
   --set runtime.learner_url=inproc://quickstart --set runtime.min_actors=2 --set runtime.progress_interval_s=5 \
   --embedded-actors 2 "$@"
-build/bin/irvic-heatmap --run-dir "$run_dir" "${expect[@]}" | tee "$run_dir/heatmap.txt"
-/usr/bin/python3 tools/plot_heatmap.py "$run_dir/heatmap.json" "$run_dir/heatmap.png"
-echo "quickstart: heatmap in $run_dir/heatmap.png; metrics in $run_dir/metrics.csv; transfer artifact in $run_dir/artifact"
+heatmap_png="$(run_file "$run_dir" heatmap_png)" verdict_file="$(run_file "$run_dir" heatmap_txt)"
+build/bin/irvic-heatmap --run-dir "$run_dir" "${expect[@]}" | tee "$verdict_file"
+/usr/bin/python3 tools/plot_heatmap.py "$(run_file "$run_dir" heatmap_json)" "$heatmap_png"
+echo "quickstart: heatmap in $heatmap_png; metrics in $(run_file "$run_dir" metrics_csv); transfer artifact in $(run_file "$run_dir" artifact)"
 if [ ${#expect[@]} -gt 0 ]; then
-  verdict=$(tail -n 1 "$run_dir/heatmap.txt")
+  verdict=$(tail -n 1 "$verdict_file")
   case "$verdict" in
     "in the expected range"*) echo "quickstart: the run found the doorways: $verdict" ;;
     *) echo "quickstart: the run did not find the doorways: $verdict; the committed config landed 9 of 20 confirmatory seeds (README, results/log.md \"Confirmatory seeds\"): try another seed: deploy/quickstart.sh --set seed=N" ;;

@@ -1,5 +1,5 @@
 #pragma once
-// Where each file of a run directory is (docs/run_directory.md): the one
+// Where each file of a run directory is (docs/protocol.md, "Run directory"): the one
 // place that names them, for the learner that writes a run and the tools that
 // read one (tools/rundir.py is the same table for the scripts).
 #include <string>

@@ -10,9 +10,11 @@ import os
 import statistics
 import sys
 
+import rundir
+
 
 def summarize(run_dir):
-    rows = [r for r in csv.DictReader(open(os.path.join(run_dir, 'metrics.csv'))) if r['success_rate'] != '']
+    rows = [r for r in rundir.metrics_csv_rows(run_dir) if r['success_rate'] != '']
     success = [float(r['success_rate']) for r in rows]
     steps = [float(r['env_steps']) for r in rows]
     held = next((steps[i] for i in range(50, len(success)) if sum(success[i - 50:i]) / 50 >= 0.95), None)

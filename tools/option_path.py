@@ -15,15 +15,16 @@ import lzma
 import os
 import sys
 
+import rundir
+
 
 def metrics_rows(path):
     if os.path.isdir(path):
-        for name in ("metrics.jsonl", "metrics.jsonl.xz"):
-            if os.path.exists(os.path.join(path, name)):
-                path = os.path.join(path, name)
-                break
-        else:
-            sys.exit(f"option_path: no metrics.jsonl(.xz) in {path}")
+        try:
+            yield from rundir.metrics_rows(path)
+        except FileNotFoundError as e:
+            sys.exit(f"option_path: {e}")
+        return
     opener = lzma.open if path.endswith(".xz") else open
     with opener(path, "rt") as f:
         for line in f:

@@ -10,10 +10,11 @@ which K grew.
     tools/plot_confusion.py RUN_DIR OUT.png [--panels N]
 """
 import argparse
-import json
 import math
 import os
 import re
+
+import rundir
 
 import matplotlib
 
@@ -27,27 +28,23 @@ def read_reports(run_dir):
     """[(update, K, matrix rows)], and the updates where options moved and K grew."""
     reports, moves, growths = [], [], []
     last_k = None
-    with open(os.path.join(run_dir, "metrics.jsonl")) as f:
-        for line in f:
-            if not line.endswith("\n"):
-                break  # a line cut short by a crash
-            row = json.loads(line)
-            update = row["version"]
-            if row.get("option_moved") is not None:
-                moves.append(update)
-            k = row.get("K")
-            if last_k is not None and k != last_k:
-                growths.append(update)
-            last_k = k
-            cells = {}
-            for key, value in row.items():
-                m = KEY.match(key)
-                if m:
-                    cells[(int(m.group(1)), int(m.group(2)))] = math.nan if value is None else value
-            if not cells:
-                continue
-            n = max(i for i, _ in cells) + 1
-            reports.append((update, n, [[cells.get((i, j), math.nan) for j in range(n)] for i in range(n)]))
+    for row in rundir.metrics_rows(run_dir):
+        update = row["version"]
+        if row.get("option_moved") is not None:
+            moves.append(update)
+        k = row.get("K")
+        if last_k is not None and k != last_k:
+            growths.append(update)
+        last_k = k
+        cells = {}
+        for key, value in row.items():
+            m = KEY.match(key)
+            if m:
+                cells[(int(m.group(1)), int(m.group(2)))] = math.nan if value is None else value
+        if not cells:
+            continue
+        n = max(i for i, _ in cells) + 1
+        reports.append((update, n, [[cells.get((i, j), math.nan) for j in range(n)] for i in range(n)]))
     return reports, moves, growths
 
 
@@ -59,7 +56,7 @@ def main():
     args = parser.parse_args()
     reports, moves, growths = read_reports(args.run_dir)
     if not reports:
-        raise SystemExit(f"{args.run_dir}/metrics.jsonl has no confusion reports (a run from before they were kept?)")
+        raise SystemExit(f"{rundir.path(args.run_dir, 'metrics_jsonl')} has no confusion reports (a run from before they were kept?)")
     panels = min(args.panels, len(reports))
     picks = [reports[round(i * (len(reports) - 1) / max(1, panels - 1))] for i in range(panels)]
     fig = plt.figure(figsize=(2.6 * panels, 6.2))

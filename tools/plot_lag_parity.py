@@ -14,6 +14,8 @@ import os
 import statistics
 import sys
 
+import rundir
+
 import matplotlib
 
 matplotlib.use('Agg')
@@ -26,9 +28,9 @@ GRID_POINTS = 200
 
 
 def curve(run_dir, metric):
-    rows = [r for r in csv.DictReader(open(os.path.join(run_dir, 'metrics.csv'))) if r.get(metric) not in (None, '')]
+    rows = [r for r in rundir.metrics_csv_rows(run_dir) if r.get(metric) not in (None, '')]
     if not rows:
-        sys.exit(f'{run_dir}/metrics.csv has no column {metric!r} with values')
+        sys.exit(f'{rundir.path(run_dir, "metrics_csv")} has no column {metric!r} with values')
     steps = [float(r['env_steps']) for r in rows]
     return steps, smooth([float(r[metric]) for r in rows], SMOOTH_UPDATES)
 
@@ -51,7 +53,7 @@ def main():
         title, metric = parts[0], parts[1]
         for colour, spec in zip(plt.rcParams['axes.prop_cycle'].by_key()['color'], parts[2:]):
             label, pattern = spec.split('=', 1)
-            runs = sorted(d for d in glob.glob(pattern) if os.path.isfile(os.path.join(d, 'metrics.csv')))
+            runs = sorted(d for d in glob.glob(pattern) if rundir.exists(d, 'metrics_csv'))
             if not runs:
                 sys.exit(f'--panel {title!r}: no run dir with a metrics.csv matches {pattern!r}')
             curves = [curve(d, metric) for d in runs]

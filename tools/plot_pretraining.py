@@ -9,6 +9,8 @@ import math
 import os
 import sys
 
+import rundir
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -16,8 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read(run_dir):
-    with open(os.path.join(run_dir, "metrics.csv")) as f:
-        rows = list(csv.DictReader(f))
+    rows = rundir.metrics_csv_rows(run_dir)
     def col(name):
         return [float(r[name]) if r.get(name) not in (None, "") else math.nan for r in rows]
     return col("env_steps"), col("empowerment"), col("log_K"), col("K")

@@ -26,6 +26,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import run_transfer as rt  # noqa: E402
+import rundir  # noqa: E402
 
 # Our earlier N3S4 / N5S4 side of D4.
 OURS_SMALL_ENVS_D4 = ["a2c.entropy_reward_alpha=3e-3", "a2c.entropy_loss_coef=0.01", "a2c.batch_envs=16",
@@ -119,14 +120,14 @@ def collect(root, env, method, names, seeds):
             d = rt.result_dir(job(root, env, method, row, s))
             if not d:
                 continue
-            with open(os.path.join(d, "evaluation.json")) as f:
+            with open(rundir.path(d, "evaluation_json")) as f:
                 e = json.load(f)
             best = e.get("best", e["final"])
             hist = rt.validation_successes(d)
             after, dips = rt.dips_after_solving(hist)
             wall = math.nan
-            if os.path.exists(os.path.join(d, "wall_s")):
-                with open(os.path.join(d, "wall_s")) as f:
+            if rundir.exists(d, "wall_s"):
+                with open(rundir.path(d, "wall_s")) as f:
                     wall = float(f.read())
             out.append({"row": row, "seed": s,
                         "best_validation_test_success": best["test"]["success_rate"],

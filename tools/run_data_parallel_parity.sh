@@ -10,9 +10,10 @@
 #       --set runtime.total_env_steps=800000
 # Run dirs: OUT_DIR/one-learner-sS, OUT_DIR/ranks/two-learners-sS/rank-{0,1}
 # and OUT_DIR/two-learners-sS, a link to rank 0's (the one with the metrics). A run that finished
-# before (done.json) is kept. IRVIC_BIN picks another build.
+# before (tools/rundir.py finished) is kept. IRVIC_BIN picks another build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source tools/rundir.sh
 if [ $# -lt 3 ]; then
   echo "usage: tools/run_data_parallel_parity.sh OUT_DIR CONFIG \"SEEDS\" [--set key=value ...]" >&2
   exit 2
@@ -24,13 +25,13 @@ port=5900
 for seed in $seeds; do
   dir="$out/one-learner-s$seed"
   port=$((port + 8))
-  if [ ! -f "$dir/done.json" ]; then
+  if ! run_finished "$dir"; then
     rm -rf "$dir"
     bash deploy/launch.sh "$config" --actors 2 --run-dir "$dir" --url "tcp://127.0.0.1:$port" \
       --set "seed=$seed" "$@" > "$dir.log" 2>&1 || { echo "one learner, seed $seed: failed, see $dir.log" >&2; exit 1; }
   fi
   dir="$out/two-learners-s$seed"
-  [ -f "$dir/done.json" ] && continue
+  run_finished "$dir" && continue
   rm -rf "$dir" "$out/ranks/two-learners-s$seed"
   bash deploy/launch_data_parallel.sh "$config" --learners 2 --actors 1 --run-dir "$out/ranks/two-learners-s$seed" \
     --port "$((port + 2))" --set "seed=$seed" "$@" > "$dir.log" 2>&1 ||

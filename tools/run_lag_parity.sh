@@ -7,9 +7,10 @@
 #   tools/run_lag_parity.sh runs/lag-parity/n2s4 configs/goal_multiroom_n2s4.pbtxt "2 3 4 5 6" \
 #       --set runtime.total_env_steps=800000
 # Variants: lag0 (TRUNCATED_IS, the default), lag1-vtrace, lag1-is. A run
-# that finished before (done.json) is kept. IRVIC_BIN picks another build.
+# that finished before (tools/rundir.py finished) is kept. IRVIC_BIN picks another build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source tools/rundir.sh
 if [ $# -lt 3 ]; then
   echo "usage: tools/run_lag_parity.sh OUT_DIR CONFIG \"SEEDS\" [--set key=value ...]" >&2
   exit 2
@@ -22,7 +23,7 @@ for seed in $seeds; do
   for variant in lag0 lag1-vtrace lag1-is; do
     dir="$out/$variant-s$seed"
     port=$((port + 2))
-    [ -f "$dir/done.json" ] && continue
+    run_finished "$dir" && continue
     rm -rf "$dir"
     case "$variant" in
       lag0) extra=(--set runtime.max_policy_lag=0) ;;

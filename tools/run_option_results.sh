@@ -12,6 +12,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
+source tools/rundir.sh
 out="${1:-runs/options}"
 shift || true
 only=("$@")
@@ -28,8 +29,7 @@ for entry in "${entries[@]}"; do
   extra=()
   for s in $sets; do extra+=(--set "$s"); done
   dir="$out/$name"
-  # done.json marks a finished run (runs from before it: the log's last words).
-  if [ -f "$dir/done.json" ] || grep -q "the step budget is reached" "$dir/learner.log" 2>/dev/null; then
+  if run_finished "$dir"; then
     echo "== $name: done before, skipped"
   else
     echo "== $name: training ($config ${extra[*]})"
@@ -37,12 +37,12 @@ for entry in "${entries[@]}"; do
     "$bin/irvic-learner" --config "$config" --run-dir "$dir" --embedded-actors 2 \
       --set "runtime.learner_url=inproc://$name" --set runtime.min_actors=2 --quiet "${extra[@]}" \
       >> "$dir.log" 2>&1 || { echo "$name failed, see $dir.log"; exit 1; }
-    cp "$dir.log" "$dir/learner.log"
+    cp "$dir.log" "$(run_file "$dir" learner_log)"
     echo "   $(( $(date +%s) - start )) s"
   fi
   [ "$heatmap_episodes" -lt 0 ] && continue  # no options to map (InfoBot)
   episodes=()
   [ "$heatmap_episodes" -gt 0 ] && episodes=(--episodes "$heatmap_episodes")
   "$bin/irvic-heatmap" --run-dir "$dir" "${episodes[@]}"
-  /usr/bin/python3 tools/plot_heatmap.py "$dir/heatmap.json" "results/heatmaps/$name.png"
+  /usr/bin/python3 tools/plot_heatmap.py "$(run_file "$dir" heatmap_json)" "results/heatmaps/$name.png"
 done

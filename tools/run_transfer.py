@@ -39,6 +39,8 @@ import subprocess
 import sys
 import time
 
+import rundir
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # The experiments are data: configs/experiments/paper.pbtxt holds the envs
@@ -90,13 +92,12 @@ BETA_SWEEP = _EXPERIMENT.get("beta_sweep")
 # runs/), committed, so that a later session or machine skips the job and the
 # tables still count it when runs/ is gone.
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
-ARCHIVED_FILES = ("done.json", "evaluation.json", "evaluation.csv", "wall_s", "config.pbtxt", "cpu")
+ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu")  # rundir names
 
 
 def finished(d):
-    """Whether run dir d reached its step budget: the learner's done.json (jobs
-    archived before it existed: their evaluation.json, written at the end too)."""
-    return os.path.exists(os.path.join(d, "done.json")) or os.path.exists(os.path.join(d, "evaluation.json"))
+    """Whether run dir d reached its step budget (its done.json)."""
+    return rundir.finished(d)
 
 
 def cpu_model():
@@ -110,7 +111,7 @@ def cpu_model():
 
 def job_cpu(d):
     """The CPU a finished job ran on, or "not recorded" for jobs that predate the record."""
-    path = os.path.join(d, "cpu")
+    path = rundir.path(d, "cpu")
     if not os.path.exists(path):
         return "not recorded"
     with open(path) as f:
@@ -144,8 +145,8 @@ def archive(d):
         return
     os.makedirs(a, exist_ok=True)
     for name in ARCHIVED_FILES:
-        if os.path.exists(os.path.join(d, name)):
-            shutil.copyfile(os.path.join(d, name), os.path.join(a, name))
+        if rundir.exists(d, name):
+            shutil.copyfile(rundir.path(d, name), rundir.path(a, name))
 
 
 def job_dir(root, env, method, seed):
@@ -175,19 +176,16 @@ ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
 
 
 def pretraining_finished(d):
-    """A pretraining run that reached its budget: done.json (runs from before it: the log's last words)."""
-    if os.path.exists(os.path.join(d, "done.json")):
-        return True
-    log = os.path.join(d, "learner.log")
-    return os.path.exists(log) and "the step budget is reached" in open(log, errors="replace").read()
+    """A pretraining run that reached its budget (its done.json; older runs: tools/rundir.py migrate)."""
+    return rundir.finished(d)
 
 
 def encoder_run(name):
     """The finished pretraining run dir serving as encoder NAME (runs/options, else its archive), or None."""
     run, kept = os.path.join(ROOT, "runs/options", name), os.path.join(ENCODER_ARCHIVE, name)
-    if pretraining_finished(run) and os.path.exists(os.path.join(run, "artifact", "artifact.json")):
+    if pretraining_finished(run) and rundir.exists(run, "artifact_description"):
         return run
-    if os.path.exists(os.path.join(kept, "artifact", "artifact.json")):  # archived only when finished
+    if rundir.exists(kept, "artifact_description"):  # archived only when finished
         return kept
     return None
 
@@ -195,14 +193,13 @@ def encoder_run(name):
 def archive_encoder(name):
     """Copies runs/options/NAME's config and artifact to results/encoders/NAME unless already there."""
     src, dst = os.path.join(ROOT, "runs/options", name), os.path.join(ENCODER_ARCHIVE, name)
-    if os.path.exists(os.path.join(dst, "artifact", "artifact.json")) or not pretraining_finished(src):
+    if rundir.exists(dst, "artifact_description") or not pretraining_finished(src):
         return
     os.makedirs(dst, exist_ok=True)
-    shutil.copyfile(os.path.join(src, "config.pbtxt"), os.path.join(dst, "config.pbtxt"))
-    if os.path.exists(os.path.join(src, "done.json")):
-        shutil.copyfile(os.path.join(src, "done.json"), os.path.join(dst, "done.json"))
-    shutil.copytree(os.path.join(src, "artifact"), os.path.join(dst, "artifact"))
-    with open(os.path.join(dst, "cpu"), "w") as f:
+    for name in ("config", "done"):
+        shutil.copyfile(rundir.path(src, name), rundir.path(dst, name))
+    shutil.copytree(rundir.path(src, "artifact"), rundir.path(dst, "artifact"))
+    with open(rundir.path(dst, "cpu"), "w") as f:
         f.write(cpu_model() + "\n")
 
 
@@ -294,19 +291,19 @@ def run_job(root, env, method, seed, scale, overrides, encoder=None, d=None):
                                f"{encoder} (tools/run_transfer.py does it first for the table's methods)")
         sets.append(f"method.goal.bonus.pretrained_run={run}")
     os.makedirs(d, exist_ok=True)
-    with open(os.path.join(d, "cpu"), "w") as f:
+    with open(rundir.path(d, "cpu"), "w") as f:
         f.write(cpu_model() + "\n")
     cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, config), "--actors", "2", "--run-dir", d,
            "--url", "tcp://127.0.0.1:*"]
     for s in sets:
         cmd += ["--set", s]
     start = time.time()
-    with open(os.path.join(d, "launch.log"), "a") as log:
+    with open(rundir.path(d, "launch_log"), "a") as log:
         rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
     wall = time.time() - start
     if rc != 0 or not finished(d):
-        raise RuntimeError(f"{d} failed (exit {rc}); see {d}/launch.log and {d}/learner.log")
-    with open(os.path.join(d, "wall_s"), "w") as f:
+        raise RuntimeError(f"{d} failed (exit {rc}); see {rundir.path(d, 'launch_log')} and {rundir.path(d, 'learner_log')}")
+    with open(rundir.path(d, "wall_s"), "w") as f:
         f.write(f"{wall:.1f}\n")
     archive(d)
     return d, "ran", wall
@@ -329,7 +326,7 @@ def final_test_rooms_reached(d, e):
     the run dir."""
     if "rooms_reached" in e["final"]["test"]:
         return e["final"]["test"]["rooms_reached"]
-    cache = os.path.join(d, "final_test_rooms_reached")
+    cache = rundir.path(d, "final_test_rooms_reached")
     if not os.path.exists(cache):
         out = subprocess.run([os.path.join(ROOT, "build/bin/irvic-evaluate"), "--run-dir", d], check=True,
                              capture_output=True, text=True).stdout
@@ -348,11 +345,11 @@ def collect(root, envs, methods, seeds):
                 d = result_dir(job_dir(root, env, method, seed))
                 if not d:
                     continue
-                with open(os.path.join(d, "evaluation.json")) as f:
+                with open(rundir.path(d, "evaluation_json")) as f:
                     e = json.load(f)
                 wall = math.nan
-                if os.path.exists(os.path.join(d, "wall_s")):
-                    with open(os.path.join(d, "wall_s")) as f:
+                if rundir.exists(d, "wall_s"):
+                    with open(rundir.path(d, "wall_s")) as f:
                         wall = float(f.read())
                 best = e.get("best", e["final"])
                 hist = validation_successes(d)
@@ -374,7 +371,7 @@ def collect(root, envs, methods, seeds):
 def validation_successes(d):
     """[(env steps, success)] of a job's validation evaluations, in order."""
     out = []
-    with open(os.path.join(d, "evaluation.csv")) as f:
+    with open(rundir.path(d, "evaluation_csv")) as f:
         for r in csv.DictReader(f):
             if r["split"] == "validation":
                 out.append((int(r["env_steps"]), float(r["success_rate"])))
@@ -518,7 +515,7 @@ def plot_curves(root, envs, methods, seeds, results):
 
 def sweep_point(d):
     """(final validation success, test success of the best-by-validation parameters) of a finished job."""
-    with open(os.path.join(d, "evaluation.json")) as f:
+    with open(rundir.path(d, "evaluation_json")) as f:
         e = json.load(f)
     return validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
 

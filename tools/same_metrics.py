@@ -10,8 +10,9 @@ change meant to move them). The runs must be deterministic: embedded actors,
 runtime.max_policy_lag=0 (deploy/quickstart.sh and the transfer configs).
 """
 import csv
-import os
 import sys
+
+import rundir
 
 # Wall-clock measures, and what depends on when actors joined.
 TIMING = {"elapsed_s", "steps_per_s", "wait_ms", "update_ms", "steps_per_s_10s", "actors"}
@@ -23,7 +24,7 @@ def rows(path):
 
 
 def compare(a, b, name, ignored=()):
-    ra, rb = rows(os.path.join(a, name)), rows(os.path.join(b, name))
+    ra, rb = rows(rundir.path(a, name)), rows(rundir.path(b, name))
     if len(ra) != len(rb):
         sys.exit(f"{name}: {len(ra)} rows in {a}, {len(rb)} in {b}")
     cols = [c for c in ra[0] if c not in TIMING and c not in ignored] if ra else []
@@ -46,9 +47,9 @@ def main():
     if len(args) != 2:
         sys.exit(__doc__)
     a, b = args
-    compare(a, b, "metrics.csv", ignored)
-    if os.path.exists(os.path.join(a, "evaluation.csv")) or os.path.exists(os.path.join(b, "evaluation.csv")):
-        compare(a, b, "evaluation.csv")
+    compare(a, b, "metrics_csv", ignored)
+    if rundir.exists(a, "evaluation_csv") or rundir.exists(b, "evaluation_csv"):
+        compare(a, b, "evaluation_csv")
 
 
 if __name__ == "__main__":

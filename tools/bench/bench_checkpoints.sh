@@ -9,6 +9,7 @@
 # its end, over the learner's elapsed time in between (metrics.csv).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$root/tools/rundir.sh"
 bin="${IRVIC_BIN:-$root/build/bin}"
 rounds=5 steps="" json=0 configs=()
 while [ $# -gt 0 ]; do
@@ -26,7 +27,7 @@ rate() {  # updates/s between 20% of the run's env steps and its end
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     { v[NR] = $col["version"]; s[NR] = $col["env_steps"]; t[NR] = $col["elapsed_s"]; n = NR }
     END { from = s[n] / 5; for (i = 2; i <= n; i++) if (s[i] >= from) { k = i; break }
-          printf "%.3f", (v[n] - v[k]) / (t[n] - t[k]) }' "$1/metrics.csv"
+          printf "%.3f", (v[n] - v[k]) / (t[n] - t[k]) }' "$(run_file "$1" metrics_csv)"
 }
 out=()
 for config in "${configs[@]}"; do

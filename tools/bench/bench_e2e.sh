@@ -12,6 +12,7 @@
 # steps, which host load moves less than the rate.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$root/tools/rundir.sh"
 json=0 steps=600000 actors_list="1 2 4" learners=1 scheme=tcp curve=0 config="$root/configs/goal_multiroom_n2s4.pbtxt"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -69,7 +70,7 @@ for n in $actors_list; do
   rate=$(awk -F, -v from="$((steps / 5))" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     { s = $col["env_steps"]; t = $col["elapsed_s"] }
     s >= from && !started { s0 = s; t0 = t; started = 1 }
-    END { printf "%.0f", (s - s0) / (t - t0) }' "$dir/metrics.csv")
+    END { printf "%.0f", (s - s0) / (t - t0) }' "$(run_file "$dir" metrics_csv)")
   # User + system CPU seconds per million env steps, start-up included: steadier
   # than the rate on a shared host, and what more actors must not raise.
   cpu=$(cat "$tmp"/times-"$n"-* | awk -v steps="$steps" '

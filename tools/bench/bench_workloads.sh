@@ -16,6 +16,7 @@
 # models those of results/encoders/. IRVIC_BIN picks another build's binaries.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
+source "$root/tools/rundir.sh"
 bin="${IRVIC_BIN:-$root/build/bin}"
 json=0 scale=1 only="" extra_sets=()
 while [ $# -gt 0 ]; do
@@ -31,16 +32,16 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 cpu="$(lscpu | sed -n 's/^Model name: *//p' | head -n 1)"
 
-# name | kind (transfer: launch.sh; options: embedded actors) | config | env steps | --set overrides
+# name | kind (transfer: launch.sh; options: embedded actors) | config, or an archived run whose config | env steps | --set overrides
 workloads=(
-  "n6s25-irvic|transfer|results/jobs/transfer/n6s25/irvic/seed-1/config.pbtxt|2000000|"
-  "n6s25-diayn|transfer|results/jobs/transfer/n6s25/diayn/seed-1/config.pbtxt|2000000|"
-  "n6s25-random|transfer|results/jobs/transfer/n6s25/random/seed-1/config.pbtxt|2000000|"
-  "n6s25-infobot|transfer|results/jobs/transfer/n6s25/infobot/seed-1/config.pbtxt|2000000|"
-  "n6s25-count|transfer|results/jobs/transfer/n6s25/count/seed-1/config.pbtxt|2000000|"
-  "n6s25-heuristic|transfer|results/jobs/transfer/n6s25/heuristic/seed-1/config.pbtxt|2000000|"
-  "n6s25-none|transfer|results/jobs/transfer/n6s25/none/seed-1/config.pbtxt|2000000|"
-  "n3s4-irvic|transfer|results/jobs/transfer/n3s4/irvic/seed-1/config.pbtxt|500000|"
+  "n6s25-irvic|transfer|results/jobs/transfer/n6s25/irvic/seed-1|2000000|"
+  "n6s25-diayn|transfer|results/jobs/transfer/n6s25/diayn/seed-1|2000000|"
+  "n6s25-random|transfer|results/jobs/transfer/n6s25/random/seed-1|2000000|"
+  "n6s25-infobot|transfer|results/jobs/transfer/n6s25/infobot/seed-1|2000000|"
+  "n6s25-count|transfer|results/jobs/transfer/n6s25/count/seed-1|2000000|"
+  "n6s25-heuristic|transfer|results/jobs/transfer/n6s25/heuristic/seed-1|2000000|"
+  "n6s25-none|transfer|results/jobs/transfer/n6s25/none/seed-1|2000000|"
+  "n3s4-irvic|transfer|results/jobs/transfer/n3s4/irvic/seed-1|500000|"
   "n2s10-irvic-pretraining|options|configs/irvic_multiroom_n2s10.pbtxt|4000000|method.options.hidden=128 method.options.z_dim=128 networks.gru_init=ORTHOGONAL"
   "quickstart|options|configs/irvic_fourrooms.pbtxt|4000000|"
 )
@@ -50,7 +51,7 @@ medians() {  # env steps/s, median update_ms and wait_ms over the run's rows (me
     { u[NR - 1] = $col["update_ms"]; w[NR - 1] = $col["wait_ms"]; s = $col["env_steps"]; t = $col["elapsed_s"]; n = NR - 1 }
     function median(a, n,   i, j, x) { for (i = 2; i <= n; i++) { x = a[i]; for (j = i - 1; j >= 1 && a[j] > x; j--) a[j + 1] = a[j]; a[j + 1] = x }
       return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2 }
-    END { printf "%.0f %.2f %.2f", s / t, median(u, n), median(w, n) }' "$1/metrics.csv"
+    END { printf "%.0f %.2f %.2f", s / t, median(u, n), median(w, n) }' "$(run_file "$1" metrics_csv)"
 }
 
 rows=()
@@ -59,6 +60,7 @@ for w in "${workloads[@]}"; do
   if [ -n "$only" ] && ! [[ " $only " == *" $name "* ]]; then continue; fi
   steps=$(awk -v s="$steps" -v k="$scale" 'BEGIN { printf "%d", s * k }')
   cfg="$tmp/$name.pbtxt"
+  [ -d "$root/$config" ] && config="$(run_file "$config" config)"
   # Archived transfer configs name their frozen model's run where it trained; results/encoders/ keeps it.
   sed -E 's#pretrained_run: "[^"]*/(runs/options|results/encoders)/([^"/]+)"#pretrained_run: "'"$root"'/results/encoders/\2"#' \
     "$root/$config" > "$cfg"

@@ -22,23 +22,22 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from soak import ROOT, cpu_model, processes  # noqa: E402
+from soak import ROOT, cpu_model, processes, rundir  # noqa: E402
 
 
 def run_once(a, churn, seed):
     run_dir = tempfile.mkdtemp(prefix=f"irvic-churn-{'kills' if churn else 'calm'}-")
     cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, a.config), "--actors", str(a.actors),
            "--run-dir", run_dir, "--url", "tcp://127.0.0.1:*"]
-    with open(os.path.join(run_dir, "churn-launch.log"), "w") as log:
+    with open(rundir.path(run_dir, "churn_launch_log"), "w") as log:
         t0 = time.time()
         launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, IRVIC_BIN=a.bin),
                                   cwd=ROOT)
         kills = churn_until_done(a, launch, run_dir, churn, random.Random(seed), t0)
     wall = time.time() - t0
     rows = []
-    if os.path.exists(os.path.join(run_dir, "metrics.csv")):
-        with open(os.path.join(run_dir, "metrics.csv"), newline="") as f:
-            rows = [r for r in csv.DictReader(f) if r.get("version")]
+    if rundir.exists(run_dir, "metrics_csv"):
+        rows = [r for r in rundir.metrics_csv_rows(run_dir) if r.get("version")]
     versions = [int(r["version"]) for r in rows]
     success = next((r.get("success_rate") for r in reversed(rows) if r.get("success_rate")), "")
     return {"mode": "churn" if churn else "undisturbed", "rc": launch.returncode, "wall_s": round(wall, 1),
@@ -56,7 +55,7 @@ def churn_until_done(a, launch, run_dir, churn, rng, t0):
         time.sleep(0.1)
         if churn and time.time() >= next_kill:
             try:
-                with open(os.path.join(run_dir, "endpoint")) as f:
+                with open(rundir.path(run_dir, "endpoint")) as f:
                     endpoint = f.readline().strip()
             except OSError:
                 endpoint = ""

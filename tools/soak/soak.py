@@ -33,6 +33,8 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import rundir  # noqa: E402
 
 
 def processes(binary, run_marker):
@@ -76,11 +78,9 @@ def update_rate(rows, window_s=10.0):
 
 
 def metrics_rows(run_dir):
-    path = os.path.join(run_dir, "metrics.csv")
-    if not os.path.exists(path):
+    if not rundir.exists(run_dir, "metrics_csv"):
         return []
-    with open(path, newline="") as f:
-        return [r for r in csv.DictReader(f) if r.get("version")]
+    return [r for r in rundir.metrics_csv_rows(run_dir) if r.get("version")]
 
 
 class Soak:
@@ -104,18 +104,18 @@ class Soak:
                "--set", "runtime.total_env_steps=100000000000",
                "--set", f"runtime.max_actors={max(1024, 2 * self.a.actors)}"]
         env = dict(os.environ, IRVIC_BIN=self.bin)
-        log = open(os.path.join(self.run_dir, "soak-launch.log"), "a")
+        log = open(rundir.path(self.run_dir, "soak_launch_log"), "a")
         self.launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
         self.launches += 1
         for _ in range(600):
             if self.endpoint():
                 return
             time.sleep(0.1)
-        raise RuntimeError(f"the learner did not start: see {self.run_dir}/learner.log")
+        raise RuntimeError(f"the learner did not start: see {rundir.path(self.run_dir, 'learner_log')}")
 
     def endpoint(self):
         try:
-            with open(os.path.join(self.run_dir, "endpoint")) as f:
+            with open(rundir.path(self.run_dir, "endpoint")) as f:
                 return f.readline().strip()
         except OSError:
             return ""
@@ -178,7 +178,7 @@ class Soak:
         """The version each start of the learner resumed at ("resumed from PATH: version N, ...")."""
         out = []
         try:
-            with open(os.path.join(self.run_dir, "learner.log"), errors="replace") as f:
+            with open(rundir.path(self.run_dir, "learner_log"), errors="replace") as f:
                 for line in f:
                     i = line.find("resumed from ")
                     j = line.find(": version ", i)

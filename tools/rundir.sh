@@ -1,0 +1,5 @@
+# The scripts' access to a run directory's files (sourced): tools/rundir.py's table.
+#   run_file DIR NAME    # e.g. run_file runs/x metrics_csv -> runs/x/metrics.csv
+#   run_finished DIR     # status 0 when the run reached its step budget (done.json)
+run_file() { /usr/bin/python3 "${IRVIC_TOOLS:-$(dirname "${BASH_SOURCE[0]}")}/rundir.py" path "$1" "$2"; }
+run_finished() { /usr/bin/python3 "${IRVIC_TOOLS:-$(dirname "${BASH_SOURCE[0]}")}/rundir.py" finished "$1"; }

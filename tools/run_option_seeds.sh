@@ -10,7 +10,7 @@
 #   tools/run_option_seeds.sh OUT_DIR CONFIG "SEEDS" [--set key=value ...]
 # e.g. the quick start's config over the tuning seeds:
 #   ARCHIVE_DIR=results/option_seeds/tuning tools/run_option_seeds.sh runs/seeds/tuning configs/irvic_fourrooms.pbtxt "1 2 3"
-# A seed whose run finished before (done.json) is only measured again.
+# A seed whose run finished before (tools/rundir.py finished) is only measured again.
 # IRVIC_BIN picks another build's binaries (default build/bin), IRVIC_COMMIT names their commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,6 +23,7 @@ shift 3
 bin="${IRVIC_BIN:-build/bin}"
 archive="${ARCHIVE_DIR:-}"
 source tools/option_verdict.sh
+source tools/rundir.sh
 mkdir -p "$out"
 # The commit of the binaries: IRVIC_COMMIT where IRVIC_BIN holds another build's.
 commit="${IRVIC_COMMIT:-$(git rev-parse --short HEAD)$(git diff --quiet HEAD -- common learner actor proto configs tools/heatmap || echo "+changes")}"
@@ -32,7 +33,7 @@ table="$out/seeds.tsv"
 for seed in $seeds; do
   dir="$out/seed-$seed"
   training_s=""
-  if [ ! -f "$dir/done.json" ]; then
+  if ! run_finished "$dir"; then
     rm -rf "$dir"
     start=$(date +%s)
     "$bin/irvic-learner" --config "$config" --run-dir "$dir" --embedded-actors 2 --set runtime.min_actors=2 \
@@ -42,11 +43,13 @@ for seed in $seeds; do
   fi
   # The verdict is FourRooms' (its doorway statistics); other envs report their figures only.
   verdict_flags=()
-  grep -q 'name: *"FourRooms' "$dir/config.pbtxt" && verdict_flags=("${option_verdict[@]}")
+  grep -q 'name: *"FourRooms' "$(run_file "$dir" config)" && verdict_flags=("${option_verdict[@]}")
   "$bin/irvic-heatmap" --run-dir "$dir" "${verdict_flags[@]}" > "$dir.heatmap.log" 2>&1 ||
     { echo "seed $seed: the heatmap failed, see $dir.heatmap.log" >&2; exit 1; }
-  /usr/bin/python3 tools/plot_heatmap.py "$dir/heatmap.json" "$dir/heatmap.png" > /dev/null
-  /usr/bin/python3 tools/plot_confusion.py "$dir" "$dir/confusion.png" > /dev/null
+  heatmap_json="$(run_file "$dir" heatmap_json)" heatmap_png="$(run_file "$dir" heatmap_png)"
+  confusion_png="$(run_file "$dir" confusion_png)"
+  /usr/bin/python3 tools/plot_heatmap.py "$heatmap_json" "$heatmap_png" > /dev/null
+  /usr/bin/python3 tools/plot_confusion.py "$dir" "$confusion_png" > /dev/null
   verdict=$(tail -n 1 "$dir.heatmap.log")
   in_range=n/a
   if [ ${#verdict_flags[@]} -gt 0 ]; then
@@ -58,12 +61,12 @@ import json, sys
 h = json.load(open(sys.argv[1]))
 f = lambda k, d=3: "" if h.get(k) is None else f"{h[k]:.{d}f}"
 print("\t".join([str(h["K"]), f("options_reached", 0), f("empowerment"), f("doorway_ratio", 2),
-                 f("doorway_percentile", 2), f("doorway_auc"), f("doorway_auc_low"), f("doorway_auc_high")]))' "$dir/heatmap.json")
+                 f("doorway_percentile", 2), f("doorway_auc"), f("doorway_auc_low"), f("doorway_auc_high")]))' "$heatmap_json")
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$seed" "$commit" "$cpu" "$row" "$in_range" "$training_s" "$*" >> "$table"
   if [ -n "$archive" ]; then
     mkdir -p "$archive/seed-$seed"
-    xz -9 -c "$dir/metrics.jsonl" > "$archive/seed-$seed/metrics.jsonl.xz"
-    cp "$dir/heatmap.json" "$dir/heatmap.png" "$dir/confusion.png" "$dir/artifact/artifact.json" "$archive/seed-$seed/"
+    xz -9 -c "$(run_file "$dir" metrics_jsonl)" > "$(run_file "$archive/seed-$seed" metrics_jsonl_xz)"
+    cp "$heatmap_json" "$heatmap_png" "$confusion_png" "$(run_file "$dir" artifact_description)" "$archive/seed-$seed/"
     # Appended, not copied: two loops over one archive each add their own rows.
     [ -f "$archive/seeds.tsv" ] || head -n 1 "$table" > "$archive/seeds.tsv"
     tail -n 1 "$table" >> "$archive/seeds.tsv"

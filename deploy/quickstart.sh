@@ -23,13 +23,13 @@ build/bin/irvic-learner --config "$config" --run-dir "$run_dir" \
   --set runtime.learner_url=inproc://quickstart --set runtime.min_actors=2 --set runtime.progress_interval_s=5 \
   --embedded-actors 2 "$@"
 heatmap_png="$(run_file "$run_dir" heatmap_png)" verdict_file="$(run_file "$run_dir" heatmap_txt)"
-build/bin/irvic-heatmap --run-dir "$run_dir" "${expect[@]}" | tee "$verdict_file"
+build/bin/irvic-heatmap --run-dir "$run_dir" "${option_map[@]}" "${expect[@]}" | tee "$verdict_file"
 /usr/bin/python3 tools/plot_heatmap.py "$(run_file "$run_dir" heatmap_json)" "$heatmap_png"
 echo "quickstart: heatmap in $heatmap_png; metrics in $(run_file "$run_dir" metrics_csv); transfer artifact in $(run_file "$run_dir" artifact)"
 if [ ${#expect[@]} -gt 0 ]; then
   verdict=$(tail -n 1 "$verdict_file")
   case "$verdict" in
     "in the expected range"*) echo "quickstart: the run found the doorways: $verdict" ;;
-    *) echo "quickstart: the run did not find the doorways: $verdict; the committed config landed 9 of 20 confirmatory seeds (README, results/log.md \"Confirmatory seeds\"): try another seed: deploy/quickstart.sh --set seed=N" ;;
+    *) echo "quickstart: the run did not find the doorways: $verdict; see README, \"How often it lands\", for this config's confirmed rate; try another seed: deploy/quickstart.sh --set seed=N" ;;
   esac
 fi

@@ -2,7 +2,7 @@
 # One option-discovery config over seeds, the way the quick start runs it
 # (learner + 2 embedded actors, max_policy_lag 0, so each run is a function of
 # its seed on one machine), one run at a time, each followed by its heatmap
-# (the tool's 262,144 episodes) with, on FourRooms, the quick start's verdict
+# of the final parameters (the tool's 262,144 episodes) with, on FourRooms, the quick start's verdict
 # (tools/option_verdict.sh), and the plot of its decoder confusion. Appends
 # one row per seed to OUT_DIR/seeds.tsv (commit, CPU, figures, verdict,
 # training time) and archives what the row rests on under ARCHIVE_DIR/seed-S
@@ -44,7 +44,7 @@ for seed in $seeds; do
   # The verdict is FourRooms' (its doorway statistics); other envs report their figures only.
   verdict_flags=()
   grep -q 'name: *"FourRooms' "$(run_file "$dir" config)" && verdict_flags=("${option_verdict[@]}")
-  "$bin/irvic-heatmap" --run-dir "$dir" "${verdict_flags[@]}" > "$dir.heatmap.log" 2>&1 ||
+  "$bin/irvic-heatmap" --run-dir "$dir" "${option_map[@]}" "${verdict_flags[@]}" > "$dir.heatmap.log" 2>&1 ||
     { echo "seed $seed: the heatmap failed, see $dir.heatmap.log" >&2; exit 1; }
   heatmap_json="$(run_file "$dir" heatmap_json)" heatmap_png="$(run_file "$dir" heatmap_png)"
   confusion_png="$(run_file "$dir" confusion_png)"

@@ -68,7 +68,13 @@ int main(int argc, char** argv) {
   int empowerment_episodes = 16384;
   uint64_t seed = 12345;
   app.add_option("--run-dir", run_dir, "the pretraining run")->required();
-  app.add_option("--checkpoint-dir", checkpoint_dir, "where to load parameters (default: <run-dir>/artifact)");
+  std::string parameters = "artifact";
+  auto* parameters_option =
+      app.add_option("--parameters", parameters,
+                     "artifact (the transfer artifact's, default) or final (the run's last checkpoint)")
+          ->check(CLI::IsMember({"artifact", "final"}));
+  app.add_option("--checkpoint-dir", checkpoint_dir, "where to load parameters from instead")
+      ->excludes(parameters_option);
   app.add_option("--episodes", episodes, "on-policy option episodes for the map")->check(CLI::PositiveNumber);
   app.add_option("--empowerment-episodes", empowerment_episodes, "on-policy option episodes for the empowerment")
       ->check(CLI::PositiveNumber);
@@ -84,7 +90,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   models::use_single_thread();
   torch::manual_seed(seed);  // the z noise: a map is a function of --seed
-  if (checkpoint_dir.empty()) checkpoint_dir = learner::RunPaths(run_dir).artifact();
+  if (checkpoint_dir.empty()) {
+    const learner::RunPaths paths(run_dir);
+    checkpoint_dir = parameters == "final" ? paths.checkpoints() : paths.artifact();
+  }
   if (out_path.empty()) out_path = learner::RunPaths(run_dir).heatmap_json();
 
   try {

@@ -31,6 +31,9 @@ find_package(spdlog REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(BLAS REQUIRED)
 find_package(Torch REQUIRED)
+find_package(PkgConfig REQUIRED)
+# The live view's HTTP server (learner/live/).
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # Data-parallel learners use c10d's ProcessGroupGloo, which Debian's libtorch
 # has built in; its headers need Gloo's (libgloo-dev, from deploy/setup.sh).
 find_path(GLOO_INCLUDE_DIR gloo/algorithm.h)

@@ -123,6 +123,12 @@ if [ ! -s "$endpoint_file" ]; then
 fi
 endpoint="$(head -n 1 "$endpoint_file")"
 echo "launch: learner at $endpoint; watch it with: $bin/irvic-stats $endpoint ${actor_auth[*]}"
+live_view_file="$(run_file "$run_dir" live_view)"
+if [ -s "$live_view_file" ]; then
+  live_view="$(head -n 1 "$live_view_file")"
+  port="${live_view%/}" port="${port##*:}"
+  echo "launch: live view at $live_view; from another machine: ssh -N -L $port:127.0.0.1:$port $(hostname), then open http://127.0.0.1:$port/"
+fi
 
 actor_pids=() actor_log_bytes=() actor_started_s=() quick_failures=() actors_given_up=0 no_actors_left=0
 start_actor() {

@@ -6,6 +6,22 @@ add_library(irvic_learner_pipeline STATIC
 )
 target_link_libraries(irvic_learner_pipeline PUBLIC irvic_wire irvic_config)
 
+# The live view (torch-free): the HTTP server, its page, Prometheus text and
+# the metrics history it serves; the page is learner/live/page.html, compiled in.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/live/page.html IRVIC_LIVE_PAGE)
+configure_file(live/live_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/live/page.html)
+add_library(irvic_live STATIC
+  live/live_server.cpp
+  live/live_stats.cpp
+  live/metrics_history.cpp
+  live/prometheus_text.cpp
+  live/run_catalog.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp
+)
+target_link_libraries(irvic_live PUBLIC irvic_wire irvic_system nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::HTTPLIB spdlog::spdlog)
+
 add_library(irvic_learner STATIC
   actor_service.cpp
   batcher.cpp
@@ -24,7 +40,7 @@ add_library(irvic_learner STATIC
   run_directory.cpp
   training_progress.cpp
 )
-target_link_libraries(irvic_learner PUBLIC irvic_learner_pipeline irvic_methods irvic_sampling irvic_net irvic_wire spdlog::spdlog
+target_link_libraries(irvic_learner PUBLIC irvic_live irvic_learner_pipeline irvic_methods irvic_sampling irvic_net irvic_wire spdlog::spdlog
   irvic_system PRIVATE nlohmann_json::nlohmann_json)
 # c10d's Gloo backend is declared only under this definition.
 set_source_files_properties(data_parallel/gloo_group.cpp PROPERTIES COMPILE_DEFINITIONS USE_C10D_GLOO)

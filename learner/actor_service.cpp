@@ -277,6 +277,11 @@ void ActorService::on_stats_request(const net::Received& msg) {
   proto::Envelope e;
   auto* s = e.mutable_stats_reply();
   if (fill_learner_stats_) fill_learner_stats_(s);
+  fill_stats(s);
+  send(msg.peer, e);
+}
+
+void ActorService::fill_stats(proto::StatsReply* s) const {
   s->set_queue_depth(static_cast<uint32_t>(queue_.size()));
   s->set_queue_envs(static_cast<uint32_t>(queue_.queued_envs()));
   s->set_queue_capacity_envs(static_cast<uint32_t>(limits_.queue_capacity_envs()));
@@ -311,7 +316,6 @@ void ActorService::on_stats_request(const net::Received& msg) {
     as->set_credits_outstanding(a.credits);
     as->set_shared_memory_parameters(a.reads_shared_parameters);
   }
-  send(msg.peer, e);
 }
 
 void ActorService::grant_credits() {

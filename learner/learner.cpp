@@ -108,6 +108,29 @@ void Learner::State::write_metrics_row(const methods::Metrics& m, double envs, d
   if (group) row.emplace_back("collective_ms", collective_ms);
   row.insert(row.end(), m.begin(), m.end());
   metrics->append(row);
+  last_row = std::move(row);
+}
+
+void Learner::State::start_live_view() {
+  const auto& lv = config.runtime().live_view();
+  if (!writer() || !lv.enabled()) return;
+  live::LiveServerOptions o;
+  o.address = lv.address();
+  o.port = lv.port();
+  live_view = std::make_unique<live::LiveView>(o, run_dir->path(), config.name());
+  run_dir->write_live_view(live_view->url());
+  spdlog::info("live view of run {}: {} (Prometheus: {}metrics)", config.name(), live_view->url(), live_view->url());
+}
+
+// What the live view shows, every half second: irvic-stats' reply and the last row.
+void Learner::State::publish_live_stats() {
+  if (!live_view) return;
+  proto::StatsReply reply;
+  progress->fill_stats(config.name(), config.runtime().total_env_steps(), &reply);
+  actors->fill_stats(&reply);
+  live::LiveStats stats = live::live_stats_from(reply);
+  stats.last_row = last_row;
+  live_view->publish(std::move(stats));
 }
 
 void Learner::State::progress_line() {
@@ -187,6 +210,7 @@ std::string Learner::start() {
   if (s.writer() && s.counters().env_steps < s.config.runtime().total_env_steps()) s.run_dir->clear_done();
 
   s.control_endpoint = s.actors->bind(s.config.runtime().learner_url());
+  s.start_live_view();  // before the endpoint file: launch.sh reads both once that one is there
   s.run_dir->write_endpoint(s.control_endpoint);
   spdlog::info("learner of run {} ({}) listening on {}", s.config.name(), s.run_dir->run_id(), s.control_endpoint);
   return s.control_endpoint;
@@ -229,6 +253,9 @@ int Learner::run() {
       const double now = system::monotonic_s();
       if (now - s.last_housekeeping_s > 0.5) {
         s.actors->housekeeping(now, now - s.last_busy_end_s);
+        // The metrics on disk at most half a second behind: the live view and irvic-dashboard read them.
+        if (s.metrics) s.metrics->flush();
+        s.publish_live_stats();
         s.last_housekeeping_s = now;
       }
       if (s.checkpoints) s.checkpoints->maybe_checkpoint(now, c.updates);
@@ -255,6 +282,10 @@ int Learner::run() {
         nlohmann::json{{"version", c.version}, {"env_steps", c.env_steps}, {"elapsed_s", elapsed_s}}.dump() + "\n");
   }
   s.actors->shutdown_actors(reason);
+  if (s.live_view) {
+    s.live_view.reset();
+    s.run_dir->clear_live_view();
+  }
   spdlog::info("run {} ends: {} ({} env steps, version {})", s.config.name(), reason, c.env_steps, c.version);
   return 0;
 }

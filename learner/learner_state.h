@@ -12,6 +12,7 @@
 #include "learner/checkpoint_schedule.h"
 #include "learner/data_parallel/gloo_group.h"
 #include "learner/evaluation_schedule.h"
+#include "learner/live/live_view.h"
 #include "learner/learner.h"
 #include "learner/metrics_log.h"
 #include "learner/run_directory.h"
@@ -32,6 +33,8 @@ struct Learner::State {
   std::unique_ptr<MetricsLog> metrics;             // the writer only
   std::unique_ptr<EvaluationSchedule> evaluation;  // the writer of goal-driven runs with evaluation.interval_env_steps
   std::unique_ptr<TrainingProgress> progress;
+  std::unique_ptr<live::LiveView> live_view;       // the writer, unless runtime.live_view.enabled is false
+  MetricRow last_row;                               // the last metrics row, for the live view
   RunCounters& counters() { return progress->counters; }
   std::string control_endpoint;
   env::Rng rng{0};
@@ -65,6 +68,8 @@ struct Learner::State {
   void share_state();
   void restore_counters(const wire::CheckpointData& d);
   void progress_line();
+  void start_live_view();
+  void publish_live_stats();
 };
 
 }  // namespace irvic::learner

@@ -84,6 +84,15 @@ void RunDirectory::write_endpoint(const std::string& endpoint) const {
   std::ofstream(RunPaths(path_).endpoint()) << endpoint << "\n";
 }
 
+void RunDirectory::write_live_view(const std::string& url) const {
+  std::ofstream(RunPaths(path_).live_view()) << url << "\n";
+}
+
+void RunDirectory::clear_live_view() const {
+  std::error_code ec;
+  fs::remove(RunPaths(path_).live_view(), ec);
+}
+
 void RunDirectory::write_done(const std::string& json) const {
   const std::string path = RunPaths(path_).done();
   {

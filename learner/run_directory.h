@@ -33,6 +33,9 @@ class RunDirectory {
   void save_config(const proto::RunConfig& config) const;
   // Where the learner listens, for launch scripts and irvic-stats.
   void write_endpoint(const std::string& endpoint) const;
+  // The live view's address while the learner runs (gone when it ends).
+  void write_live_view(const std::string& url) const;
+  void clear_live_view() const;
 
   // done.json: the run reached its step budget, written last (after the
   // final checkpoint and test), so every tool and runner tells a finished

@@ -27,6 +27,9 @@ class RunPaths {
   // The one marker of a run that reached its step budget.
   std::string done() const { return in("done.json"); }
   std::string heatmap_json() const { return in("heatmap.json"); }
+  std::string heatmap_png() const { return in("heatmap.png"); }
+  // The address of the learner's live view while it runs (learner/live/).
+  std::string live_view() const { return in("live_view"); }
 
  private:
   std::string in(const char* name) const { return root_ + "/" + name; }

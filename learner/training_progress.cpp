@@ -64,6 +64,7 @@ void TrainingProgress::fill_stats(const std::string& run_name, uint64_t total_en
                                   proto::StatsReply* s) const {
   s->set_run_name(run_name);
   s->set_version(counters.version);
+  s->set_updates(counters.updates);
   s->set_env_steps(counters.env_steps);
   s->set_total_env_steps(total_env_steps);
   s->set_elapsed_s(elapsed_s());

@@ -57,6 +57,11 @@ target_link_libraries(irvic_runtime_tests PRIVATE irvic_config irvic_wire irvic_
 target_compile_definitions(irvic_runtime_tests PRIVATE IRVIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
+# The live view: its history, Prometheus text and HTTP server (no torch, no learner).
+add_executable(irvic_live_tests learner/live_view_test.cpp)
+target_link_libraries(irvic_live_tests PRIVATE irvic_live PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
+gtest_discover_tests(irvic_live_tests DISCOVERY_TIMEOUT 60)
+
 add_executable(irvic_torch_tests
   methods/infobot/infobot_bonus_test.cpp
   methods/infobot/infobot_forward_test.cpp
@@ -149,6 +154,14 @@ add_test(NAME slurm.sbatch_runs_learner_and_actors_restarts_a_dead_one_and_runs_
     "${PROJECT_SOURCE_DIR}")
 set_tests_properties(slurm.sbatch_runs_learner_and_actors_restarts_a_dead_one_and_runs_data_parallel_learners PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The live view with real clients: Prometheus scrapes a run, Chromium reads its page
+# (screenshot: build/test-artifacts/live_view.png), idle connections and bad requests.
+add_test(NAME live_view.prometheus_scrapes_and_chromium_reads_a_running_learner
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/integration/live_view_test.sh" "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+    "${PROJECT_SOURCE_DIR}" "${PROJECT_BINARY_DIR}/test-artifacts")
+set_tests_properties(live_view.prometheus_scrapes_and_chromium_reads_a_running_learner PROPERTIES
+  TIMEOUT 300 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "live_view_test: passed")
 
 # Actors run without LibTorch (small, quick to start): the actor binary must
 # not link it, nor Gloo.

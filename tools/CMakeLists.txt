@@ -40,3 +40,6 @@ target_link_libraries(irvic-bonus-map PRIVATE irvic_learner CLI11::CLI11 nlohman
 
 add_executable(irvic-hello-flood fault/hello_flood.cpp)
 target_link_libraries(irvic-hello-flood PRIVATE irvic_net irvic_wire CLI11::CLI11)
+
+add_executable(irvic-dashboard dashboard/main.cpp)
+target_link_libraries(irvic-dashboard PRIVATE irvic_live spdlog::spdlog CLI11::CLI11)

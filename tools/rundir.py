@@ -19,6 +19,7 @@ FILES = {
     "run_id": "run_id",
     "lock": "learner.lock",
     "endpoint": "endpoint",
+    "live_view": "live_view",  # the learner's live view address while it runs
     "checkpoints": "checkpoints",
     "artifact": "artifact",
     "artifact_description": os.path.join("artifact", "artifact.json"),

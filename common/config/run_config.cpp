@@ -198,6 +198,10 @@ void validate(const RunConfig& c) {
   require(dp.rank() >= 0 && dp.rank() < dp.world_size(), "runtime.data_parallel.rank",
           "must be in [0, world_size): each learner of a data-parallel run sets its own");
   require_finite_positive(dp.timeout_s(), "runtime.data_parallel.timeout_s");
+  const auto& live = r.live_view();
+  require(live.port() >= 0 && live.port() <= 65535, "runtime.live_view.port", "must be in [0, 65535] (0: any free port)");
+  require(!live.enabled() || !live.address().empty(), "runtime.live_view.address",
+          "must name an address to bind (127.0.0.1 for this host only), or set runtime.live_view.enabled=false");
   if (dp.world_size() > 1) {
     store_host_port(dp.store_address());
     require(!dp.interface_address().empty(), "runtime.data_parallel.interface_address",

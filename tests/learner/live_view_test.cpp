@@ -215,7 +215,9 @@ TEST_F(LiveServerTest, ClientsThatNeverReadHoldNeitherThePublisherNorOtherClient
     addr.sin_port = htons(static_cast<uint16_t>(port_));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
-    if (i % 2 == 0) ASSERT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+    if (i % 2 == 0) {
+      ASSERT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+    }
     stuck.push_back(fd);  // half ask and never read, half never ask
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -34,7 +34,9 @@ int main(int argc, char** argv) {
     auto catalog = RunCatalog::of_folders(roots);
     LiveServer server(options, *catalog);
     const std::string url = server.start();
-    std::printf("irvic-dashboard: %zu runs under %zu folders at %s (Ctrl-C stops)\n", catalog->size(), roots.size(),
+    std::string folders;
+    for (const auto& r : roots) folders += (folders.empty() ? "" : ", ") + r;
+    std::printf("irvic-dashboard: %zu runs under %s at %s (Ctrl-C stops)\n", catalog->size(), folders.c_str(),
                 url.c_str());
     std::fflush(stdout);
     std::signal(SIGINT, on_signal);

@@ -195,7 +195,10 @@ std::string LiveServer::start() {
                  m.options.chart_js_path);
   }
   m.routes();
-  // A client that stops reading or sending is dropped quickly; requests are small.
+  // 32 threads: 20 clients that never read (the test's and the benchmark's)
+  // still leave threads for the page and Prometheus. A client that stops
+  // reading or sending is dropped quickly; requests are small.
+  m.server.new_task_queue = [] { return new httplib::ThreadPool(32); };
   m.server.set_read_timeout(2, 0);
   m.server.set_write_timeout(2, 0);
   m.server.set_keep_alive_timeout(2);

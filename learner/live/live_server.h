@@ -8,7 +8,8 @@
 //   /api/runs/N/live          the learner's throughput, queue and actors now
 //   /api/runs/N/heatmap.png   the run's heatmap, when it has one
 // Bad requests get a 4xx and a line saying what was wrong; a client that
-// stops reading is dropped after 2 s and never holds the learner.
+// stops reading is dropped after 2 s and never holds the learner (32 threads
+// serve, so a few stuck clients do not hold the others either).
 #include <memory>
 #include <string>
 

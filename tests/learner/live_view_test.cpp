@@ -224,9 +224,11 @@ TEST_F(LiveServerTest, ClientsThatNeverReadHoldNeitherThePublisherNorOtherClient
   for (int i = 0; i < 2000; ++i) snapshot_.publish(example_stats());
   const double publish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(publish_s, 5.0);  // blocked, it would never end; 2,000 swaps take milliseconds
-  // A new client is answered once the stuck ones time out (2 s each, in parallel).
+  // A new client is answered while they are stuck: threads are left for it.
+  const auto t1 = std::chrono::steady_clock::now();
   auto r = get("/metrics");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 1.5);
   for (int fd : stuck) ::close(fd);
 }

@@ -34,6 +34,8 @@ find_package(Torch REQUIRED)
 find_package(PkgConfig REQUIRED)
 # The live view's HTTP server (learner/live/).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# irvic-dashboard reads the metrics.jsonl.xz of the runs archived in results/.
+find_package(LibLZMA REQUIRED)
 # Data-parallel learners use c10d's ProcessGroupGloo, which Debian's libtorch
 # has built in; its headers need Gloo's (libgloo-dev, from deploy/setup.sh).
 find_path(GLOO_INCLUDE_DIR gloo/algorithm.h)

@@ -14,7 +14,7 @@ packages=(
   python3 python3-matplotlib python3-numpy
   procps psmisc iproute2 iptables
   slurmctld slurmd slurm-client munge
-  libcpp-httplib-dev libjs-chart.js prometheus chromium curl
+  libcpp-httplib-dev libjs-chart.js prometheus chromium curl liblzma-dev
 )
 
 missing=()

@@ -20,7 +20,7 @@ add_library(irvic_live STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/live_page.cpp
 )
 target_link_libraries(irvic_live PUBLIC irvic_wire irvic_system nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::HTTPLIB spdlog::spdlog)
+  PRIVATE PkgConfig::HTTPLIB spdlog::spdlog LibLZMA::LibLZMA)
 
 add_library(irvic_learner STATIC
   actor_service.cpp

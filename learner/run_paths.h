@@ -22,6 +22,8 @@ class RunPaths {
   std::string artifact_description() const { return in("artifact/artifact.json"); }
   std::string metrics_csv() const { return in("metrics.csv"); }
   std::string metrics_jsonl() const { return in("metrics.jsonl"); }
+  // metrics.jsonl compressed, as results/ archives a finished run's.
+  std::string metrics_jsonl_xz() const { return in("metrics.jsonl.xz"); }
   std::string evaluation_csv() const { return in("evaluation.csv"); }
   std::string evaluation_json() const { return in("evaluation.json"); }
   // The one marker of a run that reached its step budget.

@@ -59,7 +59,7 @@ gtest_discover_tests(irvic_runtime_tests DISCOVERY_TIMEOUT 60)
 
 # The live view: its history, Prometheus text and HTTP server (no torch, no learner).
 add_executable(irvic_live_tests learner/live_view_test.cpp)
-target_link_libraries(irvic_live_tests PRIVATE irvic_live PkgConfig::HTTPLIB GTest::gtest GTest::gtest_main)
+target_link_libraries(irvic_live_tests PRIVATE irvic_live PkgConfig::HTTPLIB LibLZMA::LibLZMA GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_live_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(irvic_torch_tests

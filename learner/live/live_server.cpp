@@ -142,8 +142,15 @@ struct LiveServer::Impl {
         text(res, 400, "max_rows must be a whole number in [1, " + std::to_string(kMaxRowsLimit) + "]");
         return;
       }
+      std::vector<std::string> only;
+      if (req.has_param("columns")) {
+        std::istringstream names(req.get_param_value("columns"));
+        for (std::string name; std::getline(names, name, ',');) {
+          if (!name.empty()) only.push_back(name);
+        }
+      }
       run->history.refresh();
-      res.set_content(run->history.since(since, static_cast<size_t>(max_rows)).dump(), "application/json");
+      res.set_content(run->history.since(since, static_cast<size_t>(max_rows), only).dump(), "application/json");
     });
     server.Get(R"(/api/runs/(\d+)/live)", [this](const httplib::Request& req, httplib::Response& res) {
       ServedRun* run = run_of(req, res);

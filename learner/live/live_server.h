@@ -4,7 +4,7 @@
 //   /chart.js                 Debian's Chart.js (libjs-chart.js), served so no CDN is needed
 //   /metrics                  Prometheus text of the learner's own run
 //   /api/runs                 the runs served
-//   /api/runs/N/metrics?since=V[&max_rows=R]  metrics rows after version V
+//   /api/runs/N/metrics?since=V[&max_rows=R][&columns=a,b]  metrics rows after version V
 //   /api/runs/N/live          the learner's throughput, queue and actors now
 //   /api/runs/N/heatmap.png   the run's heatmap, when it has one
 // Bad requests get a 4xx and a line saying what was wrong; a client that

@@ -1,5 +1,6 @@
 #include "learner/live/metrics_history.h"
 
+#include <lzma.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -9,11 +10,51 @@
 
 namespace irvic::learner::live {
 
-MetricsHistory::MetricsHistory(std::string jsonl_path) : path_(std::move(jsonl_path)) {}
+MetricsHistory::MetricsHistory(std::string jsonl_path, std::string xz_path)
+    : path_(std::move(jsonl_path)), xz_path_(std::move(xz_path)) {}
+
+void MetricsHistory::add_lines(std::string& text) {
+  size_t start = 0;
+  for (size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    add_line(text.substr(start, end - start));
+  }
+  text.erase(0, start);
+}
+
+// The whole archive, decompressed with liblzma; a damaged one keeps what came
+// out before the damage and counts one malformed line.
+void MetricsHistory::read_archive() {
+  archive_read_ = true;
+  std::ifstream in(xz_path_, std::ios::binary);
+  if (!in) return;
+  lzma_stream z = LZMA_STREAM_INIT;
+  if (lzma_stream_decoder(&z, UINT64_MAX, 0) != LZMA_OK) return;
+  std::vector<uint8_t> input(1 << 16), output(1 << 16);
+  std::string text;
+  lzma_ret ret = LZMA_OK;
+  while (ret == LZMA_OK) {
+    if (z.avail_in == 0 && in) {
+      in.read(reinterpret_cast<char*>(input.data()), static_cast<std::streamsize>(input.size()));
+      z.next_in = input.data();
+      z.avail_in = static_cast<size_t>(in.gcount());
+    }
+    z.next_out = output.data();
+    z.avail_out = output.size();
+    ret = lzma_code(&z, in ? LZMA_RUN : LZMA_FINISH);
+    text.append(reinterpret_cast<const char*>(output.data()), output.size() - z.avail_out);
+    add_lines(text);
+  }
+  lzma_end(&z);
+  if (ret != LZMA_STREAM_END || !text.empty()) ++malformed_;
+}
 
 void MetricsHistory::refresh() {
   struct stat st {};
-  if (::stat(path_.c_str(), &st) != 0) return;
+  if (::stat(path_.c_str(), &st) != 0) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!xz_path_.empty() && !archive_read_ && ::stat(xz_path_.c_str(), &st) == 0) read_archive();
+    return;
+  }
   std::lock_guard<std::mutex> lock(mu_);
   const auto id = static_cast<uint64_t>(st.st_ino);
   const auto size = static_cast<uint64_t>(st.st_size);
@@ -34,11 +75,7 @@ void MetricsHistory::refresh() {
   chunk.resize(static_cast<size_t>(in.gcount()));
   offset_ += chunk.size();
   partial_ += chunk;
-  size_t start = 0;
-  for (size_t end; (end = partial_.find('\n', start)) != std::string::npos; start = end + 1) {
-    add_line(partial_.substr(start, end - start));
-  }
-  partial_.erase(0, start);
+  add_lines(partial_);
 }
 
 size_t MetricsHistory::column(const std::string& name) {
@@ -72,18 +109,25 @@ void MetricsHistory::add_line(const std::string& line) {
   rows_.push_back(std::move(row));
 }
 
-nlohmann::json MetricsHistory::since(double since_version, size_t max_rows) const {
+nlohmann::json MetricsHistory::since(double since_version, size_t max_rows, const std::vector<std::string>& only) const {
   std::lock_guard<std::mutex> lock(mu_);
+  std::vector<size_t> picked;
+  std::vector<std::string> names;
+  for (size_t c = 0; c < columns_.size() && only.empty(); ++c) picked.push_back(c);
+  for (const auto& name : only) {
+    if (const auto it = column_index_.find(name); it != column_index_.end()) picked.push_back(it->second);
+  }
+  for (size_t c : picked) names.push_back(columns_[c]);
   const auto first = std::upper_bound(versions_.begin(), versions_.end(), since_version) - versions_.begin();
   const size_t end = std::min(rows_.size(), static_cast<size_t>(first) + max_rows);
   nlohmann::json rows = nlohmann::json::array();
   for (size_t i = static_cast<size_t>(first); i < end; ++i) {
     nlohmann::json r = nlohmann::json::array();
-    for (double v : rows_[i]) r.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json());
+    for (size_t c : picked) r.push_back(std::isfinite(rows_[i][c]) ? nlohmann::json(rows_[i][c]) : nlohmann::json());
     rows.push_back(std::move(r));
   }
   const double last_version = end > 0 && end > static_cast<size_t>(first) ? versions_[end - 1] : since_version;
-  return {{"columns", columns_}, {"rows", std::move(rows)}, {"last_version", last_version},
+  return {{"columns", names}, {"rows", std::move(rows)}, {"last_version", last_version},
           {"more", end < rows_.size()}, {"generation", generation_}};
 }
 

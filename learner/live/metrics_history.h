@@ -1,6 +1,8 @@
 #pragma once
 // A run's metrics.jsonl as the live view serves it: read incrementally (only
-// what was appended since the last refresh), one row per parameter version.
+// what was appended since the last refresh), one row per parameter version;
+// or, where there is none, the metrics.jsonl.xz that results/ archives
+// (read once: an archive does not grow).
 // A resumed run cuts the rows after its checkpoint and writes them again;
 // a row whose version is not past the last one read replaces the rows from
 // that version on, so the history always has each version once.
@@ -16,7 +18,7 @@ namespace irvic::learner::live {
 
 class MetricsHistory {
  public:
-  explicit MetricsHistory(std::string jsonl_path);
+  explicit MetricsHistory(std::string jsonl_path, std::string xz_path = "");
 
   // Reads the complete lines appended since the last call. A missing file
   // is an empty history; a line that is not a JSON object with a "version"
@@ -28,7 +30,8 @@ class MetricsHistory {
   // of them, each with one value per column (null where a row has none).
   // G changes when rows already served were cut (a resume): a follower then
   // reads again from version 0.
-  nlohmann::json since(double since_version, size_t max_rows) const;
+  // `only`: just these columns (those the history has, in this order); empty: all.
+  nlohmann::json since(double since_version, size_t max_rows, const std::vector<std::string>& only = {}) const;
   // The value of `column` in the last row (NaN if none).
   double last(const std::string& column) const;
   size_t rows() const;
@@ -36,9 +39,13 @@ class MetricsHistory {
 
  private:
   void add_line(const std::string& line);
+  void add_lines(std::string& text);  // the complete lines of text; what is left stays
+  void read_archive();
   size_t column(const std::string& name);
 
   std::string path_;
+  std::string xz_path_;
+  bool archive_read_ = false;
   mutable std::mutex mu_;
   uint64_t file_id_ = 0;  // the inode read so far: a rewrite starts over
   uint64_t offset_ = 0;

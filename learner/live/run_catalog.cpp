@@ -13,7 +13,7 @@ namespace irvic::learner::live {
 namespace fs = std::filesystem;
 
 ServedRun::ServedRun(std::string n, std::string d, const LiveSnapshot* s)
-    : name(std::move(n)), dir(d), history(RunPaths(d).metrics_jsonl()), snapshot(s) {}
+    : name(std::move(n)), dir(d), history(RunPaths(d).metrics_jsonl(), RunPaths(d).metrics_jsonl_xz()), snapshot(s) {}
 
 std::unique_ptr<RunCatalog> RunCatalog::of_learner(const std::string& run_dir, const std::string& name,
                                                    const LiveSnapshot* snapshot) {
@@ -50,7 +50,8 @@ void RunCatalog::rescan() {
     const fs::path base = fs::path(root).lexically_normal();
     std::error_code ec;
     const auto consider = [&](const fs::path& dir) {
-      if (fs::exists(RunPaths(dir.string()).metrics_jsonl(), ec)) {
+      const RunPaths paths(dir.string());
+      if (fs::exists(paths.metrics_jsonl(), ec) || fs::exists(paths.metrics_jsonl_xz(), ec)) {
         std::string rel = fs::relative(dir, base, ec).string();
         if (rel.empty() || rel == ".") rel = base.filename().string();
         found.emplace_back(dir.string(), rel);

@@ -1,7 +1,8 @@
 #pragma once
 // The runs a live view serves: a learner's own run (with the snapshot it
 // publishes), or every run directory under some folders (irvic-dashboard,
-// found again as runs appear). A run keeps its index for the server's life.
+// found again as runs appear): a folder with a metrics.jsonl, or the
+// metrics.jsonl.xz of a run archived in results/. A run keeps its index for the server's life.
 #include <deque>
 #include <memory>
 #include <mutex>

@@ -2,6 +2,7 @@
 // Prometheus text, and its HTTP server's answers to good and bad requests.
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <lzma.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -88,6 +89,10 @@ TEST(MetricsHistoryTest, ReadsOnlyCompleteLinesAndKeepsEachVersionOnceAfterAResu
   EXPECT_EQ(first["rows"].size(), 2u);
   EXPECT_TRUE(first["more"].get<bool>());
   EXPECT_EQ(first["last_version"], 2.0);
+  // Only the columns asked for, in that order; unknown names are left out.
+  const nlohmann::json some = h.since(3, 100, {"episode_return", "no_such_column", "version"});
+  EXPECT_EQ(some["columns"], nlohmann::json({"episode_return", "version"}));
+  EXPECT_EQ(some["rows"][0], nlohmann::json({0.2, 4.0}));
 }
 
 TEST(MetricsHistoryTest, CountsAndSkipsLinesThatAreNotRowsAndReadsARewrittenFileAgain) {
@@ -104,6 +109,33 @@ TEST(MetricsHistoryTest, CountsAndSkipsLinesThatAreNotRowsAndReadsARewrittenFile
   h.refresh();
   EXPECT_EQ(h.rows(), 1u);
   EXPECT_DOUBLE_EQ(h.last("episode_return"), 0.9);
+}
+
+TEST(MetricsHistoryTest, ReadsTheArchivedXzWhenARunHasNoMetricsJsonl) {
+  const std::string dir = temp_dir("archive");
+  std::string text;
+  for (int v = 1; v <= 500; ++v) text += row(v, 100.0 * v, 0.001 * v);
+  std::vector<uint8_t> xz(text.size() + 4096);
+  size_t used = 0;
+  ASSERT_EQ(lzma_easy_buffer_encode(6, LZMA_CHECK_CRC64, nullptr, reinterpret_cast<const uint8_t*>(text.data()),
+                                    text.size(), xz.data(), &used, xz.size()),
+            LZMA_OK);
+  std::ofstream(dir + "/metrics.jsonl.xz", std::ios::binary).write(reinterpret_cast<const char*>(xz.data()), used);
+  MetricsHistory h(dir + "/metrics.jsonl", dir + "/metrics.jsonl.xz");
+  h.refresh();
+  EXPECT_EQ(h.rows(), 500u);
+  EXPECT_EQ(h.malformed_lines(), 0u);
+  EXPECT_DOUBLE_EQ(h.last("episode_return"), 0.5);
+  // A damaged archive keeps the rows before the damage and counts it.
+  std::ofstream(dir + "/cut.jsonl.xz", std::ios::binary).write(reinterpret_cast<const char*>(xz.data()), used / 2);
+  MetricsHistory cut(dir + "/none.jsonl", dir + "/cut.jsonl.xz");
+  cut.refresh();
+  EXPECT_LT(cut.rows(), 500u);
+  EXPECT_EQ(cut.malformed_lines(), 1u);
+  // The dashboard finds such a run.
+  auto catalog = RunCatalog::of_folders({dir});
+  ASSERT_EQ(catalog->size(), 1u);
+  EXPECT_EQ(catalog->describe()[0]["rows"], 500);
 }
 
 TEST(PrometheusTextTest, ExportsCountersGaugesInBaseUnitsAndEscapedLabels) {

@@ -275,13 +275,12 @@ void ActorService::on_heartbeat(const net::Received& msg, const proto::Heartbeat
 
 void ActorService::on_stats_request(const net::Received& msg) {
   proto::Envelope e;
-  auto* s = e.mutable_stats_reply();
-  if (fill_learner_stats_) fill_learner_stats_(s);
-  fill_stats(s);
+  fill_stats(e.mutable_stats_reply());
   send(msg.peer, e);
 }
 
 void ActorService::fill_stats(proto::StatsReply* s) const {
+  if (fill_learner_stats_) fill_learner_stats_(s);
   s->set_queue_depth(static_cast<uint32_t>(queue_.size()));
   s->set_queue_envs(static_cast<uint32_t>(queue_.queued_envs()));
   s->set_queue_capacity_envs(static_cast<uint32_t>(limits_.queue_capacity_envs()));

@@ -82,7 +82,8 @@ class ActorService {
   void restore_counters(uint64_t episodes, uint64_t dropped_rollouts);
   // The learner's part of an irvic-stats reply (run, version, rates, lags, metric).
   void on_stats(std::function<void(proto::StatsReply*)> fill) { fill_learner_stats_ = std::move(fill); }
-  // The service's part of it: queue, drops and rejections, bytes, actors.
+  // The whole reply, as irvic-stats gets it: the learner's part, then the
+  // service's (queue, drops and rejections, bytes, actors).
   void fill_stats(proto::StatsReply* reply) const;
 
   // A runtime.max_message_bytes under one rollout of runtime.envs_per_actor envs

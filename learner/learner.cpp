@@ -126,7 +126,6 @@ void Learner::State::start_live_view() {
 void Learner::State::publish_live_stats() {
   if (!live_view) return;
   proto::StatsReply reply;
-  progress->fill_stats(config.name(), config.runtime().total_env_steps(), &reply);
   actors->fill_stats(&reply);
   live::LiveStats stats = live::live_stats_from(reply);
   stats.last_row = last_row;

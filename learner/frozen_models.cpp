@@ -60,7 +60,7 @@ std::optional<bonus::FrozenModel> load_frozen_model(const proto::RunConfig& conf
       if (!std::filesystem::exists(paths.config()) || !std::filesystem::is_directory(artifact_dir)) {
         throw std::runtime_error("method.goal.bonus.pretrained_run: " + run +
                                  " is not a finished pretraining run (it needs config.pbtxt and artifact/); "
-                                 "run the pretraining first (tools/run_option_results.sh)");
+                                 "run the pretraining first (tools/run_experiment.py pretraining NAME)");
       }
       bonus::FrozenModel m;
       m.source = config::load_run_config(paths.config());

@@ -113,32 +113,48 @@ add_dependencies(irvic_integration_tests irvic-learner irvic-actor irvic-stats i
   irvic-keygen)
 gtest_discover_tests(irvic_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)
 
-# The experiment runners take the committed manifest through irvic-experiment:
-# it is sound, and the transfer runner's report comes out of the archived jobs
-# (results/jobs/; nothing is run).
-add_test(NAME runners.experiment_manifest_is_sound
-  COMMAND irvic-experiment --manifest "${PROJECT_SOURCE_DIR}/configs/experiments/paper.pbtxt"
-    --root "${PROJECT_SOURCE_DIR}" --check)
-set_tests_properties(runners.experiment_manifest_is_sound PROPERTIES PASS_REGULAR_EXPRESSION ": sound \\(")
-add_test(NAME runners.transfer_report_from_the_archived_jobs
-  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_transfer.py" --report-only
+# The study runner (tools/run_experiment.py) takes the committed manifests
+# through irvic-experiment: each is sound, and each study's report comes out
+# of its archived jobs (results/jobs/; nothing is run).
+foreach(manifest paper ablation comparisons option_seeds)
+  add_test(NAME runners.${manifest}_manifest_is_sound
+    COMMAND irvic-experiment --manifest "${PROJECT_SOURCE_DIR}/configs/experiments/${manifest}.pbtxt"
+      --root "${PROJECT_SOURCE_DIR}" --check)
+  set_tests_properties(runners.${manifest}_manifest_is_sound PROPERTIES PASS_REGULAR_EXPRESSION ": sound \\(")
+endforeach()
+add_test(NAME runners.table1_report_from_the_archived_jobs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" table1 --report-only
     --results "${CMAKE_CURRENT_BINARY_DIR}/transfer_report")
-set_tests_properties(runners.transfer_report_from_the_archived_jobs PROPERTIES
+set_tests_properties(runners.table1_report_from_the_archived_jobs PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*table1.md")
 # A sweep run naming one beta and one seed still reports every beta and seed
 # that has archived jobs (it once rewrote the CSV with the betas named only).
 add_test(NAME runners.beta_sweep_report_keeps_every_finished_beta
-  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_transfer.py" --report-only --beta-sweep 1e-4 --seeds 1
-    --results "${CMAKE_CURRENT_BINARY_DIR}/beta_sweep_report")
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" beta-sweep --report-only --betas 1e-4
+    --seeds 1 --results "${CMAKE_CURRENT_BINARY_DIR}/beta_sweep_report")
 set_tests_properties(runners.beta_sweep_report_keeps_every_finished_beta PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   PASS_REGULAR_EXPRESSION "betas 0, 1e-6, 1e-4, 1e-3, seeds 1-3")
+add_test(NAME runners.ablation_report_from_the_archived_jobs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" ablation --env n6s25 --method count
+    --report-only --results "${CMAKE_CURRENT_BINARY_DIR}/ablation_report")
+set_tests_properties(runners.ablation_report_from_the_archived_jobs PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*n6s25-count.md")
 
-# The rate over seeds of tools/run_option_seeds.sh tables: its Clopper-Pearson interval.
-add_test(NAME tools.seed_rate_clopper_pearson_interval
-  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/seed_rate.py" --self-test)
-set_tests_properties(tools.seed_rate_clopper_pearson_interval PROPERTIES
-  PASS_REGULAR_EXPRESSION "intervals as expected")
+add_test(NAME runners.option_seeds_report_from_the_archived_rows
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" option-seeds --report-only
+    confirm-round2-529cc97 --results "${CMAKE_CURRENT_BINARY_DIR}/option_seeds_report")
+set_tests_properties(runners.option_seeds_report_from_the_archived_rows PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  PASS_REGULAR_EXPRESSION "12 of 20 in range, Clopper-Pearson 95% \\[0.36, 0.81\\]")
+add_test(NAME runners.comparison_report_from_the_archived_jobs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" comparison --report-only
+    --results "${CMAKE_CURRENT_BINARY_DIR}/comparison_report")
+set_tests_properties(runners.comparison_report_from_the_archived_jobs PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*data-parallel-n2s4.md")
+# The study runner's arithmetic: rates over seeds, curriculum paths, ablation rows, comparison summaries.
+add_test(NAME tools.study_runner_arithmetic
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/tools/experiments_test.py")
 
 # The learner and its actors in separate network namespaces over a veth pair,
 # CURVE on, the link cut for 10 s mid-run. Needs root: skipped (77) without.

@@ -30,7 +30,7 @@ add_executable(irvic-evaluate evaluate/main.cpp)
 target_link_libraries(irvic-evaluate PRIVATE irvic_learner irvic_actor CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(irvic-experiment experiment/main.cpp)
-target_link_libraries(irvic-experiment PRIVATE irvic_config nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(irvic-experiment PRIVATE irvic_config CLI11::CLI11)
 
 add_executable(irvic-keygen keygen/main.cpp)
 target_link_libraries(irvic-keygen PRIVATE irvic_net CLI11::CLI11)

@@ -1,5 +1,5 @@
 # How the quick start judges an option-discovery run (results/log.md, "Seed
-# discipline"), sourced by deploy/quickstart.sh and tools/run_option_seeds.sh:
+# discipline"), sourced by deploy/quickstart.sh and read by the option-seeds study (tools/experiments/option_seeds.py):
 # the parameters it maps (the run's final ones, from round 3 on: "Tuning
 # round 3"), and on FourRooms the verdict of a run that found the doorways, as
 # irvic-heatmap --expect flags.

@@ -41,7 +41,7 @@ FILES = {
     "churn_launch_log": "churn-launch.log",  # tools/soak/churn.py's
     "wall_s": "wall_s",  # the study runners' wall time of a job
     "cpu": "cpu",        # the CPU model a job or encoder ran on
-    "final_test_rooms_reached": "final_test_rooms_reached",  # run_transfer.py's cache for older jobs
+    "final_test_rooms_reached": "final_test_rooms_reached",  # the table1 study's cache for older jobs
 }
 
 

@@ -7,6 +7,7 @@
 
 #include <google/protobuf/util/message_differencer.h>
 
+#include "common/config/config_error.h"
 #include "common/config/run_config.h"
 #include "common/config/text_format.h"
 #include "common/methods/method_configs.h"
@@ -41,12 +42,91 @@ bool needs_encoder(proto::BonusConfig::Kind kind) {
          kind == proto::BonusConfig::INFOBOT;
 }
 
+// The overrides of one side of an ablation difference on transfer env `env`:
+// the entry for that env, else the general one.
+std::vector<std::string> side_on(const google::protobuf::RepeatedPtrField<proto::Overrides>& side,
+                                 const std::string& env) {
+  const proto::Overrides* general = nullptr;
+  for (const auto& o : side) {
+    if (o.env() == env) return {o.set().begin(), o.set().end()};
+    if (o.env().empty()) general = &o;
+  }
+  if (!general) return {};
+  return {general->set().begin(), general->set().end()};
+}
+
+void ablation_problems(const proto::Experiment& experiment, const std::set<std::string>& env_keys,
+                       const std::set<std::string>& method_keys, const std::string& repo_root,
+                       std::vector<std::string>& problems) {
+  const auto& a = experiment.ablation();
+  if (!env_keys.count(a.env())) problems.push_back("ablation: no transfer env has key '" + a.env() + "'");
+  if (!method_keys.count(a.method())) problems.push_back("ablation: no transfer method has key '" + a.method() + "'");
+  if (a.seeds() < 1) problems.push_back("ablation: seeds must be at least 1");
+  if (a.difference_size() == 0) problems.push_back("ablation has no difference");
+  std::set<std::string> keys;
+  for (const auto& d : a.difference()) {
+    const std::string who = "ablation difference '" + d.key() + "'";
+    if (d.key().empty()) problems.push_back("an ablation difference has no key");
+    if (!keys.insert(d.key()).second) problems.push_back(who + " is listed twice");
+    if (d.what().empty() || d.ours_what().empty()) problems.push_back(who + " needs what and ours_what");
+    for (const auto* side : {&d.ours(), &d.theirs()}) {
+      for (const auto& o : *side) {
+        if (!o.env().empty() && !env_keys.count(o.env())) {
+          problems.push_back(who + ": no transfer env has key '" + o.env() + "'");
+        }
+      }
+    }
+    // Every env's config takes either side's overrides.
+    for (const auto& e : experiment.transfer_env()) {
+      checked_config(repo_root, e.config(), side_on(d.ours(), e.key()), who + ", ours on " + e.key(), problems);
+      checked_config(repo_root, e.config(), side_on(d.theirs(), e.key()), who + ", the authors' on " + e.key(),
+                     problems);
+    }
+  }
+}
+
+void comparison_problems(const proto::Comparison& c, const std::string& repo_root, std::vector<std::string>& problems) {
+  const std::string who = "comparison '" + c.name() + "'";
+  if (c.name().empty()) problems.push_back("a comparison has no name");
+  if (c.title().empty()) problems.push_back(who + " has no title");
+  if (c.seed_size() == 0) problems.push_back(who + " has no seed");
+  if (c.variant_size() == 0) problems.push_back(who + " has no variant");
+  std::set<std::string> names;
+  for (const auto& v : c.variant()) {
+    const std::string where = who + ", variant '" + v.name() + "'";
+    if (v.name().empty() || v.label().empty()) problems.push_back(who + ": a variant needs a name and a label");
+    if (!names.insert(v.name()).second) problems.push_back(where + " is listed twice");
+    if (v.learners() < 1 || v.actors() < v.learners() || v.actors() % v.learners() != 0) {
+      problems.push_back(where + ": actors (" + std::to_string(v.actors()) + ") must be a positive multiple of learners (" +
+                         std::to_string(v.learners()) + ")");
+    }
+    std::vector<std::string> sets(c.set().begin(), c.set().end());
+    sets.insert(sets.end(), v.set().begin(), v.set().end());
+    checked_config(repo_root, c.config(), sets, where, problems);
+  }
+}
+
 }  // namespace
 
 proto::Experiment load_experiment(const std::string& path) {
-  proto::Experiment e;
-  parse_text_format(read_text_file(path, "experiment manifest"), path, e);
-  return e;
+  // A manifest on its base, that on its own base, ...: a few levels at most.
+  constexpr int kMaxBases = 8;
+  std::vector<proto::Experiment> chain;
+  std::string at = path;
+  for (;;) {
+    if (static_cast<int>(chain.size()) > kMaxBases) {
+      throw ConfigError(path + ": more than " + std::to_string(kMaxBases) + " bases in a row (is the chain circular?)");
+    }
+    chain.emplace_back();
+    parse_text_format(read_text_file(at, "experiment manifest"), at, chain.back());
+    if (!chain.back().has_base()) break;
+    // A base is named relative to the manifest that names it.
+    at = (std::filesystem::path(at).parent_path() / chain.back().base()).string();
+  }
+  proto::Experiment merged;
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) merged.MergeFrom(*it);
+  merged.clear_base();
+  return merged;
 }
 
 std::optional<proto::Pretraining> find_pretraining(const proto::Experiment& experiment, const std::string& name) {
@@ -168,6 +248,31 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       problems.push_back("beta_sweep: no transfer env has key '" + sweep.transfer_env() + "'");
     }
     if (!method_keys.count(sweep.method())) problems.push_back("beta_sweep: no transfer method has key '" + sweep.method() + "'");
+  }
+  for (const auto& f : experiment.pretraining_figure()) {
+    if (f.path().empty()) problems.push_back("a pretraining_figure has no path");
+    for (const auto& r : f.run()) {
+      if (!find_pretraining(experiment, r)) {
+        problems.push_back("pretraining_figure '" + f.path() + "': '" + r + "' is no pretraining run of this manifest");
+      }
+    }
+  }
+  if (experiment.has_ablation()) ablation_problems(experiment, env_keys, method_keys, repo_root, problems);
+  std::set<std::string> comparison_names;
+  for (const auto& c : experiment.comparison()) {
+    if (!comparison_names.insert(c.name()).second) problems.push_back("comparison '" + c.name() + "' is listed twice");
+    comparison_problems(c, repo_root, problems);
+  }
+  std::set<std::string> option_seed_names;
+  for (const auto& o : experiment.option_seeds()) {
+    const std::string who = "option_seeds '" + o.name() + "'";
+    if (o.name().empty()) problems.push_back("an option_seeds study has no name");
+    if (!option_seed_names.insert(o.name()).second) problems.push_back(who + " is listed twice");
+    if (o.seed_size() == 0) problems.push_back(who + " has no seed");
+    if (o.commit().empty()) {
+      const auto c = checked_config(repo_root, o.config(), {o.set().begin(), o.set().end()}, who, problems);
+      if (c && !c->method().has_options()) problems.push_back(who + ": " + o.config() + " is no option-discovery config");
+    }
   }
   return problems;
 }

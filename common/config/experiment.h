@@ -10,7 +10,8 @@
 
 namespace irvic::config {
 
-// Parses the text-format manifest at `path`; throws ConfigError (file:line:
+// Parses the text-format manifest at `path`, on its `base` (a path relative
+// to it) when it names one; throws ConfigError (file:line:
 // column) when it does not parse.
 proto::Experiment load_experiment(const std::string& path);
 

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
+
+#include "common/config/config_error.h"
 
 using namespace irvic;
 
@@ -94,4 +97,63 @@ TEST(ExperimentTest, ASweepPointThatTrainsWhatAListedRunTrainsIsThatRun) {
   const auto listed = config::find_pretraining(e, "multiroom-n2s10-irvic-b1e-2");
   ASSERT_TRUE(listed);
   EXPECT_FALSE(config::listed_run_training_the_same(e, *listed, kRoot)) << "a listed run stands for itself";
+}
+
+TEST(ExperimentTest, AStudyOnABaseHasTheBasesEntriesAndItsOwn) {
+  const auto e = config::load_experiment(kRoot + "/configs/experiments/ablation.pbtxt");
+  EXPECT_FALSE(e.has_base()) << "the base is merged in";
+  EXPECT_EQ(e.transfer_env_size(), committed().transfer_env_size());
+  EXPECT_EQ(e.transfer_method_size(), committed().transfer_method_size());
+  ASSERT_TRUE(e.has_ablation());
+  EXPECT_EQ(e.ablation().difference(0).key(), "D1") << "in transfer_gap.md's ranking";
+  for (const auto& p : config::experiment_problems(e, kRoot)) ADD_FAILURE() << p;
+}
+
+TEST(ExperimentTest, AMissingOrCircularBaseIsNamed) {
+  const std::string dir = ::testing::TempDir();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::FILE* f = std::fopen((dir + "/" + name).c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  };
+  write("a.pbtxt", "base: \"b.pbtxt\"\n");
+  write("b.pbtxt", "base: \"a.pbtxt\"\n");
+  write("c.pbtxt", "base: \"no-such.pbtxt\"\n");
+  EXPECT_THROW(config::load_experiment(dir + "/a.pbtxt"), config::ConfigError);
+  try {
+    config::load_experiment(dir + "/c.pbtxt");
+    ADD_FAILURE() << "a missing base loaded";
+  } catch (const std::exception& ex) {
+    EXPECT_NE(std::string(ex.what()).find("no-such.pbtxt"), std::string::npos) << ex.what();
+  }
+}
+
+TEST(ExperimentTest, AnAblationWithABadEnvKeyOrOverrideIsNamed) {
+  auto e = config::load_experiment(kRoot + "/configs/experiments/ablation.pbtxt");
+  e.mutable_ablation()->set_method("no-such-method");
+  auto* d = e.mutable_ablation()->mutable_difference(0);
+  d->mutable_ours(0)->add_set("a2c.no_such_field=1");
+  d->add_theirs()->set_env("n9s9");
+  e.mutable_ablation()->add_difference()->set_key("D1");
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "ablation: no transfer method has key 'no-such-method'"));
+  EXPECT_TRUE(mentions(problems, "ablation difference 'D1', ours on n3s4"));
+  EXPECT_TRUE(mentions(problems, "no_such_field"));
+  EXPECT_TRUE(mentions(problems, "no transfer env has key 'n9s9'"));
+  EXPECT_TRUE(mentions(problems, "ablation difference 'D1' is listed twice"));
+}
+
+TEST(ExperimentTest, AComparisonWithUnevenActorsOrABadVariantIsNamed) {
+  auto e = config::load_experiment(kRoot + "/configs/experiments/comparisons.pbtxt");
+  for (const auto& p : config::experiment_problems(e, kRoot)) ADD_FAILURE() << p;
+  auto& c = *e.mutable_comparison(0);
+  c.mutable_variant(0)->set_learners(2);
+  c.mutable_variant(0)->set_actors(3);
+  c.mutable_variant(1)->add_set("runtime.max_policy_lag=-1");
+  c.clear_seed();
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "actors (3) must be a positive multiple of learners (2)"));
+  EXPECT_TRUE(mentions(problems, "variant 'lag1-vtrace'"));
+  EXPECT_TRUE(mentions(problems, "comparison 'lag-n2s4' has no seed"));
 }

@@ -1,5 +1,5 @@
 // irvic-experiment: checks an experiment manifest (configs/experiments/) and
-// hands it to the runners.
+// hands it to the runner (tools/run_experiment.py).
 //   irvic-experiment [--manifest FILE] --check              # problems, exit 1 if any
 //   irvic-experiment [--manifest FILE] --json               # the manifest as one JSON object
 //   irvic-experiment [--manifest FILE] --pretraining [NAME...]
@@ -12,7 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
+#include <google/protobuf/util/json_util.h>
 #include <string>
 #include <vector>
 
@@ -20,47 +20,39 @@
 #include "common/config/run_config.h"
 
 using namespace irvic;
-using nlohmann::json;
 
 namespace {
 
-json to_json(const proto::Experiment& e) {
-  json out;
-  out["seeds"] = e.seeds();
-  out["pretraining"] = json::array();
-  for (const auto& p : e.pretraining()) {
-    out["pretraining"].push_back({{"name", p.name()},
-                                  {"config", p.config()},
-                                  {"set", std::vector<std::string>(p.set().begin(), p.set().end())},
-                                  {"heatmap_episodes", p.heatmap_episodes()}});
-  }
-  out["transfer_env"] = json::array();
-  for (const auto& t : e.transfer_env()) {
-    out["transfer_env"].push_back({{"key", t.key()},
-                                   {"config", t.config()},
-                                   {"total_env_steps", t.total_env_steps()},
-                                   {"validation_interval_env_steps", t.validation_interval_env_steps()}});
-  }
-  out["transfer_method"] = json::array();
-  for (const auto& m : e.transfer_method()) {
-    json envs = json::array();
-    for (const auto& on : m.env()) {
-      json j{{"env", on.env()}, {"kappa", on.kappa()}};
-      if (on.has_encoder()) j["encoder"] = on.encoder();
-      if (on.has_paper_success_percent()) j["paper_success_percent"] = on.paper_success_percent();
-      envs.push_back(j);
-    }
-    out["transfer_method"].push_back(
-        {{"key", m.key()}, {"label", m.label()}, {"bonus", proto::BonusConfig::Kind_Name(m.bonus())}, {"env", envs}});
-  }
+// The manifest as JSON for the runners, under the proto's field names (64-bit
+// integers are strings, as protobuf's JSON mapping has them). A field left
+// unset is left out (the runners tell "no paper figure" from 0), except the
+// fields with a default, which are written out so the defaults live here only.
+std::string to_json(proto::Experiment e) {
+  e.set_seeds(e.seeds());
   if (e.has_beta_sweep()) {
-    const auto& s = e.beta_sweep();
-    out["beta_sweep"] = {{"name_prefix", s.name_prefix()},
-                         {"config", s.config()},
-                         {"beta_field", s.beta_field()},
-                         {"transfer_env", s.transfer_env()},
-                         {"method", s.method()}};
+    e.mutable_beta_sweep()->set_beta_field(e.beta_sweep().beta_field());
+    e.mutable_beta_sweep()->set_seeds(e.beta_sweep().seeds());
   }
+  for (auto& p : *e.mutable_pretraining()) p.set_heatmap_episodes(p.heatmap_episodes());
+  if (e.has_ablation()) {
+    auto& a = *e.mutable_ablation();
+    a.set_env(a.env());
+    a.set_method(a.method());
+    a.set_seeds(a.seeds());
+  }
+  for (auto& o : *e.mutable_option_seeds()) o.set_role(o.role());
+  for (auto& c : *e.mutable_comparison()) {
+    c.set_metric(c.metric());
+    for (auto& v : *c.mutable_variant()) {
+      v.set_learners(v.learners());
+      v.set_actors(v.actors());
+    }
+  }
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  std::string out;
+  const auto status = google::protobuf::util::MessageToJsonString(e, &out, options);
+  if (!status.ok()) throw std::runtime_error("cannot print the manifest as JSON: " + status.ToString());
   return out;
 }
 
@@ -87,10 +79,12 @@ int main(int argc, char** argv) {
     for (const auto& p : problems) std::fprintf(stderr, "irvic-experiment: %s: %s\n", manifest.c_str(), p.c_str());
     if (!problems.empty()) return 1;
     if (check) {
-      std::printf("%s: sound (%d pretraining runs, %d transfer envs, %d methods, %d seeds)\n", manifest.c_str(),
-                  e.pretraining_size(), e.transfer_env_size(), e.transfer_method_size(), e.seeds());
+      std::printf("%s: sound (%d pretraining runs, %d transfer envs, %d methods, %s ablation, %d comparisons, "
+                  "%d option-seed studies)\n",
+                  manifest.c_str(), e.pretraining_size(), e.transfer_env_size(), e.transfer_method_size(),
+                  e.has_ablation() ? "an" : "no", e.comparison_size(), e.option_seeds_size());
     } else if (as_json) {
-      std::printf("%s\n", to_json(e).dump().c_str());
+      std::printf("%s\n", to_json(e).c_str());
     } else {
       std::vector<proto::Pretraining> runs;
       if (names.empty()) runs.assign(e.pretraining().begin(), e.pretraining().end());

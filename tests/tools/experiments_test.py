@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""The study runner's arithmetic: the Clopper-Pearson interval of a rate over
+seeds, a curriculum's path from metrics rows, an ablation row's settings and
+a comparison's summary of a learning curve."""
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+from experiments import comparison, option_seeds  # noqa: E402
+from experiments.ablation import Ablation  # noqa: E402
+
+
+class ClopperPearson(unittest.TestCase):
+    def test_intervals_are_the_beta_quantiles(self):
+        # scipy.stats.beta.ppf of the bounds
+        for (k, n), (low, high) in {(19, 20): (0.75127, 0.99873), (10, 20): (0.27196, 0.72804),
+                                    (0, 5): (0.0, 0.52182), (5, 5): (0.47818, 1.0), (1, 5): (0.00505, 0.71642)}.items():
+            got = option_seeds.clopper_pearson(k, n)
+            self.assertAlmostEqual(got[0], low, places=4, msg=f"{k} of {n}")
+            self.assertAlmostEqual(got[1], high, places=4, msg=f"{k} of {n}")
+
+    def test_rate_lines_keep_cpus_apart(self):
+        rows = [{"cpu": "A", "in_range": "yes", "training_s": "250", "commit": "c1"},
+                {"cpu": "A", "in_range": "no", "training_s": "270", "commit": "c1"},
+                {"cpu": "B", "in_range": "yes", "training_s": "", "commit": "c1"}]
+        lines = option_seeds.rate_lines(rows)
+        self.assertEqual(len(lines), 2)
+        self.assertIn("A: 1 of 2 in range", lines[0])
+        self.assertIn("median training 260 s", lines[0])
+        self.assertIn("B: 1 of 1 in range", lines[1])
+
+
+class CurriculumPath(unittest.TestCase):
+    def test_growths_moves_and_restarts(self):
+        rows = [{"K": 2, "version": 100, "options_reached": 2, "option_moved": None, "option_restarts": 0},
+                {"K": 4, "version": 200, "options_reached": 2, "option_moved": None, "option_restarts": 0},
+                {"K": 4, "version": 300, "options_reached": 3, "option_moved": 1, "option_restarts": 1},
+                {"K": 2, "version": 400, "options_reached": 2, "option_moved": float("nan"), "option_restarts": 1}]
+        growths, moves, restarts, last = option_seeds.curriculum_path(rows)
+        self.assertEqual(growths, [(2, 4, 200, 2), (4, 2, 400, 3)])
+        self.assertEqual(moves, {4: 1})
+        self.assertEqual(restarts, 1)
+        self.assertEqual(last["version"], 400)
+
+
+class AblationRows(unittest.TestCase):
+    def ablation(self):
+        class T:
+            manifest_path = "m"
+            manifest = {"ablation": {"env": "a", "method": "count", "seeds": 3, "difference": [
+                {"key": "D1", "what": "w1", "ours_what": "o1", "ours": [{"set": ["x=0"]}], "theirs": [{"set": ["x=1"]}]},
+                {"key": "D2", "what": "w2", "ours_what": "o2",
+                 "ours": [{"set": ["y=0"]}, {"env": "b", "set": ["y=5"]}], "theirs": [{"set": ["y=1"]}]}]}}
+        return Ablation(T())
+
+    def test_rows_take_the_differences_in_order(self):
+        rows = self.ablation().rows()
+        self.assertEqual(rows["upto-D1"][1], {"D1"})
+        self.assertEqual(rows["upto-D2"][1], {"D1", "D2"})
+        self.assertEqual(rows["authors-minus-D1"][1], {"D2"})
+        self.assertIn("o1", rows["authors-minus-D1"][0])
+
+    def test_an_env_entry_replaces_the_general_one(self):
+        a = self.ablation()
+        self.assertEqual(a.settings("a", set()), ["x=0", "y=0"])
+        self.assertEqual(a.settings("b", set()), ["x=0", "y=5"])
+        self.assertEqual(a.settings("b", {"D1", "D2"}), ["x=1", "y=1"])
+
+
+class ComparisonSummary(unittest.TestCase):
+    def test_held_at_last_fifth_and_second_half_minimum(self):
+        d = tempfile.mkdtemp()
+        n = 200
+        success = [0.0] * 50 + [1.0] * 100 + [0.5] * 50  # solved, then half lost
+        with open(os.path.join(d, "metrics.jsonl"), "w") as f:
+            for i, s in enumerate(success):
+                f.write(f'{{"version": {i + 1}, "env_steps": {1000 * (i + 1)}, "success_rate": {s}, '
+                        f'"policy_lag": 0, "elapsed_s": {i}}}\n')
+        s = comparison.summarize(d, "success_rate")
+        # the first 50-update window with 48 of 50 at 1.0 ends at update 98
+        self.assertEqual(s["held_0.95_at"], 1000 * 98)
+        self.assertAlmostEqual(s["last_20pct_mean"], 0.5 * 40 / 40)
+        self.assertAlmostEqual(s["second_half_min"], 0.5)
+        self.assertEqual(s["elapsed_s"], n - 1)
+
+
+if __name__ == "__main__":
+    unittest.main()

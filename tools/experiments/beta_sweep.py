@@ -1,0 +1,184 @@
+"""The beta sweep: IR-VIC on one transfer env (the manifest's beta_sweep)
+with an encoder pretrained per beta (NAME_PREFIX<BETA>; beta 0 is VIC; the
+beta whose encoder is Table 1's is Table 1's cell). Writes
+<results>/beta_sweep.csv and .png, or beta_sweep_matched_bonus.* where kappa
+is scaled per encoder so that its mean bonus is the Table 1 encoder's."""
+import csv
+import functools
+import json
+import math
+import os
+import subprocess
+
+from experiments import jobs, table1
+from experiments.common import StudyError, ROOT, irvic_tool, mean_se, pyplot, run_all
+from experiments.pretraining import ENCODER_ARCHIVE
+from experiments.transfer import Transfer, job_dir
+
+
+class Sweep:
+    def __init__(self, transfer, kappa_rule):
+        if "beta_sweep" not in transfer.manifest:
+            raise StudyError(f"{transfer.manifest_path} has no beta_sweep")
+        self.transfer = transfer
+        self.spec = transfer.manifest["beta_sweep"]
+        self.env, self.method = self.spec["transfer_env"], self.spec["method"]
+        self.kappa_rule = kappa_rule
+
+    @functools.lru_cache(maxsize=None)
+    def encoder(self, beta):
+        """The pretraining run behind one point (irvic-experiment says which:
+        the sweep's name at that beta, or the listed run training the same)."""
+        return self.transfer.pretraining.resolved_name(f"{self.spec['name_prefix']}{beta}")
+
+    def table_encoder(self):
+        return self.transfer.encoders[self.method][self.env]
+
+    def run_dir(self, root, beta, seed, overrides):
+        """A point's job: the Table 1 cell's job where the point is that cell
+        (its encoder, no extra overrides: the same config), else its own."""
+        if not overrides and self.encoder(beta) == self.transfer.encoders.get(self.method, {}).get(self.env):
+            return job_dir(root, self.env, self.method, seed)
+        return os.path.join(self.root(root), f"b{beta}", f"seed-{seed}")
+
+    def root(self, root):
+        suffix = "" if self.kappa_rule == "fixed" else "-matched-bonus"
+        return os.path.join(root, f"{self.env}-beta-sweep{suffix}")
+
+    def mean_bonus(self, encoder):
+        """The mean frozen-model bonus b of an IR-VIC encoder over every standable
+        state of 64 validation layouts of the sweep's env (irvic-bonus-map), kept
+        beside the archived encoder so it is measured once."""
+        cache = os.path.join(ENCODER_ARCHIVE, encoder, "bonus_map.json")
+        if not os.path.exists(cache):
+            run = self.transfer.pretraining.encoder_run(encoder)
+            if run is None:
+                raise StudyError(f"encoder {encoder} is not pretrained")
+            cmd = [irvic_tool("irvic-bonus-map"), "--config", os.path.join(ROOT, self.transfer.envs[self.env][0]),
+                   "--set", "method.goal.bonus.kind=IRVIC", "--set", f"method.goal.bonus.pretrained_run={run}",
+                   "--layouts", "64"]
+            r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+            if r.returncode != 0:
+                raise StudyError(f"{' '.join(cmd)} failed: {r.stderr.strip()}")
+            measured = json.loads(r.stdout.strip().splitlines()[-1])
+            os.makedirs(os.path.dirname(cache), exist_ok=True)
+            with open(cache, "w") as f:
+                json.dump(measured, f)
+                f.write("\n")
+        with open(cache) as f:
+            return json.load(f)["mean_b"]
+
+    def kappa(self, beta):
+        """Kappa for one point: the method's (fixed), or scaled so that the
+        encoder's mean bonus times kappa is the Table 1 encoder's (matched): the
+        KL to N(0, I) grows as beta falls (mean b 1.6 at 1e-2, 166 at 0 on N6S25),
+        and the matched sweep compares where the bonus is, not how large."""
+        kappa = self.transfer.methods[self.method][1][self.env]
+        table, encoder = self.table_encoder(), self.encoder(beta)
+        if self.kappa_rule == "fixed" or encoder == table:
+            return kappa
+        return float(f"{kappa * self.mean_bonus(table) / self.mean_bonus(encoder):.3g}")
+
+def sweep_point(d):
+    """(final validation success, test success of the best-by-validation parameters) of a finished job."""
+    e = jobs.evaluation(d)
+    return jobs.validation_successes(d)[-1][1], e.get("best", e["final"])["test"]["success_rate"]
+
+
+def runs_known(sweep, root, csv_path):
+    """The betas that have a sweep run dir of this kappa rule (in the run root
+    or its archive) or were in the sweep's last report (beta 1e-2's point is
+    Table 1's cell, not a sweep dir), and the most seeds any of them has, so
+    that a run naming only some betas or fewer seeds still reports them all."""
+    betas, most_seeds = set(), 0
+    if os.path.exists(csv_path):
+        with open(csv_path, newline="") as f:
+            for row in csv.DictReader(f):
+                betas.add(row["beta"])
+                most_seeds = max(most_seeds, int(row["seeds"]))
+    runs = sweep.root(root)
+    for top in (runs, jobs.archive_dir(runs)):
+        if not top or not os.path.isdir(top):
+            continue
+        for b in os.listdir(top):
+            if not b.startswith("b"):
+                continue
+            betas.add(b[1:])
+            most_seeds = max([most_seeds] + [int(s[5:]) for s in os.listdir(os.path.join(top, b))
+                                             if s.startswith("seed-") and s[5:].isdigit()])
+    return betas, most_seeds
+
+
+def write(sweep, root, betas, seeds, overrides, results, command):
+    kappa_rule = sweep.kappa_rule
+    stem = "beta_sweep" if kappa_rule == "fixed" else "beta_sweep_matched_bonus"
+    known_betas, most_seeds = runs_known(sweep, root, os.path.join(results, f"{stem}.csv"))
+    betas = sorted(set(betas) | known_betas, key=float)
+    seeds = list(range(1, max([most_seeds] + seeds) + 1))
+    print(f"beta sweep ({kappa_rule} kappa): betas {', '.join(betas)}, seeds 1-{seeds[-1]}")
+    points = []
+    for beta in betas:
+        done = [d for d in (jobs.result_dir(sweep.run_dir(root, beta, s, overrides)) for s in seeds) if d]
+        vals = [sweep_point(d) for d in done]
+        points.append((beta, sweep.kappa(beta), [v[0] for v in vals], [v[1] for v in vals]))
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, f"{stem}.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["beta", "kappa", "seeds", "final_validation_success_mean", "final_validation_success_se",
+                    "best_by_validation_test_success_mean", "best_by_validation_test_success_se"])
+        for beta, kappa, succ, ret in points:
+            w.writerow([beta, kappa, len(succ), *mean_se(succ), *mean_se(ret)])
+    print(f"wrote {results}/{stem}.csv")
+    finished_points = [(b, v) for b, _, v, _ in points if v]
+    if finished_points:
+        picked = max(finished_points, key=lambda p: mean_se(p[1])[0])
+        print(f"beta picked on validation (final validation success): {picked[0]}")
+    plt = pyplot()
+    if plt is None:
+        return
+    drawn = [(b, k, r) for b, k, _, r in points if r]
+    if not drawn:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    stats = [mean_se(r) for _, _, r in drawn]
+    ax.errorbar(range(len(drawn)), [m for m, _ in stats], yerr=[se if math.isfinite(se) else 0.0 for _, se in stats],
+                marker="o", capsize=4)
+    ax.set_xticks(range(len(drawn)))
+    ax.set_xticklabels([f"{b}\nkappa {k:g}\n(n={len(r)})" for b, k, r in drawn])
+    ax.set_xlabel("beta of the N2-S10 IR-VIC encoder (0: VIC)")
+    ax.set_ylabel("test success, best-by-validation parameters")
+    ax.set_title("IR-VIC bonus on MultiRoom-N6-S25: beta sweep, " +
+                 ("one kappa" if kappa_rule == "fixed" else "kappa matching the mean bonus"))
+    path = os.path.join(results, f"{stem}.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {path} ({command})")
+
+
+def add_arguments(p):
+    table1.add_arguments(p)
+    p.add_argument("--betas", default="0,1e-6,1e-4,1e-3,1e-2",
+                   help="the betas to run; the report has every beta and seed that has finished jobs or was in the "
+                        "last report")
+    p.add_argument("--kappa", choices=("fixed", "matched"), default="fixed",
+                   help="the method's kappa for every beta (fixed), or scaled per encoder so its mean bonus "
+                        "(irvic-bonus-map) is the Table 1 encoder's (matched): beta_sweep.* or beta_sweep_matched_bonus.*")
+
+
+def main(a):
+    transfer = Transfer(a.manifest or "configs/experiments/paper.pbtxt")
+    sweep = Sweep(transfer, a.kappa)
+    root, results = table1.roots(a)
+    betas = [b for b in a.betas.split(",") if b]
+    for b in betas:
+        try:
+            float(b)
+        except ValueError:
+            raise StudyError(f"--betas takes numbers, got {b!r}")
+    seeds = list(range(1, (a.seeds or sweep.spec["seeds"]) + 1))
+    if not a.report_only:
+        transfer.pretraining.ensure([sweep.encoder(b) for b in betas])
+        run_all([transfer.job(sweep.run_dir(root, b, s, a.set), sweep.env, sweep.method, s, a.scale,
+                              a.set + [f"method.goal.bonus.kappa={sweep.kappa(b)}"], sweep.encoder(b))
+                 for b in betas for s in seeds], a.jobs)
+    write(sweep, root, betas, seeds, a.set, results, a.command)

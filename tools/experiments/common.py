@@ -1,0 +1,108 @@
+"""What every study needs: the repository, the build's tools, manifests (read
+through irvic-experiment), the CPU, mean and standard error, plots, and a pool
+that runs jobs a few at a time with an ETA."""
+import concurrent.futures
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import rundir  # noqa: E402,F401  (re-exported: the one owner of paths inside a run)
+
+
+class StudyError(Exception):
+    """A study that cannot go on: the message says what was wrong and what to do."""
+
+
+def at_root(path):
+    """A path from the repository root (absolute ones unchanged)."""
+    return path if os.path.isabs(path) else os.path.join(ROOT, path)
+
+
+def irvic_tool(name):
+    """A binary of the build the runner uses ($IRVIC_BIN, default build/bin)."""
+    return os.path.join(os.environ.get("IRVIC_BIN", os.path.join(ROOT, "build", "bin")), name)
+
+
+def load_manifest(path):
+    """The manifest at path (on its base), checked by irvic-experiment, as a dict
+    with the proto's field names (unset fields absent, 64-bit integers strings)."""
+    tool = irvic_tool("irvic-experiment")
+    if not os.path.exists(tool):
+        raise StudyError(f"{tool} is missing: build first (deploy/build.sh)")
+    r = subprocess.run([tool, "--manifest", at_root(path), "--root", ROOT, "--json"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise StudyError(r.stderr.strip() or f"{tool} failed on {path}")
+    return json.loads(r.stdout)
+
+
+def cpu_model():
+    """This machine's CPU model (lscpu's "Model name"): floats, and so a seed's result, differ between CPUs."""
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    return "unknown"
+
+
+def mean_se(xs):
+    """(mean, standard error) of xs; nan where undefined."""
+    if not xs:
+        return math.nan, math.nan
+    m = sum(xs) / len(xs)
+    if len(xs) < 2:
+        return m, math.nan
+    var = sum((x - m) ** 2 for x in xs) / (len(xs) - 1)
+    return m, math.sqrt(var / len(xs))
+
+
+def pyplot():
+    """matplotlib's pyplot for PNG output, or None (with a message) when matplotlib is missing."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing (apt-get install python3-matplotlib); no plots drawn", file=sys.stderr)
+        return None
+    return plt
+
+
+def _cpu_times():
+    """(busy, total) jiffies over all cores since boot (/proc/stat)."""
+    with open("/proc/stat") as f:
+        fields = [int(x) for x in f.readline().split()[1:]]
+    idle = fields[3] + fields[4]  # idle + iowait
+    return sum(fields) - idle, sum(fields)
+
+
+def _utilization(since):
+    busy, total = _cpu_times()
+    return (busy - since[0]) / max(1, total - since[1])
+
+
+def run_all(jobs, parallel):
+    """Runs jobs, `parallel` at a time. A job is (env_steps, callable returning
+    (run dir, "ran" or "done before", wall s)). Prints each as it finishes with
+    the study's ETA (the env steps left at the rate the jobs ran so far) and
+    the cores' utilization since the start (all processes on the machine)."""
+    started, cpu_at_start = time.time(), _cpu_times()
+    left = sum(steps for steps, _ in jobs)
+    ran_steps = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, parallel)) as pool:
+        futures = {pool.submit(run): steps for steps, run in jobs}
+        for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
+            d, what, wall = fut.result()
+            steps = futures[fut]
+            left -= steps
+            ran_steps += steps if what == "ran" else 0
+            elapsed = time.time() - started
+            eta = f", ETA {left * elapsed / ran_steps / 60:.0f} min" if ran_steps and left else ""
+            print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else "") +
+                  f"; cores {100 * _utilization(cpu_at_start):.0f}% busy{eta}", flush=True)
+    print(f"all jobs finished in {(time.time() - started) / 60:.1f} min, the {os.cpu_count()} cores "
+          f"{100 * _utilization(cpu_at_start):.0f}% busy")

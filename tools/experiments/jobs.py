@@ -1,0 +1,136 @@
+"""Jobs of the studies: a learner and its actor processes over TCP
+(deploy/launch.sh) in a run dir under runs/, whose small outputs (done.json,
+evaluation files, wall time, config, CPU) are kept under results/jobs/
+(mirroring runs/), which is committed: a job whose done.json is in its run
+dir or there is not run again, so a study can be filled over several
+sessions or machines; an interrupted one resumes from its checkpoint."""
+import csv
+import json
+import lzma
+import math
+import os
+import shutil
+import subprocess
+import time
+
+from experiments.common import ROOT, StudyError, cpu_model, rundir
+
+ARCHIVE = os.path.join(ROOT, "results", "jobs")
+ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu")
+
+
+def archive_dir(d):
+    """Where the results of run dir d are kept, or None for a run dir outside runs/."""
+    rel = os.path.relpath(os.path.abspath(d), os.path.join(ROOT, "runs"))
+    return None if rel.startswith("..") else os.path.join(ARCHIVE, rel)
+
+
+def result_dir(d):
+    """The directory holding a finished job's results (the run dir, else its archive), or None."""
+    for c in (d, archive_dir(d)):
+        if c and rundir.finished(c):
+            return c
+    return None
+
+
+def archive(d, files=ARCHIVED_FILES):
+    """Copies a finished run dir's results (those of `files` it has) to its archive."""
+    a = archive_dir(d)
+    if not a:
+        return
+    os.makedirs(a, exist_ok=True)
+    for name in files:
+        if name == "metrics_jsonl_xz":  # the metrics, compressed
+            with open(rundir.path(d, "metrics_jsonl"), "rb") as src, lzma.open(rundir.path(a, name), "wb",
+                                                                                preset=9) as dst:
+                shutil.copyfileobj(src, dst)
+        elif rundir.exists(d, name):
+            shutil.copyfile(rundir.path(d, name), rundir.path(a, name))
+
+
+def archive_if_missing(d, files=ARCHIVED_FILES):
+    """Archives a finished run dir's results unless they already are."""
+    a = archive_dir(d)
+    if a and rundir.finished(d) and not rundir.finished(a):
+        archive(d, files)
+
+
+def listed_dirs(d):
+    """A run-root directory and its archive, those that exist."""
+    return [c for c in (d, archive_dir(d)) if c and os.path.isdir(c)]
+
+
+def entries(d):
+    """Names in a run-root directory or in its archive."""
+    return sorted({n for c in listed_dirs(d) for n in os.listdir(c)})
+
+
+def job_cpu(d):
+    """The CPU a finished job ran on, or "not recorded" for jobs that predate the record."""
+    if not rundir.exists(d, "cpu"):
+        return "not recorded"
+    with open(rundir.path(d, "cpu")) as f:
+        return f.read().strip()
+
+
+def wall_s(d):
+    """A finished job's wall time (s), nan when not recorded."""
+    if not rundir.exists(d, "wall_s"):
+        return math.nan
+    with open(rundir.path(d, "wall_s")) as f:
+        return float(f.read())
+
+
+def launch(d, command, files=ARCHIVED_FILES):
+    """Runs a job's launch command (output to its launch.log) unless its
+    results exist; records its CPU and wall time and archives it.
+    Returns (d, "ran" or "done before", wall s)."""
+    if result_dir(d):
+        archive_if_missing(d, files)
+        return d, "done before", 0.0
+    os.makedirs(d, exist_ok=True)
+    with open(rundir.path(d, "cpu"), "w") as f:
+        f.write(cpu_model() + "\n")
+    start = time.time()
+    with open(rundir.path(d, "launch_log"), "a") as log:
+        rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
+    wall = time.time() - start
+    if rc != 0 or not rundir.finished(d):
+        raise StudyError(f"{d} failed (exit {rc}); see {rundir.path(d, 'launch_log')} and "
+                         f"{rundir.path(d, 'learner_log')}")
+    with open(rundir.path(d, "wall_s"), "w") as f:
+        f.write(f"{wall:.1f}\n")
+    archive(d, files)
+    return d, "ran", wall
+
+
+def launch_command(config, run_dir, sets, actors=2):
+    """deploy/launch.sh: one learner and `actors` actor processes over TCP on a free port."""
+    cmd = [os.path.join(ROOT, "deploy/launch.sh"), os.path.join(ROOT, config), "--actors", str(actors),
+           "--run-dir", run_dir, "--url", "tcp://127.0.0.1:*"]
+    for s in sets:
+        cmd += ["--set", s]
+    return cmd
+
+
+def validation_successes(d):
+    """[(env steps, success)] of a job's validation evaluations, in order."""
+    out = []
+    with open(rundir.path(d, "evaluation_csv")) as f:
+        for r in csv.DictReader(f):
+            if r["split"] == "validation":
+                out.append((int(r["env_steps"]), float(r["success_rate"])))
+    return out
+
+
+def dips_after_solving(hist, solved=0.9, dip=0.8):
+    """(validations after the first one >= solved, how many of them fell under dip): collapse after solving."""
+    first = next((i for i, (_, v) in enumerate(hist) if v >= solved), None)
+    after = [] if first is None else [v for _, v in hist[first + 1:]]
+    return len(after), sum(v < dip for v in after)
+
+
+def evaluation(d):
+    """A finished transfer job's evaluation.json."""
+    with open(rundir.path(d, "evaluation_json")) as f:
+        return json.load(f)

@@ -1,0 +1,173 @@
+"""Option discovery and InfoBot pretraining (a manifest's pretraining runs,
+beta-sweep encoders too): each `irvic-learner --embedded-actors 2` on its
+config in runs/options/NAME (reproducible from the seed: max_policy_lag 0,
+min_actors 2), then for option runs the heatmap into results/heatmaps/NAME.png; with
+--plot, the manifest's pretraining figures (empowerment, log K and K
+against env steps) from the runs' metrics.
+The frozen models behind the transfer bonuses are kept under
+results/encoders/NAME (config, done.json, artifact/, CPU), committed: every
+later seed, session and machine transfers from the same encoder instead of
+one pretrained again, whose K and bonus differ by CPU."""
+import math
+import os
+import shutil
+import subprocess
+import time
+
+from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool, load_manifest, pyplot,
+                                rundir)
+
+RUNS = os.path.join(ROOT, "runs", "options")
+ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
+HEATMAPS = os.path.join(ROOT, "results", "heatmaps")
+
+
+class Pretraining:
+    def __init__(self, manifest_path, manifest):
+        self.manifest_path = manifest_path
+        self.names = [p["name"] for p in manifest.get("pretraining", [])]
+        self.figures = manifest.get("pretraining_figure", [])
+
+    def listing(self, names):
+        """[(name, config, heatmap episodes, overrides)] of the runs NAMES (all
+        when empty) as irvic-experiment resolves them: a beta-sweep point that
+        trains what a listed run trains is that run; -1 episodes: no heatmap."""
+        r = subprocess.run([irvic_tool("irvic-experiment"), "--manifest", at_root(self.manifest_path), "--root", ROOT,
+                            "--pretraining", *names], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise StudyError(r.stderr.strip() or f"irvic-experiment --pretraining {' '.join(names)} failed")
+        out = []
+        for line in r.stdout.splitlines():
+            name, config, episodes, sets = line.split("\t")
+            out.append((name, config, int(episodes), sets.split()))
+        return out
+
+    def resolved_name(self, name):
+        """The run that trains NAME (a beta-sweep point may be a listed run)."""
+        return self.listing([name])[0][0]
+
+    def encoder_run(self, name):
+        """The finished run dir serving as encoder NAME (runs/options, else its archive), or None."""
+        run, kept = os.path.join(RUNS, name), os.path.join(ENCODER_ARCHIVE, name)
+        if rundir.finished(run) and rundir.exists(run, "artifact_description"):
+            return run
+        if rundir.exists(kept, "artifact_description"):  # archived only when finished
+            return kept
+        return None
+
+    def ensure(self, names):
+        """Pretrains those of NAMES that have no encoder yet, and archives each."""
+        missing = [n for n in names if self.encoder_run(n) is None]
+        if missing:
+            print(f"pretraining first: {' '.join(missing)}", flush=True)
+            self.run(missing)
+        for n in names:
+            self.archive_encoder(n)
+
+    def archive_encoder(self, name):
+        """Copies runs/options/NAME's config and artifact to results/encoders/NAME unless already there."""
+        src, dst = os.path.join(RUNS, name), os.path.join(ENCODER_ARCHIVE, name)
+        if rundir.exists(dst, "artifact_description") or not rundir.finished(src):
+            return
+        os.makedirs(dst, exist_ok=True)
+        for f in ("config", "done"):
+            shutil.copyfile(rundir.path(src, f), rundir.path(dst, f))
+        shutil.copytree(rundir.path(src, "artifact"), rundir.path(dst, "artifact"))
+        with open(rundir.path(dst, "cpu"), "w") as f:
+            f.write(cpu_model() + "\n")
+
+    def run(self, names):
+        """Trains the runs NAMES (all when empty) that have not finished, then maps each option run."""
+        os.makedirs(RUNS, exist_ok=True)
+        os.makedirs(HEATMAPS, exist_ok=True)
+        bin_dir = os.path.dirname(irvic_tool("irvic-learner"))
+        for name, config, episodes, sets in self.listing(names):
+            d = os.path.join(RUNS, name)
+            if rundir.finished(d):
+                print(f"== {name}: done before, skipped", flush=True)
+            else:
+                print(f"== {name}: training ({config} {' '.join(sets)})", flush=True)
+                start = time.time()
+                cmd = [os.path.join(bin_dir, "irvic-learner"), "--config", config, "--run-dir", d, "--embedded-actors",
+                       "2", "--set", f"runtime.learner_url=inproc://{name}", "--set", "runtime.min_actors=2", "--quiet"]
+                for s in sets:
+                    cmd += ["--set", s]
+                log_path = os.path.join(RUNS, f"{name}.log")
+                with open(log_path, "a") as log:
+                    rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
+                if rc != 0:
+                    raise StudyError(f"pretraining {name} failed (exit {rc}), see {log_path}")
+                shutil.copyfile(log_path, rundir.path(d, "learner_log"))
+                print(f"   {time.time() - start:.0f} s", flush=True)
+            if episodes < 0:
+                continue  # no options to map (InfoBot)
+            cmd = [os.path.join(bin_dir, "irvic-heatmap"), "--run-dir", d]
+            if episodes > 0:
+                cmd += ["--episodes", str(episodes)]
+            subprocess.run(cmd, check=True, cwd=ROOT)
+            subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools/plot_heatmap.py"),
+                            rundir.path(d, "heatmap_json"), os.path.join(HEATMAPS, f"{name}.png")], check=True, cwd=ROOT)
+
+
+def _smooth(xs, n=25):
+    """Moving average over the last n values, nan ones left out."""
+    out, acc = [], []
+    for x in xs:
+        acc.append(x)
+        if len(acc) > n:
+            acc.pop(0)
+        good = [a for a in acc if not math.isnan(a)]
+        out.append(sum(good) / len(good) if good else math.nan)
+    return out
+
+
+def plot(figure):
+    """One pretraining figure: empowerment (25-update moving average) with log K, and K, per run."""
+    plt = pyplot()
+    if plt is None:
+        return
+    runs = [os.path.join(RUNS, r) for r in figure["run"]]
+    missing = [r for r in runs if not rundir.finished(r)]
+    if missing:
+        print(f"{figure['path']}: not drawn, these runs are not in {RUNS}: "
+              f"{' '.join(os.path.basename(m) for m in missing)}")
+        return
+    fig, (ax_e, ax_k) = plt.subplots(1, 2, figsize=(11, 4))
+    for run in runs:
+        rows = rundir.metrics_rows(run)
+        col = lambda name: [math.nan if r.get(name) is None else float(r[name]) for r in rows]  # noqa: E731
+        steps = [s / 1e6 for s in col("env_steps")]
+        label = os.path.basename(run)
+        line, = ax_e.plot(steps, _smooth(col("empowerment")), label=f"{label} empowerment")
+        ax_e.plot(steps, col("log_K"), color=line.get_color(), linestyle=":", label=f"{label} log K")
+        ax_k.plot(steps, col("K"), color=line.get_color(), label=label)
+    ax_e.set_xlabel("env steps (M)")
+    ax_e.set_ylabel("nats")
+    ax_e.set_title("empowerment (moving average of 25 updates) and log K")
+    ax_e.legend(fontsize=7)
+    ax_k.set_xlabel("env steps (M)")
+    ax_k.set_ylabel("K")
+    ax_k.set_title("options in the curriculum")
+    ax_k.legend(fontsize=7)
+    fig.tight_layout()
+    path = os.path.join(ROOT, "results", figure["path"])
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+def add_arguments(p):
+    p.add_argument("names", nargs="*", metavar="NAME",
+                   help="runs of the manifest (default: all), or <beta_sweep.name_prefix><BETA> for any beta")
+    p.add_argument("--plot", action="store_true",
+                   help="only draw the manifest's pretraining figures from the runs in runs/options")
+
+
+def main(a):
+    manifest = a.manifest or "configs/experiments/paper.pbtxt"
+    study = Pretraining(manifest, load_manifest(manifest))
+    if a.plot:
+        for f in study.figures:
+            plot(f)
+        return
+    study.run(a.names)

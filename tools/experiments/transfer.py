@@ -1,0 +1,73 @@
+"""Transfer jobs (shared/design/algorithm.md section 4): goal-driven A2C on a
+MultiRoom env with a method's exploration bonus, kappa and frozen encoder as
+a manifest's transfer_env / transfer_method entries say; the encoders are its
+pretraining runs (experiments.pretraining)."""
+import os
+
+from experiments import jobs, pretraining
+from experiments.common import StudyError, load_manifest
+
+
+class Transfer:
+    """The transfer envs, methods and encoders of one manifest."""
+
+    def __init__(self, manifest_path):
+        self.manifest_path = manifest_path
+        m = load_manifest(manifest_path)
+        self.manifest = m
+        # env -> (config, step budget, validation interval)
+        self.envs = {e["key"]: (e["config"], int(e["total_env_steps"]), int(e["validation_interval_env_steps"]))
+                     for e in m.get("transfer_env", [])}
+        # method -> (bonus kind, kappa per env)
+        self.methods = {t["key"]: (t["bonus"], {o["env"]: o.get("kappa", 0.0) for o in t["env"]})
+                        for t in m.get("transfer_method", [])}
+        # method -> env -> the pretraining run that serves its bonus
+        self.encoders = {t["key"]: {o["env"]: o["encoder"] for o in t["env"]}
+                         for t in m.get("transfer_method", []) if all("encoder" in o for o in t["env"])}
+        self.labels = {t["key"]: t["label"] for t in m.get("transfer_method", [])}
+        # The paper's Table 1 (success %), where it has a figure.
+        self.paper = {t["key"]: {o["env"]: o["paper_success_percent"] for o in t["env"] if "paper_success_percent" in o}
+                      for t in m.get("transfer_method", [])}
+        self.seeds = m["seeds"]
+        self.pretraining = pretraining.Pretraining(manifest_path, m)
+
+    def check(self, envs, methods):
+        for e in envs:
+            if e not in self.envs:
+                raise StudyError(f"unknown env {e} (use {', '.join(self.envs)})")
+        for t in methods:
+            if t not in self.methods:
+                raise StudyError(f"unknown method {t} (use {', '.join(self.methods)})")
+
+    def ensure_encoders(self, methods, envs):
+        """Pretrains the encoders these cells need that are missing."""
+        self.pretraining.ensure(sorted({self.encoders[t][e] for t in methods if t in self.encoders for e in envs}))
+
+    def steps(self, env, scale):
+        return max(1, int(self.envs[env][1] * scale))
+
+    def job(self, d, env, method, seed, scale, overrides, encoder=None):
+        """(env steps, the job in run dir d) for experiments.common.run_all."""
+        config, budget, interval = self.envs[env]
+        kind, kappas = self.methods[method]
+        sets = [f"seed={seed}", f"name=transfer-{env}-{method}-seed{seed}",
+                f"method.goal.bonus.kind={kind}", f"method.goal.bonus.kappa={kappas[env]}",
+                f"runtime.total_env_steps={self.steps(env, scale)}",
+                f"evaluation.interval_env_steps={max(1, int(interval * scale))}"]
+        sets += overrides
+        encoder = encoder or self.encoders.get(method, {}).get(env)
+
+        def run():
+            extra = []
+            if encoder and not jobs.result_dir(d):
+                run_dir = self.pretraining.encoder_run(encoder)
+                if run_dir is None:
+                    raise StudyError(f"encoder {encoder} is not pretrained: run tools/run_experiment.py pretraining "
+                                     f"{encoder} (the transfer studies do it first for their methods)")
+                extra = [f"method.goal.bonus.pretrained_run={run_dir}"]
+            return jobs.launch(d, jobs.launch_command(config, d, sets + extra))
+        return self.steps(env, scale), run
+
+
+def job_dir(root, env, method, seed):
+    return os.path.join(root, env, method, f"seed-{seed}")

@@ -128,30 +128,89 @@ DecoderGradients OptionLearner::train_decoders(const torch::Tensor& start, const
   }
 }
 
-Metrics OptionLearner::update(const Batch& batch) {
-  const rollout::Rollout& d = batch.data;
-  const int64_t T = d.num_steps();
-  const int64_t B = d.num_envs();
-  const int max_k = config_.max_options();
-  const double beta = beta_.beta(updates_, episodes_);
+// One batch of option episodes as tensors: T steps of B envs.
+struct OptionBatch {
+  int64_t T = 0, B = 0;
+  torch::Tensor obs_steps;       // [T * B, obs]
+  torch::Tensor options;         // the drawn option per env [B]
+  torch::Tensor eps;             // the encoder's noise [T, B, z]
+  torch::Tensor actions, dones;  // [T, B]
+  torch::Tensor behaviour_logp;  // [T, B]
+  torch::Tensor start, after;    // s0 [B, 2]; the position after each step [T, B, 2] (scaled)
+  int k_sampled = 0;             // the K the episodes were drawn from
+  torch::Tensor log_prior;       // log p(omega) = -log K of each episode [B]
+};
 
-  const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {T + 1, B, layout_.size});
-  const auto obs_steps = obs.narrow(0, 0, T).reshape({T * B, layout_.size});
-  const auto options = field_tensor(d, of::kOption, torch::kInt32, {B}).to(torch::kLong);
+// The encoder over each option episode (from a zero state) and the policy on its z.
+struct PolicyPass {
+  torch::Tensor kl;       // KL(p(z_t | omega, x_1..t) || N(0, I)) [T, B]
+  torch::Tensor logp;     // log pi of the taken actions [T, B]
+  torch::Tensor entropy;  // mean policy entropy
+  torch::Tensor values;   // [T, B]
+};
+
+// The method's objective on one batch: rewards, advantages and the losses.
+struct OptionObjective {
+  double empowerment = 0;     // nats: the batch's VIC reward (DIAYN: of its most informative step)
+  torch::Tensor log_q_final;  // log q of the drawn options at s_f, for the curriculum
+  torch::Tensor policy_loss, value_loss, loss;
+};
+
+namespace {
+
+OptionBatch read_option_batch(const Batch& batch, const env::ObservationLayout& layout, int z_dim,
+                              float position_scale) {
+  const rollout::Rollout& d = batch.data;
+  OptionBatch in;
+  in.T = d.num_steps();
+  in.B = d.num_envs();
+  const int64_t T = in.T, B = in.B;
+  const auto obs = torch::from_blob(const_cast<float*>(batch.observations.data()), {T + 1, B, layout.size});
+  in.obs_steps = obs.narrow(0, 0, T).reshape({T * B, layout.size});
+  in.options = field_tensor(d, of::kOption, torch::kInt32, {B}).to(torch::kLong);
   const auto ks = field_tensor(d, of::kNumOptions, torch::kInt32, {B}).to(torch::kFloat32);
-  const auto eps = field_tensor(d, of::kNoise, torch::kFloat32, {T, B, config_.z_dim()});
-  const auto actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
-  const auto dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
-  const auto behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
+  in.eps = field_tensor(d, of::kNoise, torch::kFloat32, {T, B, z_dim});
+  in.actions = field_tensor(d, rollout::field::kActions, torch::kUInt8, {T, B}).to(torch::kLong);
+  in.dones = field_tensor(d, rollout::field::kDones, torch::kUInt8, {T, B}).to(torch::kFloat32);
+  in.behaviour_logp = field_tensor(d, rollout::field::kBehaviourLogp, torch::kFloat32, {T, B});
   // s0: where each episode started; after each step: where the agent ended up
   // (the final entry is s_f; the observation after it already shows the next episode).
-  const auto start =
-      field_tensor(d, rollout::field::kPositions, torch::kInt16, {T + 1, B, 2})[0].to(torch::kFloat32) * position_scale_;
-  const auto after =
-      field_tensor(d, rollout::field::kEndPositions, torch::kInt16, {T, B, 2}).to(torch::kFloat32) * position_scale_;
+  in.start =
+      field_tensor(d, rollout::field::kPositions, torch::kInt16, {T + 1, B, 2})[0].to(torch::kFloat32) * position_scale;
+  in.after =
+      field_tensor(d, rollout::field::kEndPositions, torch::kInt16, {T, B, 2}).to(torch::kFloat32) * position_scale;
   // The prior every episode sampled from: p(omega) = 1 / K of that episode.
-  const int k_sampled = static_cast<int>(ks.max().item<float>());
-  const auto log_prior = -ks.log();  // [B]
+  in.k_sampled = static_cast<int>(ks.max().item<float>());
+  in.log_prior = -ks.log();
+  return in;
+}
+
+PolicyPass policy_pass(models::OptionAgent& agent, const OptionBatch& in, int max_options, int hidden) {
+  const int64_t T = in.T, B = in.B;
+  auto& encoder = agent->encoder;
+  const auto one_hot = torch::one_hot(in.options, max_options).to(torch::kFloat32);  // [B, K_max]
+  const auto enc_in = encoder->inputs(in.obs_steps, one_hot.repeat({T, 1})).view({T, B, -1});
+  const auto states = encoder->gru()->sequence(enc_in, torch::zeros({B, hidden}), torch::ones({T, B, 1}));
+  const models::Gaussian g = encoder->head(states);  // [T, B, z]
+  const auto z = g.mu + g.sigma * in.eps;            // eps is 0 where z stayed at its mean
+  PolicyPass out;
+  out.kl = models::kl_to_standard_normal(g);
+
+  auto& policy = agent->policy;
+  const auto features = policy->features(in.obs_steps).view({T, B, -1});
+  const auto log_probs = torch::log_softmax(policy->logits(features, z), -1);
+  out.logp = log_probs.gather(-1, in.actions.unsqueeze(-1)).squeeze(-1);
+  out.entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
+  out.values = policy->value(features, z);
+  return out;
+}
+
+}  // namespace
+
+Metrics OptionLearner::update(const Batch& batch) {
+  const int max_k = config_.max_options();
+  const double beta = beta_.beta(updates_, episodes_);
+  const OptionBatch in = read_option_batch(batch, layout_, config_.z_dim(), position_scale_);
   // The decoders read only positions and the drawn options: their forward and
   // backward run on a second thread beside the policy's (in a lag-0 run the
   // embedded actors' core is idle during the update). Each network's
@@ -159,66 +218,21 @@ Metrics OptionLearner::update(const Batch& batch) {
   std::promise<DecoderOutputs> decoder_promise;
   std::future<DecoderOutputs> decoder_outputs = decoder_promise.get_future();
   std::future<DecoderGradients> decoder_step = std::async(std::launch::async, [&] {
-    return train_decoders(start, after, options, k_sampled, decoder_promise);
+    return train_decoders(in.start, in.after, in.options, in.k_sampled, decoder_promise);
   });
-
-  // Encoder over the option episode, from a zero state.
-  auto& encoder = agent_->encoder;
-  const auto one_hot = torch::one_hot(options, max_k).to(torch::kFloat32);  // [B, K_max]
-  const auto enc_in = encoder->inputs(obs_steps, one_hot.repeat({T, 1})).view({T, B, -1});
-  const auto states = encoder->gru()->sequence(enc_in, torch::zeros({B, config_.hidden()}), torch::ones({T, B, 1}));
-  const models::Gaussian g = encoder->head(states);  // [T, B, z]
-  const auto z = g.mu + g.sigma * eps;               // eps is 0 where z stayed at its mean
-  const auto kl = models::kl_to_standard_normal(g);  // [T, B]
-
-  auto& policy = agent_->policy;
-  const auto features = policy->features(obs_steps).view({T, B, -1});
-  const auto log_probs = torch::log_softmax(policy->logits(features, z), -1);
-  const auto logp = log_probs.gather(-1, actions.unsqueeze(-1)).squeeze(-1);
-  const auto entropy = -(log_probs.exp() * log_probs).sum(-1).mean();
-  const auto values = policy->value(features, z);  // [T, B]
-
+  const PolicyPass pass = policy_pass(agent_, in, max_k, config_.hidden());
   // The decoders' outputs: q of the drawn options for the VIC reward, the ensemble's disagreement for the bonus.
   const DecoderOutputs q = decoder_outputs.get();
-  const torch::Tensor& log_q_taken = q.log_q_taken;
-  const auto log_q_final = diayn_ ? log_q_taken[T - 1] : log_q_taken;
-
-  // Rewards: max-entropy and bottleneck per step; the VIC reward log q - log p
-  // added undiscounted to every step's return (DIAYN: per step instead).
-  torch::Tensor rewards = -a2c_.entropy_reward_alpha() * logp.detach() - beta * kl.detach();
-  torch::Tensor empowerment_per_episode;
-  double empowerment;
-  if (diayn_) {
-    const auto r = log_q_taken.detach() - log_prior.unsqueeze(0);  // [T, B]
-    rewards = rewards + r;
-    empowerment = r.mean(1).max().item<double>();  // the step most informative of the option
-  } else {
-    empowerment_per_episode = log_q_taken.detach() - log_prior;  // [B]
-    empowerment = empowerment_per_episode.mean().item<double>();
-  }
-  auto advantages = gae(rewards, torch::cat({values.detach(), torch::zeros({1, B})}, 0), dones, a2c_.gamma(),
-                        a2c_.gae_lambda());
-  if (!diayn_) advantages = advantages + empowerment_per_episode.unsqueeze(0);
-  if (ensemble_) advantages = advantages + config_.disagreement_bonus() * q.bonus.unsqueeze(0);
-  const auto returns = advantages + values.detach();
-  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
-  const auto weights = truncated_importance_weights(logp, behaviour_logp, a2c_.importance_clip());
-
-  const auto policy_loss = -(weights * policy_advantages * logp).mean();
-  const auto value_loss = (returns - values).pow(2).mean();
-  const auto kl_loss = beta * kl.mean();
-  proto::A2CConfig a2c = a2c_;
-  if (beta_.noise_on()) a2c.set_entropy_loss_coef(a2c_.entropy_loss_coef() + config_.entropy_loss_after_gate());
-  const auto loss = actor_critic_objective(policy_loss, value_loss, entropy, a2c) + kl_loss;
+  const OptionObjective objective = compute_objective(in, pass, q, beta);
 
   params_.zero_grad();
-  loss.backward();
+  objective.loss.backward();
   const std::vector<float> norms = params_.clip_grad_norm_per_network(a2c_.max_grad_norm());
   const DecoderGradients decoder_grads = decoder_step.get();
   std::vector<float> all_norms = norms;
   all_norms.push_back(decoder_grads.inference_norm);
   if (ensemble_) all_norms.push_back(decoder_grads.ensemble_norm);
-  if (!finite_step(loss + decoder_grads.loss, all_norms)) {
+  if (!finite_step(objective.loss + decoder_grads.loss, all_norms)) {
     // Nothing of this batch is applied: not the steps, not the curriculum or beta schedule.
     params_.zero_grad();
     inference_params_.zero_grad();
@@ -228,42 +242,84 @@ Metrics OptionLearner::update(const Batch& batch) {
   optimizer_.step();
   inference_optimizer_.step();
   if (ensemble_) ensemble_->step();
+  return after_step(in, pass, q, objective, decoder_grads, norms, beta);
+}
 
+OptionObjective OptionLearner::compute_objective(const OptionBatch& in, const PolicyPass& pass,
+                                                          const DecoderOutputs& q, double beta) const {
+  const int64_t T = in.T, B = in.B;
+  const torch::Tensor& log_q_taken = q.log_q_taken;
+  OptionObjective out;
+  out.log_q_final = diayn_ ? log_q_taken[T - 1] : log_q_taken;
+
+  // Rewards: max-entropy and bottleneck per step; the VIC reward log q - log p
+  // added undiscounted to every step's return (DIAYN: per step instead).
+  torch::Tensor rewards = -a2c_.entropy_reward_alpha() * pass.logp.detach() - beta * pass.kl.detach();
+  torch::Tensor empowerment_per_episode;
+  if (diayn_) {
+    const auto r = log_q_taken.detach() - in.log_prior.unsqueeze(0);  // [T, B]
+    rewards = rewards + r;
+    out.empowerment = r.mean(1).max().item<double>();  // the step most informative of the option
+  } else {
+    empowerment_per_episode = log_q_taken.detach() - in.log_prior;  // [B]
+    out.empowerment = empowerment_per_episode.mean().item<double>();
+  }
+  auto advantages = gae(rewards, torch::cat({pass.values.detach(), torch::zeros({1, B})}, 0), in.dones, a2c_.gamma(),
+                        a2c_.gae_lambda());
+  if (!diayn_) advantages = advantages + empowerment_per_episode.unsqueeze(0);
+  if (ensemble_) advantages = advantages + config_.disagreement_bonus() * q.bonus.unsqueeze(0);
+  const auto returns = advantages + pass.values.detach();
+  const auto policy_advantages = a2c_.normalize_advantages() ? normalize_per_step(advantages) : advantages;
+  const auto weights = truncated_importance_weights(pass.logp, in.behaviour_logp, a2c_.importance_clip());
+
+  out.policy_loss = -(weights * policy_advantages * pass.logp).mean();
+  out.value_loss = (returns - pass.values).pow(2).mean();
+  const auto kl_loss = beta * pass.kl.mean();
+  proto::A2CConfig a2c = a2c_;
+  if (beta_.noise_on()) a2c.set_entropy_loss_coef(a2c_.entropy_loss_coef() + config_.entropy_loss_after_gate());
+  out.loss = actor_critic_objective(out.policy_loss, out.value_loss, pass.entropy, a2c) + kl_loss;
+  return out;
+}
+
+Metrics OptionLearner::after_step(const OptionBatch& in, const PolicyPass& pass, const DecoderOutputs& q,
+                                  const OptionObjective& objective, const DecoderGradients& decoder_grads,
+                                  const std::vector<float>& norms, double beta) {
+  const int max_k = config_.max_options();
   ++updates_;
-  episodes_ += static_cast<uint64_t>(B);
-  record_decoding(options, q.decoded);
+  episodes_ += static_cast<uint64_t>(in.B);
+  record_decoding(in.options, q.decoded);
   {
     const auto q_final = q.q_final.contiguous();  // [B, K_max]
-    const auto o = options.contiguous();
-    for (int64_t b = 0; b < B; ++b) {
-      confusion_.add(static_cast<int>(o.data_ptr<int64_t>()[b]), q_final.data_ptr<float>() + b * max_k, k_sampled);
+    const auto o = in.options.contiguous();
+    for (int64_t b = 0; b < in.B; ++b) {
+      confusion_.add(static_cast<int>(o.data_ptr<int64_t>()[b]), q_final.data_ptr<float>() + b * max_k, in.k_sampled);
     }
   }
-  const double mean_log_q = log_q_final.mean().item<double>();
+  const double mean_log_q = objective.log_q_final.mean().item<double>();
   // Options a growth adds have no decoding outcomes yet: the count holds after it too.
   const int reached = options_reached();
   grew_ = curriculum_.after_update(updates_, mean_log_q, reached);
   if (grew_) checkpoint_requested_ = true;
-  beta_.after_update(updates_, empowerment);
-  recent_empowerment_.push_back(empowerment);
+  beta_.after_update(updates_, objective.empowerment);
+  recent_empowerment_.push_back(objective.empowerment);
   while (recent_empowerment_.size() > 100) recent_empowerment_.pop_front();
 
-  Metrics m{{"empowerment", empowerment},
-            {"log_K", std::log(static_cast<double>(k_sampled))},
+  Metrics m{{"empowerment", objective.empowerment},
+            {"log_K", std::log(static_cast<double>(in.k_sampled))},
             {"K", static_cast<double>(curriculum_.num_options())},
             {"options_reached", static_cast<double>(reached)},
             {"mean_log_q", mean_log_q},
-            {"kl_mean", kl.mean().item<double>()},
+            {"kl_mean", pass.kl.mean().item<double>()},
             {"beta", beta},
             {"z_noise", beta_.noise_on() ? 1.0 : 0.0},
-            {"entropy", entropy.item<double>()},
-            {"policy_loss", policy_loss.item<double>()},
-            {"value_loss", value_loss.item<double>()},
+            {"entropy", pass.entropy.item<double>()},
+            {"policy_loss", objective.policy_loss.item<double>()},
+            {"value_loss", objective.value_loss.item<double>()},
             {"inference_loss", decoder_grads.inference_loss},
             {"grad_norm_encoder", norms.at(0)},
             {"grad_norm_policy", norms.at(1)},
             {"grad_norm_inference", decoder_grads.inference_norm},
-            {"logp_gap", (logp.detach() - behaviour_logp).abs().mean().item<double>()},
+            {"logp_gap", (pass.logp.detach() - in.behaviour_logp).abs().mean().item<double>()},
             {"curriculum_decision", static_cast<double>(curriculum_.last_decision())},
             {"curriculum_mean_log_q", curriculum_.window_mean_log_q()},
             {kUpdateSkipped, 0.0}};
@@ -278,7 +334,7 @@ Metrics OptionLearner::update(const Batch& batch) {
                            : NAN;
     m.push_back({"decode_accuracy_" + std::to_string(k), acc});
   }
-  report_confusion(k_sampled, m);
+  report_confusion(in.k_sampled, m);
   return m;
 }
 

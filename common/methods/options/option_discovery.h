@@ -36,6 +36,12 @@ struct DecoderGradients {
   double ensemble_loss = 0;
 };
 
+// The parts of one update, defined in option_discovery.cpp: the batch as
+// tensors, the encoder and policy's forward, the objective.
+struct OptionBatch;
+struct PolicyPass;
+struct OptionObjective;
+
 class OptionLearner final : public LearnerMethod {
  public:
   explicit OptionLearner(const proto::RunConfig& config);
@@ -60,6 +66,14 @@ class OptionLearner final : public LearnerMethod {
   // done), then their backward and gradient clipping; on a thread of its own.
   DecoderGradients train_decoders(const torch::Tensor& start, const torch::Tensor& after, const torch::Tensor& options,
                                   int k_sampled, std::promise<DecoderOutputs>& outputs);
+  // Rewards (VIC, bottleneck, max-entropy, DISDAIN), advantages and losses.
+  OptionObjective compute_objective(const OptionBatch& in, const PolicyPass& pass, const DecoderOutputs& q,
+                                    double beta) const;
+  // After an applied step: the decoding record, confusion, curriculum and beta
+  // schedule move on; the update's metrics.
+  Metrics after_step(const OptionBatch& in, const PolicyPass& pass, const DecoderOutputs& q,
+                     const OptionObjective& objective, const DecoderGradients& decoder_grads,
+                     const std::vector<float>& norms, double beta);
   void record_decoding(const torch::Tensor& options, const torch::Tensor& decoded);
   int options_reached() const;
   // Every curriculum_interval updates: the decoder's confusion since the

@@ -91,6 +91,150 @@ sampling::Sampler make_sampler(const proto::RunConfig& cfg, int envs, uint64_t s
   return sampling::Sampler(cfg, so);
 }
 
+// The learner's rates on one batch: updates alone, and with the intake work
+// of each update (decoding and validating the rollouts, assembling the batch,
+// encoding the parameters to broadcast).
+struct LearnerRates {
+  double update_only = 0;  // env steps/s
+  double with_intake = 0;
+};
+
+LearnerRates measure_learner(methods::LearnerMethod& method, const std::vector<std::string>& wire_rollouts,
+                             const std::vector<rollout::FieldSpec>& fields, learner::Batcher& batcher, int T, int M,
+                             double seconds) {
+  auto intake = [&](std::vector<learner::QueuedRollout>& queued) {
+    queued.clear();
+    for (const auto& bytes : wire_rollouts) {
+      learner::QueuedRollout q;
+      q.message = std::make_unique<proto::Envelope>();
+      wire::decode_envelope(bytes.data(), bytes.size(), "bench", q.message.get());
+      q.view = wire::validate_rollout(q.message->rollout(), fields, T, M);
+      q.num_envs = M;
+      queued.push_back(std::move(q));
+    }
+    std::vector<const learner::QueuedRollout*> parts;
+    for (const auto& q : queued) parts.push_back(&q);
+    return &batcher.assemble(parts);
+  };
+
+  std::vector<learner::QueuedRollout> queued;
+  const methods::Batch* batch = intake(queued);
+  for (int i = 0; i < 10; ++i) method.update(*batch);
+  const int steps_per_update = T * M * static_cast<int>(wire_rollouts.size());
+
+  LearnerRates rates;
+  int updates = 0;
+  auto t0 = Clock::now();
+  while (since(t0) < seconds) {
+    method.update(*batch);
+    ++updates;
+  }
+  rates.update_only = updates * steps_per_update / since(t0);
+
+  updates = 0;
+  t0 = Clock::now();
+  while (since(t0) < seconds) {
+    batch = intake(queued);
+    method.update(*batch);
+    proto::Envelope p = wire::make_envelope("bench");
+    wire::encode_parameters(p.mutable_parameters(), updates, method.model_signature(), method.parameters(),
+                            method.parameter_count(), {});
+    const std::string bytes = wire::encode_envelope(p);
+    ++updates;
+  }
+  rates.with_intake = updates * steps_per_update / since(t0);
+  return rates;
+}
+
+// The actor's rates: sampling, with encoding, with sending; the split per env
+// step (microseconds) from the sampler's own clocks and the bonus's.
+struct ActorRates {
+  double sampling = 0, with_encoding = 0, with_sending = 0;  // env steps/s
+  double env_us = 0, policy_us = 0, bonus_us = 0, record_us = 0, encoding_us = 0, messaging_us = 0;
+  double bonus_cache_hit_rate = NAN;
+};
+
+ActorRates measure_actor(sampling::Sampler& a, int T, int M, double seconds) {
+  ActorRates r;
+  const sampling::SamplingTimes times_before = a.times();
+  const methods::BonusCosts bonus_before = a.policy().bonus_costs();
+  int rollouts = 0;
+  auto t0 = Clock::now();
+  while (since(t0) < seconds) {
+    a.collect(0);
+    ++rollouts;
+  }
+  const double sampled_steps = static_cast<double>(rollouts) * T * M;
+  r.sampling = sampled_steps / since(t0);
+  const methods::BonusCosts bonus_after = a.policy().bonus_costs();
+  const double bonus_s = bonus_after.seconds - bonus_before.seconds;
+  r.env_us = (a.times().env_s - times_before.env_s) / sampled_steps * 1e6;
+  r.bonus_us = bonus_s / sampled_steps * 1e6;
+  r.policy_us = (a.times().policy_s - times_before.policy_s - bonus_s) / sampled_steps * 1e6;
+  r.record_us = (a.times().record_s - times_before.record_s) / sampled_steps * 1e6;
+  const int64_t lookups = bonus_after.cache.lookups - bonus_before.cache.lookups;
+  if (lookups > 0) r.bonus_cache_hit_rate = static_cast<double>(bonus_after.cache.hits - bonus_before.cache.hits) / lookups;
+
+  rollouts = 0;
+  double encode_s = 0;
+  t0 = Clock::now();
+  while (since(t0) < seconds) {
+    a.collect(0);
+    const auto encoding = Clock::now();
+    proto::Envelope e = wire::make_envelope("bench");
+    wire::encode_rollout(a.rollout(), e.mutable_rollout());
+    const std::string bytes = wire::encode_envelope(e);
+    encode_s += since(encoding);
+    ++rollouts;
+  }
+  r.with_encoding = static_cast<double>(rollouts) * T * M / since(t0);
+  r.encoding_us = encode_s / (static_cast<double>(rollouts) * T * M) * 1e6;
+  const SendingRate sending = rate_with_sending(a, seconds);
+  r.with_sending = sending.steps_per_s;
+  r.messaging_us = sending.send_s / sending.steps * 1e6;
+  return r;
+}
+
+void report(const proto::RunConfig& cfg, int B, int T, int M, int64_t parameters, const LearnerRates& l,
+            const ActorRates& a, bool json) {
+  if (json) {
+    const auto us = [](double v) { return std::round(v * 1000) / 1000; };
+    const nlohmann::ordered_json out{
+        {"env", cfg.env().name()},
+        {"batch_envs", B},
+        {"rollout_steps", T},
+        {"envs_per_actor", M},
+        {"parameters", parameters},
+        {"learner_update_steps_per_s", std::llround(l.update_only)},
+        {"learner_with_intake_steps_per_s", std::llround(l.with_intake)},
+        {"actor_sampling_steps_per_s", std::llround(a.sampling)},
+        {"actor_with_encoding_steps_per_s", std::llround(a.with_encoding)},
+        {"actor_with_sending_steps_per_s", std::llround(a.with_sending)},
+        {"actor_us_per_step",
+         {{"env_step", us(a.env_us)},
+          {"policy_forward", us(a.policy_us)},
+          {"bonus", us(a.bonus_us)},
+          {"recording", us(a.record_us)},
+          {"encoding", us(a.encoding_us)},
+          {"messaging", us(a.messaging_us)}}},
+        {"bonus_cache_hit_rate", std::isnan(a.bonus_cache_hit_rate) ? nlohmann::ordered_json(nullptr)
+                                                                     : nlohmann::ordered_json(a.bonus_cache_hit_rate)}};
+    std::printf("%s\n", out.dump().c_str());
+    return;
+  }
+  std::printf("%s, batch %d envs x %d steps, actors of %d envs, %lld parameters\n", cfg.env().name().c_str(), B, T, M,
+              static_cast<long long>(parameters));
+  std::printf("learner, update only            %10.0f env steps/s\n", l.update_only);
+  std::printf("learner, update + intake        %10.0f env steps/s\n", l.with_intake);
+  std::printf("actor, sampling                 %10.0f env steps/s\n", a.sampling);
+  std::printf("actor, sampling + encoding      %10.0f env steps/s\n", a.with_encoding);
+  std::printf("actor, + sending (tcp loopback) %10.0f env steps/s\n", a.with_sending);
+  std::printf("actor, per env step: env %.2f us, policy forward %.2f us, bonus %.2f us, recording %.2f us, "
+              "encoding %.2f us, messaging %.2f us\n",
+              a.env_us, a.policy_us, a.bonus_us, a.record_us, a.encoding_us, a.messaging_us);
+  if (!std::isnan(a.bonus_cache_hit_rate)) std::printf("bonus cache hit rate            %10.4f\n", a.bonus_cache_hit_rate);
+}
+
 }  // namespace
 
 int run(int argc, char** argv);
@@ -140,123 +284,8 @@ int run(int argc, char** argv) {
     wire_rollouts.push_back(wire::encode_envelope(e));
   }
   learner::Batcher batcher(a.fields(), T, config::env_spec(cfg).view_size);
-
-  auto intake = [&](std::vector<learner::QueuedRollout>& queued) {
-    queued.clear();
-    for (const auto& bytes : wire_rollouts) {
-      learner::QueuedRollout q;
-      q.message = std::make_unique<proto::Envelope>();
-      wire::decode_envelope(bytes.data(), bytes.size(), "bench", q.message.get());
-      q.view = wire::validate_rollout(q.message->rollout(), a.fields(), T, M);
-      q.num_envs = M;
-      queued.push_back(std::move(q));
-    }
-    std::vector<const learner::QueuedRollout*> parts;
-    for (const auto& q : queued) parts.push_back(&q);
-    return &batcher.assemble(parts);
-  };
-
-  std::vector<learner::QueuedRollout> queued;
-  const methods::Batch* batch = intake(queued);
-  for (int i = 0; i < 10; ++i) learner_method->update(*batch);
-  const int steps_per_update = T * M * rollouts_per_batch;
-
-  int updates = 0;
-  auto t0 = Clock::now();
-  while (since(t0) < seconds) {
-    learner_method->update(*batch);
-    ++updates;
-  }
-  const double update_only = updates * steps_per_update / since(t0);
-
-  updates = 0;
-  t0 = Clock::now();
-  while (since(t0) < seconds) {
-    batch = intake(queued);
-    learner_method->update(*batch);
-    proto::Envelope p = wire::make_envelope("bench");
-    wire::encode_parameters(p.mutable_parameters(), updates, learner_method->model_signature(),
-                            learner_method->parameters(), learner_method->parameter_count(), {});
-    const std::string bytes = wire::encode_envelope(p);
-    ++updates;
-  }
-  const double learner_full = updates * steps_per_update / since(t0);
-
-  // The sampling loop's split: the sampler's own clocks and the bonus's.
-  const sampling::SamplingTimes times_before = a.times();
-  const methods::BonusCosts bonus_before = a.policy().bonus_costs();
-  int rollouts = 0;
-  t0 = Clock::now();
-  while (since(t0) < seconds) {
-    a.collect(0);
-    ++rollouts;
-  }
-  const double sampling_s = since(t0);
-  const double sampling = static_cast<double>(rollouts) * T * M / sampling_s;
-  const double sampled_steps = static_cast<double>(rollouts) * T * M;
-  const methods::BonusCosts bonus_after = a.policy().bonus_costs();
-  const double bonus_s = bonus_after.seconds - bonus_before.seconds;
-  // Per env step, in microseconds.
-  const double env_us = (a.times().env_s - times_before.env_s) / sampled_steps * 1e6;
-  const double bonus_us = bonus_s / sampled_steps * 1e6;
-  const double policy_us = (a.times().policy_s - times_before.policy_s - bonus_s) / sampled_steps * 1e6;
-  const double record_us = (a.times().record_s - times_before.record_s) / sampled_steps * 1e6;
-  const int64_t lookups = bonus_after.cache.lookups - bonus_before.cache.lookups;
-  const double hit_rate =
-      lookups > 0 ? static_cast<double>(bonus_after.cache.hits - bonus_before.cache.hits) / lookups : NAN;
-
-  rollouts = 0;
-  double encode_s = 0;
-  t0 = Clock::now();
-  while (since(t0) < seconds) {
-    a.collect(0);
-    const auto encoding = Clock::now();
-    proto::Envelope e = wire::make_envelope("bench");
-    wire::encode_rollout(a.rollout(), e.mutable_rollout());
-    const std::string bytes = wire::encode_envelope(e);
-    encode_s += since(encoding);
-    ++rollouts;
-  }
-  const double actor_full = static_cast<double>(rollouts) * T * M / since(t0);
-  const double encoding_us = encode_s / (static_cast<double>(rollouts) * T * M) * 1e6;
-  const SendingRate sending = rate_with_sending(a, seconds);
-  const double actor_sending = sending.steps_per_s;
-  const double messaging_us = sending.send_s / sending.steps * 1e6;
-
-  if (json) {
-    const auto us = [](double v) { return std::round(v * 1000) / 1000; };
-    const nlohmann::ordered_json out{
-        {"env", cfg.env().name()},
-        {"batch_envs", B},
-        {"rollout_steps", T},
-        {"envs_per_actor", M},
-        {"parameters", learner_method->parameter_count()},
-        {"learner_update_steps_per_s", std::llround(update_only)},
-        {"learner_with_intake_steps_per_s", std::llround(learner_full)},
-        {"actor_sampling_steps_per_s", std::llround(sampling)},
-        {"actor_with_encoding_steps_per_s", std::llround(actor_full)},
-        {"actor_with_sending_steps_per_s", std::llround(actor_sending)},
-        {"actor_us_per_step",
-         {{"env_step", us(env_us)},
-          {"policy_forward", us(policy_us)},
-          {"bonus", us(bonus_us)},
-          {"recording", us(record_us)},
-          {"encoding", us(encoding_us)},
-          {"messaging", us(messaging_us)}}},
-        {"bonus_cache_hit_rate", std::isnan(hit_rate) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(hit_rate)}};
-    std::printf("%s\n", out.dump().c_str());
-  } else {
-    std::printf("%s, batch %d envs x %d steps, actors of %d envs, %lld parameters\n", cfg.env().name().c_str(), B, T,
-                M, static_cast<long long>(learner_method->parameter_count()));
-    std::printf("learner, update only            %10.0f env steps/s\n", update_only);
-    std::printf("learner, update + intake        %10.0f env steps/s\n", learner_full);
-    std::printf("actor, sampling                 %10.0f env steps/s\n", sampling);
-    std::printf("actor, sampling + encoding      %10.0f env steps/s\n", actor_full);
-    std::printf("actor, + sending (tcp loopback) %10.0f env steps/s\n", actor_sending);
-    std::printf("actor, per env step: env %.2f us, policy forward %.2f us, bonus %.2f us, recording %.2f us, "
-                "encoding %.2f us, messaging %.2f us\n",
-                env_us, policy_us, bonus_us, record_us, encoding_us, messaging_us);
-    if (!std::isnan(hit_rate)) std::printf("bonus cache hit rate            %10.4f\n", hit_rate);
-  }
+  const LearnerRates learner_rates = measure_learner(*learner_method, wire_rollouts, a.fields(), batcher, T, M, seconds);
+  const ActorRates actor_rates = measure_actor(a, T, M, seconds);
+  report(cfg, B, T, M, learner_method->parameter_count(), learner_rates, actor_rates, json);
   return 0;
 }

@@ -56,6 +56,99 @@ std::vector<std::string> ascii_layout(const env::Layout& layout) {
   return rows;
 }
 
+// A map's doorway figures (FourRooms; NaN elsewhere), on-policy and exact.
+struct DoorwayFigures {
+  double ratio = NAN, ratio_exact = NAN, percentile = NAN, percentile_exact = NAN, auc = NAN, auc_exact = NAN;
+  EpisodeBlocks::Interval auc_interval{NAN, NAN};  // the on-policy AUC's bootstrap 95% interval
+};
+
+DoorwayFigures doorway_figures(const CellMap& value, const CellMap& exact, const OptionVisits& visits,
+                               int bootstrap_resamples, uint64_t seed) {
+  DoorwayFigures f;
+  f.ratio = doorway_ratio(value);
+  f.ratio_exact = doorway_ratio(exact);
+  f.percentile = doorway_percentile(value);
+  f.percentile_exact = doorway_percentile(exact);
+  f.auc = doorway_auc(value);
+  f.auc_exact = doorway_auc(exact);
+  // The on-policy map is a sample of episodes: its AUC's 95% interval.
+  if (visits.blocks.blocks() >= 2) f.auc_interval = visits.blocks.interval(doorway_auc, bootstrap_resamples, seed);
+  return f;
+}
+
+struct MapSummary {
+  std::string objective;  // IR-VIC, VIC or DIAYN
+  int K = 0;
+  int episodes = 0, empowerment_episodes = 0, bootstrap_resamples = 0;
+  double empowerment = 0;
+  DoorwayFigures doorways;
+};
+
+void write_json(const std::string& path, const OptionModel& model, const MapGeometry& geometry, const MapSummary& s,
+                const CellMap& value, const CellMap& exact, const OptionVisits& visits) {
+  const DoorwayFigures& d = s.doorways;
+  nlohmann::json out;
+  out["run"] = model.config.name();
+  out["env"] = geometry.spec.name();
+  out["objective"] = s.objective;
+  out["beta"] = model.options().beta();
+  out["checkpoint"] = model.checkpoint;
+  out["K"] = s.K;
+  out["episodes"] = s.episodes;
+  out["empowerment_episodes"] = s.empowerment_episodes;
+  out["empowerment"] = s.empowerment;
+  out["doorway_ratio"] = finite_or_null(d.ratio);
+  out["doorway_ratio_exact"] = finite_or_null(d.ratio_exact);
+  out["doorway_percentile"] = finite_or_null(d.percentile);
+  out["doorway_percentile_exact"] = finite_or_null(d.percentile_exact);
+  out["doorway_auc"] = finite_or_null(d.auc);
+  out["doorway_auc_low"] = finite_or_null(d.auc_interval.low);
+  out["doorway_auc_high"] = finite_or_null(d.auc_interval.high);
+  out["doorway_auc_exact"] = finite_or_null(d.auc_exact);
+  out["bootstrap_resamples"] = s.bootstrap_resamples;
+  out["episodes_per_block"] = kEpisodesPerBlock;
+  out["options_reached"] = finite_or_null(model.options_reached);
+  out["layout"] = ascii_layout(geometry.layout);
+  out["value"] = value.rows();
+  out["exact"] = exact.rows();
+  nlohmann::json finals = nlohmann::json::array();
+  for (int k = 0; k < s.K; ++k) finals.push_back(visits.final_states[k].rows());
+  out["final_states"] = finals;
+  std::ofstream(path) << out.dump() << "\n";
+}
+
+// The summary line, and with expectations the verdict line.
+void print_summary(const OptionModel& model, const MapSummary& s, const std::string& out_path,
+                   const std::vector<Expectation>& expected) {
+  const DoorwayFigures& d = s.doorways;
+  char beta[32];
+  std::snprintf(beta, sizeof(beta), "%g", model.options().beta());
+  const std::string method = model.diayn ? "DIAYN" : s.objective + " (beta " + beta + ")";
+  std::printf("%s: %s, K %d, empowerment %.3f nats over %d episodes, map over %d episodes",
+              model.config.name().c_str(), method.c_str(), s.K, s.empowerment, s.empowerment_episodes, s.episodes);
+  if (std::isfinite(d.ratio)) {
+    std::printf(
+        ", doorway ratio %.2f (exact map %.2f), doorway percentile %.2f (exact map %.2f), doorway AUC %.3f "
+        "[%.3f, %.3f] (exact map %.3f)",
+        d.ratio, d.ratio_exact, d.percentile, d.percentile_exact, d.auc, d.auc_interval.low, d.auc_interval.high,
+        d.auc_exact);
+  }
+  if (std::isfinite(model.options_reached)) std::printf(", options reached %g", model.options_reached);
+  std::printf("\nwrote %s\n", out_path.c_str());
+  if (expected.empty()) return;
+  const std::map<std::string, double> figures{{"K", s.K},
+                                              {"empowerment", s.empowerment},
+                                              {"doorway_ratio", d.ratio},
+                                              {"doorway_ratio_exact", d.ratio_exact},
+                                              {"doorway_percentile", d.percentile},
+                                              {"doorway_percentile_exact", d.percentile_exact},
+                                              {"doorway_auc", d.auc},
+                                              {"doorway_auc_low", d.auc_interval.low},
+                                              {"doorway_auc_exact", d.auc_exact},
+                                              {"options_reached", model.options_reached}};
+  std::printf("%s\n", check_expectations(expected, figures).line.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -100,88 +193,29 @@ int main(int argc, char** argv) {
     std::vector<Expectation> expected;
     for (const auto& t : expect_texts) expected.push_back(parse_expectation(t));
     const OptionModel model = load_option_model(run_dir, checkpoint_dir);
-    const auto& oc = model.options();
     env::Rng rng(seed);
     const MapGeometry geometry = map_geometry(model.config, rng);
-    const int K = model.num_options;
+    MapSummary summary;
+    summary.K = model.num_options;
+    summary.episodes = episodes;
+    summary.empowerment_episodes = empowerment_episodes;
+    summary.bootstrap_resamples = bootstrap_resamples;
+    summary.objective = model.diayn ? "DIAYN" : (model.options().beta() > 0 ? "IR-VIC" : "VIC");
 
-    OptionVisits visits(K, geometry.width, geometry.height);
+    OptionVisits visits(summary.K, geometry.width, geometry.height);
     run_option_episodes(model, geometry, geometry.spec, seed + 1, episodes, rng, &visits);
     // The empowerment is measured where the options were trained to start.
-    const double empowerment = run_option_episodes(model, geometry, config::env_spec(model.config), seed + 2,
-                                                   empowerment_episodes, rng, nullptr);
+    summary.empowerment = run_option_episodes(model, geometry, config::env_spec(model.config), seed + 2,
+                                              empowerment_episodes, rng, nullptr);
     CellMap value = per_option_mean(visits.information, visits.visits);
     normalize(value);
     CellMap exact = exact_information_map(model, geometry);
     normalize(exact);
-
-    const bool four_rooms = geometry.spec.family == env::Family::FourRooms;
-    const double ratio = four_rooms ? doorway_ratio(value) : NAN;
-    const double ratio_exact = four_rooms ? doorway_ratio(exact) : NAN;
-    const double percentile = four_rooms ? doorway_percentile(value) : NAN;
-    const double percentile_exact = four_rooms ? doorway_percentile(exact) : NAN;
-    const double auc = four_rooms ? doorway_auc(value) : NAN;
-    const double auc_exact = four_rooms ? doorway_auc(exact) : NAN;
-    // The on-policy map is a sample of episodes: its AUC's 95% interval.
-    const EpisodeBlocks::Interval auc_interval =
-        four_rooms && visits.blocks.blocks() >= 2 ? visits.blocks.interval(doorway_auc, bootstrap_resamples, seed + 3)
-                                                  : EpisodeBlocks::Interval{NAN, NAN};
-
-    const std::string objective = model.diayn ? "DIAYN" : (oc.beta() > 0 ? "IR-VIC" : "VIC");
-    nlohmann::json out;
-    out["run"] = model.config.name();
-    out["env"] = geometry.spec.name();
-    out["objective"] = objective;
-    out["beta"] = oc.beta();
-    out["checkpoint"] = model.checkpoint;
-    out["K"] = K;
-    out["episodes"] = episodes;
-    out["empowerment_episodes"] = empowerment_episodes;
-    out["empowerment"] = empowerment;
-    out["doorway_ratio"] = finite_or_null(ratio);
-    out["doorway_ratio_exact"] = finite_or_null(ratio_exact);
-    out["doorway_percentile"] = finite_or_null(percentile);
-    out["doorway_percentile_exact"] = finite_or_null(percentile_exact);
-    out["doorway_auc"] = finite_or_null(auc);
-    out["doorway_auc_low"] = finite_or_null(auc_interval.low);
-    out["doorway_auc_high"] = finite_or_null(auc_interval.high);
-    out["doorway_auc_exact"] = finite_or_null(auc_exact);
-    out["bootstrap_resamples"] = bootstrap_resamples;
-    out["episodes_per_block"] = kEpisodesPerBlock;
-    out["options_reached"] = finite_or_null(model.options_reached);
-    out["layout"] = ascii_layout(geometry.layout);
-    out["value"] = value.rows();
-    out["exact"] = exact.rows();
-    nlohmann::json finals = nlohmann::json::array();
-    for (int k = 0; k < K; ++k) finals.push_back(visits.final_states[k].rows());
-    out["final_states"] = finals;
-    std::ofstream(out_path) << out.dump() << "\n";
-    char beta[32];
-    std::snprintf(beta, sizeof(beta), "%g", oc.beta());
-    const std::string method = model.diayn ? "DIAYN" : objective + " (beta " + beta + ")";
-    std::printf("%s: %s, K %d, empowerment %.3f nats over %d episodes, map over %d episodes",
-                model.config.name().c_str(), method.c_str(), K, empowerment, empowerment_episodes, episodes);
-    if (std::isfinite(ratio)) {
-      std::printf(
-          ", doorway ratio %.2f (exact map %.2f), doorway percentile %.2f (exact map %.2f), doorway AUC %.3f "
-          "[%.3f, %.3f] (exact map %.3f)",
-          ratio, ratio_exact, percentile, percentile_exact, auc, auc_interval.low, auc_interval.high, auc_exact);
+    if (geometry.spec.family == env::Family::FourRooms) {
+      summary.doorways = doorway_figures(value, exact, visits, bootstrap_resamples, seed + 3);
     }
-    if (std::isfinite(model.options_reached)) std::printf(", options reached %g", model.options_reached);
-    std::printf("\nwrote %s\n", out_path.c_str());
-    if (!expected.empty()) {
-      const std::map<std::string, double> figures{{"K", K},
-                                                  {"empowerment", empowerment},
-                                                  {"doorway_ratio", ratio},
-                                                  {"doorway_ratio_exact", ratio_exact},
-                                                  {"doorway_percentile", percentile},
-                                                  {"doorway_percentile_exact", percentile_exact},
-                                                  {"doorway_auc", auc},
-                                                  {"doorway_auc_low", auc_interval.low},
-                                                  {"doorway_auc_exact", auc_exact},
-                                                  {"options_reached", model.options_reached}};
-      std::printf("%s\n", check_expectations(expected, figures).line.c_str());
-    }
+    write_json(out_path, model, geometry, summary, value, exact, visits);
+    print_summary(model, summary, out_path, expected);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-heatmap: %s\n", e.what());
     return 1;

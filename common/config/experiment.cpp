@@ -106,6 +106,56 @@ void comparison_problems(const proto::Comparison& c, const std::string& repo_roo
   }
 }
 
+// Each transfer method: a key and label, an entry per env, and an encoder
+// of the right pretraining method where its bonus needs one.
+std::set<std::string> transfer_method_problems(const proto::Experiment& experiment, const std::set<std::string>& env_keys,
+                                               const std::string& repo_root, std::vector<std::string>& problems) {
+  std::set<std::string> method_keys;
+  for (const auto& m : experiment.transfer_method()) {
+    const std::string who = "transfer method '" + m.key() + "'";
+    if (m.key().empty()) problems.push_back("a transfer method has no key");
+    if (!method_keys.insert(m.key()).second) problems.push_back(who + " is listed twice");
+    if (m.label().empty()) problems.push_back(who + " has no label");
+    std::set<std::string> covered;
+    for (const auto& on : m.env()) {
+      const std::string where = who + " on '" + on.env() + "'";
+      if (!env_keys.count(on.env())) problems.push_back(where + ": no transfer env has that key");
+      if (!covered.insert(on.env()).second) problems.push_back(where + " is listed twice");
+      if (!std::isfinite(on.kappa()) || on.kappa() < 0) problems.push_back(where + ": kappa must be >= 0");
+      if (!needs_encoder(m.bonus())) {
+        if (!on.encoder().empty()) problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) +
+                                                      " bonus has no encoder, yet '" + on.encoder() + "' is named");
+        continue;
+      }
+      if (on.encoder().empty()) {
+        problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) + " bonus needs an encoder");
+        continue;
+      }
+      const auto p = find_pretraining(experiment, on.encoder());
+      if (!p) {
+        problems.push_back(where + ": encoder '" + on.encoder() + "' is no pretraining run of this manifest");
+        continue;
+      }
+      std::vector<std::string> ignored;  // its own problems are reported above
+      const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
+      if (!c) continue;
+      // The bonus's source method, and for option discovery the objective the bonus names.
+      const bool fits = c->method().method_case() == methods::bonus_source_method(m.bonus()) &&
+                        (!c->method().has_options() ||
+                         (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
+                             (m.bonus() == proto::BonusConfig::DIAYN));
+      if (!fits) {
+        problems.push_back(where + ": encoder '" + on.encoder() + "' is not a " +
+                           proto::BonusConfig::Kind_Name(m.bonus()) + " pretraining run");
+      }
+    }
+    for (const auto& k : env_keys) {
+      if (!covered.count(k)) problems.push_back(who + " has no entry for transfer env '" + k + "'");
+    }
+  }
+  return method_keys;
+}
+
 }  // namespace
 
 proto::Experiment load_experiment(const std::string& path) {
@@ -194,49 +244,7 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
     if (c && !c->method().has_goal()) problems.push_back(who + ": " + e.config() + " is not a goal (transfer) config");
   }
 
-  std::set<std::string> method_keys;
-  for (const auto& m : experiment.transfer_method()) {
-    const std::string who = "transfer method '" + m.key() + "'";
-    if (m.key().empty()) problems.push_back("a transfer method has no key");
-    if (!method_keys.insert(m.key()).second) problems.push_back(who + " is listed twice");
-    if (m.label().empty()) problems.push_back(who + " has no label");
-    std::set<std::string> covered;
-    for (const auto& on : m.env()) {
-      const std::string where = who + " on '" + on.env() + "'";
-      if (!env_keys.count(on.env())) problems.push_back(where + ": no transfer env has that key");
-      if (!covered.insert(on.env()).second) problems.push_back(where + " is listed twice");
-      if (!std::isfinite(on.kappa()) || on.kappa() < 0) problems.push_back(where + ": kappa must be >= 0");
-      if (!needs_encoder(m.bonus())) {
-        if (!on.encoder().empty()) problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) +
-                                                      " bonus has no encoder, yet '" + on.encoder() + "' is named");
-        continue;
-      }
-      if (on.encoder().empty()) {
-        problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) + " bonus needs an encoder");
-        continue;
-      }
-      const auto p = find_pretraining(experiment, on.encoder());
-      if (!p) {
-        problems.push_back(where + ": encoder '" + on.encoder() + "' is no pretraining run of this manifest");
-        continue;
-      }
-      std::vector<std::string> ignored;  // its own problems are reported above
-      const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
-      if (!c) continue;
-      // The bonus's source method, and for option discovery the objective the bonus names.
-      const bool fits = c->method().method_case() == methods::bonus_source_method(m.bonus()) &&
-                        (!c->method().has_options() ||
-                         (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
-                             (m.bonus() == proto::BonusConfig::DIAYN));
-      if (!fits) {
-        problems.push_back(where + ": encoder '" + on.encoder() + "' is not a " +
-                           proto::BonusConfig::Kind_Name(m.bonus()) + " pretraining run");
-      }
-    }
-    for (const auto& k : env_keys) {
-      if (!covered.count(k)) problems.push_back(who + " has no entry for transfer env '" + k + "'");
-    }
-  }
+  const std::set<std::string> method_keys = transfer_method_problems(experiment, env_keys, repo_root, problems);
 
   if (experiment.has_beta_sweep()) {
     const auto& sweep = experiment.beta_sweep();

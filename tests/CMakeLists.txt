@@ -62,23 +62,15 @@ add_executable(irvic_live_tests learner/live_view_test.cpp)
 target_link_libraries(irvic_live_tests PRIVATE irvic_live PkgConfig::HTTPLIB LibLZMA::LibLZMA GTest::gtest GTest::gtest_main)
 gtest_discover_tests(irvic_live_tests DISCOVERY_TIMEOUT 60)
 
+# A method's tests are its folder's (tests/methods/<method>/): a new method adds
+# no line here.
+file(GLOB IRVIC_METHOD_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/methods/*/*_test.cpp")
 add_executable(irvic_torch_tests
-  methods/infobot/infobot_bonus_test.cpp
-  methods/infobot/infobot_forward_test.cpp
-  methods/options/option_bonus_models_test.cpp
+  ${IRVIC_METHOD_TESTS}
   learner/frozen_model_test.cpp
   methods/a2c_test.cpp
-  methods/goal/goal_policy_net_test.cpp
-  methods/goal/goal_policy_forward_test.cpp
   methods/registry_test.cpp
-  methods/options/decoder_ensemble_test.cpp
-  methods/options/decoder_thread_test.cpp
-  methods/options/option_confusion_test.cpp
-  methods/options/option_schedules_test.cpp
-  methods/options/option_restarts_test.cpp
   models/option_measures_test.cpp
-  methods/options/option_nets_test.cpp
-  methods/options/option_agent_forward_test.cpp
   models/models_test.cpp
   learner/recompute_test.cpp
   learner/merged_option_test.cpp

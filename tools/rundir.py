@@ -51,6 +51,11 @@ def path(run, name):
     return os.path.join(run, FILES[name])
 
 
+def rank(run, r):
+    """Rank r's run dir in a data-parallel run's dir (deploy/launch_data_parallel.sh); rank 0's holds the metrics."""
+    return os.path.join(run, f"rank-{r}")
+
+
 def exists(run, name):
     return os.path.exists(path(run, name))
 

@@ -40,8 +40,8 @@ def job(study, variant, seed):
         ranks = os.path.join(RUNS, study["name"], "ranks", os.path.basename(d))
         if not jobs.result_dir(d) and not os.path.islink(d):
             os.makedirs(os.path.dirname(d), exist_ok=True)
-            os.makedirs(os.path.join(ranks, "rank-0"), exist_ok=True)
-            os.symlink(os.path.join("ranks", os.path.basename(d), "rank-0"), d)
+            os.makedirs(rundir.rank(ranks, 0), exist_ok=True)
+            os.symlink(os.path.relpath(rundir.rank(ranks, 0), os.path.dirname(d)), d)
         cmd = [os.path.join(ROOT, "deploy/launch_data_parallel.sh"), os.path.join(ROOT, study["config"]),
                "--learners", str(learners), "--actors", str(actors // learners), "--run-dir", ranks,
                "--port", str(_free_port_block(2 * learners + 1))]

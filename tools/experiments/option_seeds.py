@@ -211,7 +211,8 @@ def write_report(study, results):
 
 def add_arguments(p):
     p.add_argument("names", nargs="*", metavar="NAME", help="studies of the manifest (default: every one)")
-    p.add_argument("--seeds", default=None, help="only these of a study's seeds: FIRST-LAST or a list like 3,5")
+    p.add_argument("--seeds", default=None,
+                   help="only these of a study's seeds, in this order: FIRST-LAST or a list like 5,3")
     p.add_argument("--report-only", action="store_true", help="the summaries from the archived rows only")
     p.add_argument("--results", default="results/option_seeds", help="where NAME/summary.md go")
 
@@ -232,12 +233,16 @@ def main(a):
             if a.seeds:
                 if "-" in a.seeds:
                     first, last = (int(x) for x in a.seeds.split("-"))
-                    only = set(range(first, last + 1))
+                    only = list(range(first, last + 1))
                 else:
-                    only = {int(x) for x in a.seeds.split(",")}
-                wanted = [x for x in wanted if x in only]
-            done = {int(r["seed"]) for r in read_table(os.path.join(ARCHIVE, s["name"], "seeds.tsv"))}
+                    only = [int(x) for x in a.seeds.split(",")]
+                unknown = [x for x in only if x not in wanted]
+                if unknown:
+                    raise StudyError(f"seeds {unknown} are not in {s['name']}'s seed list: add them to the manifest")
+                wanted = only
             for seed in wanted:
+                # Read again before each seed: another runner may be filling the same study.
+                done = {int(r["seed"]) for r in read_table(os.path.join(ARCHIVE, s["name"], "seeds.tsv"))}
                 if seed in done:
                     print(f"seed {seed}: in {s['name']}/seeds.tsv already", flush=True)
                     continue

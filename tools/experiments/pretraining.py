@@ -1,13 +1,18 @@
 """Option discovery and InfoBot pretraining (a manifest's pretraining runs,
 beta-sweep encoders too): each `irvic-learner --embedded-actors 2` on its
 config in runs/options/NAME (reproducible from the seed: max_policy_lag 0,
-min_actors 2), then for option runs the heatmap into results/heatmaps/NAME.png; with
---plot, the manifest's pretraining figures (empowerment, log K and K
-against env steps) from the runs' metrics.
+min_actors 2), then for option runs the heatmap into results/heatmaps/NAME.png. What a
+finished run's report rests on is kept in results/pretraining/NAME
+(config, done.json, CPU, metrics.jsonl.xz, heatmap.json), committed, so
+--report-only redraws every heatmap and the manifest's pretraining figures
+(empowerment, log K and K against env steps) without runs/ (runs finished
+before 2026-12-24 were not kept so: they are drawn from runs/options when it
+has them).
 The frozen models behind the transfer bonuses are kept under
 results/encoders/NAME (config, done.json, artifact/, CPU), committed: every
 later seed, session and machine transfers from the same encoder instead of
 one pretrained again, whose K and bonus differ by CPU."""
+import lzma
 import math
 import os
 import shutil
@@ -19,7 +24,35 @@ from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool
 
 RUNS = os.path.join(ROOT, "runs", "options")
 ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
+ARCHIVE = os.path.join(ROOT, "results", "pretraining")
 HEATMAPS = os.path.join(ROOT, "results", "heatmaps")
+
+
+def kept_run(name):
+    """A finished run's dir with its metrics: runs/options/NAME, else its archive, else None."""
+    for d in (os.path.join(RUNS, name), os.path.join(ARCHIVE, name)):
+        if rundir.finished(d) and (rundir.exists(d, "metrics_jsonl") or rundir.exists(d, "metrics_jsonl_xz")):
+            return d
+    return None
+
+
+def archive_run(d, name):
+    """Keeps what a finished run's report rests on in results/pretraining/NAME."""
+    dst = os.path.join(ARCHIVE, name)
+    os.makedirs(dst, exist_ok=True)
+    for f in ("config", "done", "heatmap_json"):
+        if rundir.exists(d, f):
+            shutil.copyfile(rundir.path(d, f), rundir.path(dst, f))
+    with open(rundir.path(d, "metrics_jsonl"), "rb") as src, lzma.open(rundir.path(dst, "metrics_jsonl_xz"), "wb",
+                                                                        preset=9) as out:
+        shutil.copyfileobj(src, out)
+    with open(rundir.path(dst, "cpu"), "w") as f:
+        f.write(cpu_model() + "\n")
+
+
+def draw_heatmap(d, name):
+    subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools/plot_heatmap.py"), rundir.path(d, "heatmap_json"),
+                    os.path.join(HEATMAPS, f"{name}.png")], check=True, cwd=ROOT)
 
 
 class Pretraining:
@@ -99,14 +132,22 @@ class Pretraining:
                     raise StudyError(f"pretraining {name} failed (exit {rc}), see {log_path}")
                 shutil.copyfile(log_path, rundir.path(d, "learner_log"))
                 print(f"   {time.time() - start:.0f} s", flush=True)
-            if episodes < 0:
-                continue  # no options to map (InfoBot)
-            cmd = [os.path.join(bin_dir, "irvic-heatmap"), "--run-dir", d]
-            if episodes > 0:
-                cmd += ["--episodes", str(episodes)]
-            subprocess.run(cmd, check=True, cwd=ROOT)
-            subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools/plot_heatmap.py"),
-                            rundir.path(d, "heatmap_json"), os.path.join(HEATMAPS, f"{name}.png")], check=True, cwd=ROOT)
+            if episodes >= 0:  # runs without options (InfoBot) have no map
+                cmd = [os.path.join(bin_dir, "irvic-heatmap"), "--run-dir", d]
+                if episodes > 0:
+                    cmd += ["--episodes", str(episodes)]
+                subprocess.run(cmd, check=True, cwd=ROOT)
+                draw_heatmap(d, name)
+            archive_run(d, name)
+
+    def report(self):
+        """Every kept run's heatmap and the pretraining figures, from runs/options or the archive."""
+        for name in self.names:
+            d = kept_run(name)
+            if d and rundir.exists(d, "heatmap_json"):
+                draw_heatmap(d, name)
+        for f in self.figures:
+            plot(f)
 
 
 def _smooth(xs, n=25):
@@ -126,18 +167,18 @@ def plot(figure):
     plt = pyplot()
     if plt is None:
         return
-    runs = [os.path.join(RUNS, r) for r in figure["run"]]
-    missing = [r for r in runs if not rundir.finished(r)]
+    runs = [kept_run(r) for r in figure["run"]]
+    missing = [r for r, d in zip(figure["run"], runs) if d is None]
     if missing:
-        print(f"{figure['path']}: not drawn, these runs are not in {RUNS}: "
-              f"{' '.join(os.path.basename(m) for m in missing)}")
+        print(f"{figure['path']}: not drawn, these runs' metrics are neither in {RUNS} nor in {ARCHIVE}: "
+              f"{' '.join(missing)}")
         return
     fig, (ax_e, ax_k) = plt.subplots(1, 2, figsize=(11, 4))
     for run in runs:
         rows = rundir.metrics_rows(run)
         col = lambda name: [math.nan if r.get(name) is None else float(r[name]) for r in rows]  # noqa: E731
         steps = [s / 1e6 for s in col("env_steps")]
-        label = os.path.basename(run)
+        label = os.path.basename(os.path.normpath(run))
         line, = ax_e.plot(steps, _smooth(col("empowerment")), label=f"{label} empowerment")
         ax_e.plot(steps, col("log_K"), color=line.get_color(), linestyle=":", label=f"{label} log K")
         ax_k.plot(steps, col("K"), color=line.get_color(), label=label)
@@ -159,15 +200,14 @@ def plot(figure):
 def add_arguments(p):
     p.add_argument("names", nargs="*", metavar="NAME",
                    help="runs of the manifest (default: all), or <beta_sweep.name_prefix><BETA> for any beta")
-    p.add_argument("--plot", action="store_true",
-                   help="only draw the manifest's pretraining figures from the runs in runs/options")
+    p.add_argument("--report-only", action="store_true",
+                   help="only redraw the heatmaps and the pretraining figures of the kept runs")
 
 
 def main(a):
     manifest = a.manifest or "configs/experiments/paper.pbtxt"
     study = Pretraining(manifest, load_manifest(manifest))
-    if a.plot:
-        for f in study.figures:
-            plot(f)
+    if a.report_only:
+        study.report()
         return
     study.run(a.names)

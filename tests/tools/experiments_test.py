@@ -32,6 +32,17 @@ class ClopperPearson(unittest.TestCase):
         self.assertIn("B: 1 of 1 in range", lines[1])
 
 
+class SeedClaims(unittest.TestCase):
+    def test_a_live_claim_holds_and_a_dead_ones_is_taken_over(self):
+        option_seeds.RUNS = tempfile.mkdtemp()
+        first = option_seeds.claim_seed("study", 7)
+        self.assertIsNotNone(first)
+        self.assertIsNone(option_seeds.claim_seed("study", 7), "this process holds it")
+        with open(first, "w") as f:
+            f.write("999999999\n")  # no such process
+        self.assertIsNotNone(option_seeds.claim_seed("study", 7))
+
+
 class CurriculumPath(unittest.TestCase):
     def test_growths_moves_and_restarts(self):
         rows = [{"K": 2, "version": 100, "options_reached": 2, "option_moved": None, "option_restarts": 0},

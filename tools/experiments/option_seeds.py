@@ -81,6 +81,34 @@ def append_row(path, row):
         w.writerow(row)
 
 
+def claim_seed(name, seed):
+    """Takes seed S of study NAME for this process (runs/seeds/NAME/seed-S.claim holds its pid), unless a
+    live process holds it: the claim's path, or None. A dead runner's claim is taken over."""
+    path = os.path.join(RUNS, name, f"seed-{seed}.claim")
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                with open(path) as f:
+                    os.kill(int(f.read().strip() or 0), 0)
+                return None  # its process lives
+            except (ProcessLookupError, ValueError):
+                pass  # its process is gone: take the seed over
+            except FileNotFoundError:
+                continue  # released meanwhile
+            try:
+                os.remove(path)
+            except FileNotFoundError:
+                pass
+            continue
+        with os.fdopen(fd, "w") as f:
+            f.write(f"{os.getpid()}\n")
+        return path
+    return None
+
+
 def run_seed(study, seed, mapped, flags):
     """Trains and maps one seed, appends its row and archives it; returns the row."""
     name = study["name"]
@@ -246,6 +274,13 @@ def main(a):
                 if seed in done:
                     print(f"seed {seed}: in {s['name']}/seeds.tsv already", flush=True)
                     continue
-                run_seed(s, seed, mapped, flags)
+                claim = claim_seed(s["name"], seed)
+                if claim is None:
+                    print(f"seed {seed}: another runner has it", flush=True)
+                    continue
+                try:
+                    run_seed(s, seed, mapped, flags)
+                finally:
+                    os.remove(claim)
     for s in chosen:
         write_report(s, at_root(a.results))

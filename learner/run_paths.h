@@ -32,6 +32,16 @@ class RunPaths {
   std::string heatmap_png() const { return in("heatmap.png"); }
   // The address of the learner's live view while it runs (learner/live/).
   std::string live_view() const { return in("live_view"); }
+  // deploy/launch.sh's actor-K.log of each actor.
+  std::string actor_logs() const { return in("actors"); }
+
+  // Whether `dir` is one of a run's own folders (checkpoints, artifact, actor
+  // logs), which hold no runs.
+  static bool is_own_folder(const std::string& dir) {
+    const std::string parent = dir.substr(0, dir.find_last_of('/'));
+    const RunPaths p(parent);
+    return dir == p.checkpoints() || dir == p.artifact() || dir == p.actor_logs();
+  }
 
  private:
   std::string in(const char* name) const { return root_ + "/" + name; }

@@ -61,8 +61,7 @@ void RunCatalog::rescan() {
     for (fs::recursive_directory_iterator it(base, fs::directory_options::skip_permission_denied, ec), end;
          !ec && it != end; it.increment(ec)) {
       // A run's own folders hold no runs; six levels is deeper than any study's layout.
-      const std::string leaf = it->path().filename().string();
-      if (!it->is_directory(ec) || it.depth() > 6 || leaf == "checkpoints" || leaf == "artifact" || leaf == "actors") {
+      if (!it->is_directory(ec) || it.depth() > 6 || RunPaths::is_own_folder(it->path().string())) {
         if (it->is_directory(ec)) it.disable_recursion_pending();
         continue;
       }

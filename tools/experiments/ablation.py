@@ -12,7 +12,7 @@ import math
 import os
 
 from experiments import jobs
-from experiments.common import StudyError, at_root, mean_se, pyplot, run_all
+from experiments.common import StudyError, at_root, mean_se, parse_seeds, pyplot, run_all
 from experiments.transfer import Transfer
 
 MANIFEST = "configs/experiments/ablation.pbtxt"
@@ -168,7 +168,8 @@ def add_arguments(p):
     p.add_argument("--rows", default="ours,authors",
                    help="comma-separated row names (--list shows them) or groups: all, single, cumulative, "
                         "leave-one-out")
-    p.add_argument("--seeds", default=None, help="N for seeds 1..N, or a list like 4,5 (default: the manifest's)")
+    p.add_argument("--seeds", default=None,
+                   help="N for seeds 1..N, FIRST-LAST, or a list like 4,5 (default: 1..the manifest's seeds)")
     p.add_argument("--jobs", type=int, default=1, help="jobs at once (each is a learner and 2 actors)")
     p.add_argument("--root", default="runs/ablation")
     p.add_argument("--results", default="results/ablation")
@@ -205,8 +206,7 @@ def main(a):
             raise StudyError(f"unknown row {r!r} (--list shows them)")
     if (a.set or a.encoder) and not a.tag:
         raise StudyError("--set and --encoder change what a row means: name the variant with --tag")
-    seeds_arg = a.seeds or str(ablation.spec["seeds"])
-    seeds = [int(s) for s in seeds_arg.split(",")] if "," in seeds_arg else list(range(1, int(seeds_arg) + 1))
+    seeds = parse_seeds(a.seeds, ablation.spec["seeds"])
     root, results = at_root(a.root), at_root(a.results)
     run_names = [f"{r}+{a.tag}" if a.tag else r for r in names]
     if not a.report_only:

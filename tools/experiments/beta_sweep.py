@@ -11,7 +11,7 @@ import os
 import subprocess
 
 from experiments import jobs, table1
-from experiments.common import StudyError, ROOT, irvic_tool, mean_se, pyplot, run_all
+from experiments.common import ROOT, StudyError, irvic_tool, mean_se, parse_seeds, pyplot, run_all
 from experiments.pretraining import ENCODER_ARCHIVE
 from experiments.transfer import Transfer, job_dir
 
@@ -175,7 +175,7 @@ def main(a):
             float(b)
         except ValueError:
             raise StudyError(f"--betas takes numbers, got {b!r}")
-    seeds = list(range(1, (a.seeds or sweep.spec["seeds"]) + 1))
+    seeds = parse_seeds(a.seeds, sweep.spec["seeds"])
     if not a.report_only:
         transfer.pretraining.ensure([sweep.encoder(b) for b in betas])
         run_all([transfer.job(sweep.run_dir(root, b, s, a.set), sweep.env, sweep.method, s, a.scale,

@@ -40,6 +40,24 @@ def load_manifest(path):
     return json.loads(r.stdout)
 
 
+def parse_seeds(text, default_count):
+    """Seeds from a --seeds argument: N for 1..N, FIRST-LAST, or a list like 201,203;
+    None for seeds 1..default_count."""
+    if text is None:
+        return list(range(1, default_count + 1))
+    try:
+        if "," in text:
+            return [int(x) for x in text.split(",") if x]
+        if "-" in text:
+            first, last = (int(x) for x in text.split("-"))
+            if last < first:
+                raise ValueError
+            return list(range(first, last + 1))
+        return list(range(1, int(text) + 1))
+    except ValueError:
+        raise StudyError(f"--seeds takes N (seeds 1..N), FIRST-LAST or a list like 201,203; got {text!r}")
+
+
 def cpu_model():
     """This machine's CPU model (lscpu's "Model name"): floats, and so a seed's result, differ between CPUs."""
     with open("/proc/cpuinfo") as f:

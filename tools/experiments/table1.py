@@ -6,10 +6,9 @@ import json
 import math
 import os
 import subprocess
-import sys
 
 from experiments import jobs
-from experiments.common import ROOT, StudyError, at_root, irvic_tool, mean_se, pyplot, rundir, run_all
+from experiments.common import at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
 from experiments.transfer import Transfer, job_dir
 
 # The rows' order in the tables.
@@ -182,7 +181,8 @@ def plot_curves(transfer, root, envs, methods, seeds, results):
 def add_arguments(p, transfer_defaults=True):
     p.add_argument("--envs", default=None, help="comma-separated transfer env keys (default: the manifest's)")
     p.add_argument("--methods", default=None, help="comma-separated method keys (default: the manifest's)")
-    p.add_argument("--seeds", type=int, default=None, help="seeds 1..N (default: the manifest's)")
+    p.add_argument("--seeds", default=None,
+                   help="N for seeds 1..N, FIRST-LAST, or a list like 201,203 (default: 1..the manifest's seeds)")
     p.add_argument("--scale", type=float, default=1.0, help="multiplies step budgets and validation intervals")
     p.add_argument("--jobs", type=int, default=2,
                    help="jobs at once (each is a learner and 2 actors); on 2 cores two N6S25 jobs at once took "
@@ -210,7 +210,7 @@ def main(a):
     methods = [m for m in (a.methods or ",".join(transfer.methods)).split(",") if m]
     transfer.check(envs, methods)
     root, results = roots(a)
-    seeds = list(range(1, (a.seeds or transfer.seeds) + 1))
+    seeds = parse_seeds(a.seeds, transfer.seeds)
     if not a.report_only:
         transfer.ensure_encoders(methods, envs)
         run_all([transfer.job(job_dir(root, e, m, s), e, m, s, a.scale, a.set)

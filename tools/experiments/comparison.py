@@ -10,6 +10,7 @@ variant's median thick."""
 import math
 import os
 import re
+import socket
 import statistics
 
 from experiments import jobs
@@ -53,7 +54,6 @@ def job(study, variant, seed):
 
 def _free_port_block(n):
     """A base port P with P..P+n-1 free on loopback now (launch_data_parallel.sh takes fixed ports)."""
-    import socket
     for base in range(20000, 60000, 97):
         socks = []
         try:

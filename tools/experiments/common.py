@@ -3,8 +3,10 @@ through irvic-experiment), the CPU, mean and standard error, plots, and a pool
 that runs jobs a few at a time with an ETA."""
 import concurrent.futures
 import json
+import lzma
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -56,6 +58,34 @@ def parse_seeds(text, default_count):
         return list(range(1, int(text) + 1))
     except ValueError:
         raise StudyError(f"--seeds takes N (seeds 1..N), FIRST-LAST or a list like 201,203; got {text!r}")
+
+
+def named_studies(studies, names, kind):
+    """The studies NAMES of a manifest's list (all when none is named); an unknown name is an error."""
+    known = {s["name"]: s for s in studies}
+    for n in names:
+        if n not in known:
+            raise StudyError(f"no {kind} {n!r} (the manifest has: {', '.join(known)})")
+    return [known[n] for n in names] if names else studies
+
+
+def keep_metrics_compressed(run, kept):
+    """Copies run's metrics.jsonl to kept/metrics.jsonl.xz, as results/ archives them."""
+    with open(rundir.path(run, "metrics_jsonl"), "rb") as src, \
+            lzma.open(rundir.path(kept, "metrics_jsonl_xz"), "wb", preset=9) as dst:
+        shutil.copyfileobj(src, dst)
+
+
+def moving_average(xs, n):
+    """The mean of the last n values at each point (nan ones left out)."""
+    out, acc = [], []
+    for x in xs:
+        acc.append(x)
+        if len(acc) > n:
+            acc.pop(0)
+        good = [a for a in acc if not math.isnan(a)]
+        out.append(sum(good) / len(good) if good else math.nan)
+    return out
 
 
 def cpu_model():

@@ -14,7 +14,8 @@ import socket
 import statistics
 
 from experiments import jobs
-from experiments.common import ROOT, StudyError, at_root, cpu_model, load_manifest, pyplot, rundir, run_all
+from experiments.common import (ROOT, StudyError, at_root, cpu_model, load_manifest, moving_average, named_studies,
+                                pyplot, rundir, run_all)
 
 MANIFEST = "configs/experiments/comparisons.pbtxt"
 RUNS = os.path.join(ROOT, "runs", "comparisons")
@@ -143,16 +144,6 @@ def write_report(study, results):
     print(f"wrote {path}")
 
 
-def _smooth(xs, n):
-    out, acc = [], []
-    for x in xs:
-        acc.append(x)
-        if len(acc) > n:
-            acc.pop(0)
-        out.append(sum(acc) / len(acc))
-    return out
-
-
 def plot(study, results):
     plt = pyplot()
     if plt is None:
@@ -163,7 +154,7 @@ def plot(study, results):
         curves = []
         for _, d in finished_runs(study, v):
             steps, values, _ = _series(d, metric)
-            curves.append((steps, _smooth(values, SMOOTH_UPDATES)))
+            curves.append((steps, moving_average(values, SMOOTH_UPDATES)))
             ax.plot(steps, curves[-1][1], color=colour, alpha=0.25, linewidth=0.8)
         if not curves:
             continue
@@ -196,12 +187,7 @@ def add_arguments(p):
 
 
 def main(a):
-    studies = load_manifest(a.manifest or MANIFEST).get("comparison", [])
-    known = {s["name"]: s for s in studies}
-    for n in a.names:
-        if n not in known:
-            raise StudyError(f"no comparison {n!r} (the manifest has: {', '.join(known)})")
-    chosen = [known[n] for n in a.names] if a.names else studies
+    chosen = named_studies(load_manifest(a.manifest or MANIFEST).get("comparison", []), a.names, "comparison")
     if not a.report_only:
         print(f"comparisons on {cpu_model()}", flush=True)
         run_all([job(s, v, seed) for s in chosen for seed in s["seed"] for v in s["variant"]], a.jobs)

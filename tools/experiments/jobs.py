@@ -6,14 +6,13 @@ dir or there is not run again, so a study can be filled over several
 sessions or machines; an interrupted one resumes from its checkpoint."""
 import csv
 import json
-import lzma
 import math
 import os
 import shutil
 import subprocess
 import time
 
-from experiments.common import ROOT, StudyError, cpu_model, rundir
+from experiments.common import ROOT, StudyError, cpu_model, keep_metrics_compressed, rundir
 
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
 ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu")
@@ -41,9 +40,7 @@ def archive(d, files=ARCHIVED_FILES):
     os.makedirs(a, exist_ok=True)
     for name in files:
         if name == "metrics_jsonl_xz":  # the metrics, compressed
-            with open(rundir.path(d, "metrics_jsonl"), "rb") as src, lzma.open(rundir.path(a, name), "wb",
-                                                                                preset=9) as dst:
-                shutil.copyfileobj(src, dst)
+            keep_metrics_compressed(d, a)
         elif rundir.exists(d, name):
             shutil.copyfile(rundir.path(d, name), rundir.path(a, name))
 

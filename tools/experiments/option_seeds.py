@@ -11,7 +11,6 @@ The report, NAME/summary.md: per CPU the count in range with its
 Clopper-Pearson 95% interval and the median training time, and per seed its
 figures, restarts and curriculum path."""
 import csv
-import lzma
 import math
 import os
 import shutil
@@ -19,7 +18,8 @@ import statistics
 import subprocess
 import time
 
-from experiments.common import ROOT, StudyError, at_root, cpu_model, irvic_tool, load_manifest, rundir
+from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool, keep_metrics_compressed,
+                                load_manifest, named_studies, rundir)
 
 MANIFEST = "configs/experiments/option_seeds.pbtxt"
 RUNS = os.path.join(ROOT, "runs", "seeds")
@@ -158,9 +158,7 @@ def run_seed(study, seed, mapped, flags):
     archive = os.path.join(ARCHIVE, name)
     kept = os.path.join(archive, f"seed-{seed}")
     os.makedirs(kept, exist_ok=True)
-    with open(rundir.path(d, "metrics_jsonl"), "rb") as src, lzma.open(rundir.path(kept, "metrics_jsonl_xz"), "wb",
-                                                                        preset=9) as dst:
-        shutil.copyfileobj(src, dst)
+    keep_metrics_compressed(d, kept)
     for f in ("heatmap_json", "heatmap_png", "confusion_png", "artifact_description"):
         shutil.copyfile(rundir.path(d, f), os.path.join(kept, os.path.basename(rundir.path(d, f))))
     append_row(os.path.join(archive, "seeds.tsv"), row)
@@ -246,12 +244,8 @@ def add_arguments(p):
 
 
 def main(a):
-    studies = load_manifest(a.manifest or MANIFEST).get("option_seeds", [])
-    known = {s["name"]: s for s in studies}
-    for n in a.names:
-        if n not in known:
-            raise StudyError(f"no option-seeds study {n!r} (the manifest has: {', '.join(known)})")
-    chosen = [known[n] for n in a.names] if a.names else studies
+    chosen = named_studies(load_manifest(a.manifest or MANIFEST).get("option_seeds", []), a.names,
+                           "option-seeds study")
     if not a.report_only:
         if not a.names:
             raise StudyError("name the studies to run (the manifest's are mostly finished rounds)")

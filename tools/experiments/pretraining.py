@@ -12,15 +12,14 @@ The frozen models behind the transfer bonuses are kept under
 results/encoders/NAME (config, done.json, artifact/, CPU), committed: every
 later seed, session and machine transfers from the same encoder instead of
 one pretrained again, whose K and bonus differ by CPU."""
-import lzma
 import math
 import os
 import shutil
 import subprocess
 import time
 
-from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool, load_manifest, pyplot,
-                                rundir)
+from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool, keep_metrics_compressed,
+                                load_manifest, moving_average, pyplot, rundir)
 
 RUNS = os.path.join(ROOT, "runs", "options")
 ENCODER_ARCHIVE = os.path.join(ROOT, "results", "encoders")
@@ -43,9 +42,7 @@ def archive_run(d, name):
     for f in ("config", "done", "heatmap_json"):
         if rundir.exists(d, f):
             shutil.copyfile(rundir.path(d, f), rundir.path(dst, f))
-    with open(rundir.path(d, "metrics_jsonl"), "rb") as src, lzma.open(rundir.path(dst, "metrics_jsonl_xz"), "wb",
-                                                                        preset=9) as out:
-        shutil.copyfileobj(src, out)
+    keep_metrics_compressed(d, dst)
     with open(rundir.path(dst, "cpu"), "w") as f:
         f.write(cpu_model() + "\n")
 
@@ -150,18 +147,6 @@ class Pretraining:
             plot(f)
 
 
-def _smooth(xs, n=25):
-    """Moving average over the last n values, nan ones left out."""
-    out, acc = [], []
-    for x in xs:
-        acc.append(x)
-        if len(acc) > n:
-            acc.pop(0)
-        good = [a for a in acc if not math.isnan(a)]
-        out.append(sum(good) / len(good) if good else math.nan)
-    return out
-
-
 def plot(figure):
     """One pretraining figure: empowerment (25-update moving average) with log K, and K, per run."""
     plt = pyplot()
@@ -179,7 +164,7 @@ def plot(figure):
         col = lambda name: [math.nan if r.get(name) is None else float(r[name]) for r in rows]  # noqa: E731
         steps = [s / 1e6 for s in col("env_steps")]
         label = os.path.basename(os.path.normpath(run))
-        line, = ax_e.plot(steps, _smooth(col("empowerment")), label=f"{label} empowerment")
+        line, = ax_e.plot(steps, moving_average(col("empowerment"), 25), label=f"{label} empowerment")
         ax_e.plot(steps, col("log_K"), color=line.get_color(), linestyle=":", label=f"{label} log K")
         ax_k.plot(steps, col("K"), color=line.get_color(), label=label)
     ax_e.set_xlabel("env steps (M)")

@@ -15,6 +15,7 @@ set -uo pipefail
 
 usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 2; }
 root="$(cd "$(dirname "$0")/.." && pwd)"
+source "$root/tools/rundir.sh"
 
 config="" learners="" actors="" run_dir="" port=5555 sets=() batch_envs=""
 while [ $# -gt 0 ]; do
@@ -57,14 +58,14 @@ on_interrupt() {
 }
 trap on_interrupt INT TERM
 for ((r = 0; r < learners; r++)); do
-  bash "$root/deploy/launch.sh" "$config" --actors "$actors" --run-dir "$run_dir/rank-$r" \
+  bash "$root/deploy/launch.sh" "$config" --actors "$actors" --run-dir "$(run_rank "$run_dir" "$r")" \
     --url "tcp://127.0.0.1:$((port + 2 * r))" "${sets[@]}" --set "a2c.batch_envs=$((batch_envs / learners))" \
     --set "runtime.data_parallel.world_size=$learners" --set "runtime.data_parallel.rank=$r" \
     --set "runtime.data_parallel.store_address=127.0.0.1:$((port + 2 * learners))" \
     > >(sed -u "s/^/[rank $r] /") 2>&1 &
   pids+=($!)
 done
-echo "launch_data_parallel: $learners learners x $actors actors in $run_dir (metrics in $run_dir/rank-0)"
+echo "launch_data_parallel: $learners learners x $actors actors in $run_dir (metrics in $(run_rank "$run_dir" 0))"
 rc=0
 for r in "${!pids[@]}"; do
   # A wait cut short by Ctrl-C is waited for again: the ranks are stopping.

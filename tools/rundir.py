@@ -6,6 +6,7 @@ from before done.json get one from `tools/rundir.py migrate DIR...`.
 
   tools/rundir.py path RUN NAME      # e.g. tools/rundir.py path runs/x metrics_csv
   tools/rundir.py finished RUN       # exit status 0 when finished
+  tools/rundir.py rank RUN R         # rank R's run dir in a data-parallel run's dir
   tools/rundir.py migrate DIR...     # done.json for finished runs under DIR that lack it
 """
 import csv
@@ -116,6 +117,8 @@ def main(argv):
         print(path(argv[1], argv[2]))
     elif len(argv) == 2 and argv[0] == "finished":
         sys.exit(0 if finished(argv[1]) else 1)
+    elif len(argv) == 3 and argv[0] == "rank":
+        print(rank(argv[1], int(argv[2])))
     elif len(argv) >= 2 and argv[0] == "migrate":
         migrate(argv[1:])
     else:

@@ -22,6 +22,7 @@ root="${IRVIC_ROOT:-${SLURM_SUBMIT_DIR:-.}}"
   exit 2
 }
 cd "$root" || exit 2
+source tools/rundir.sh
 
 config="" actors="" run_dir="" port=5555 sets=() batch_envs=""
 args=("$@")
@@ -61,7 +62,7 @@ if [ -n "${IRVIC_DP_TASK:-}" ]; then
   # One task of the job step below: learner SLURM_PROCID and its actors.
   r="$SLURM_PROCID"
   here="$(bash deploy/node_address.sh "${SLURMD_NODENAME:-$(hostname -s)}")" || exit 2
-  exec bash deploy/launch.sh "$config" --actors "$actors" --run-dir "$run_dir/rank-$r" \
+  exec bash deploy/launch.sh "$config" --actors "$actors" --run-dir "$(run_rank "$run_dir" "$r")" \
     --url "tcp://127.0.0.1:$((port + 2 * r))" "${sets[@]}" --set "a2c.batch_envs=$((batch_envs / learners))" \
     --set "runtime.data_parallel.world_size=$learners" --set "runtime.data_parallel.rank=$r" \
     --set "runtime.data_parallel.store_address=$IRVIC_DP_STORE" \
@@ -72,7 +73,7 @@ first="$(scontrol show hostnames "$SLURM_JOB_NODELIST" | head -n 1)"
 [ -n "$first" ] || { echo "irvic_data_parallel.sbatch: SLURM_JOB_NODELIST '$SLURM_JOB_NODELIST' names no node" >&2; exit 2; }
 store="$(bash deploy/node_address.sh "$first"):$((port + 2 * learners))" || exit 2
 mkdir -p "$run_dir"
-echo "irvic-dp: SLURM job $SLURM_JOB_ID: $learners learners x $actors actors, rendezvous at $store, metrics in $run_dir/rank-0"
+echo "irvic-dp: SLURM job $SLURM_JOB_ID: $learners learners x $actors actors, rendezvous at $store, metrics in $(run_rank "$run_dir" 0)"
 # srun forwards scancel's SIGTERM to every task; each launch.sh stops its learner.
 IRVIC_DP_TASK=1 IRVIC_DP_STORE="$store" srun --ntasks="$learners" --label \
   bash "$root/deploy/slurm/irvic_data_parallel.sbatch" "${args[@]}"

@@ -45,7 +45,7 @@ for n in $actors_list; do
   for ((r = 0; r < learners; r++)); do
     rank_dir="$dir" data_parallel=()
     if [ "$learners" -gt 1 ]; then
-      rank_dir="$dir/rank$r"
+      rank_dir="$(run_rank "$dir" "$r")"
       data_parallel=(--set "runtime.data_parallel.world_size=$learners" --set "runtime.data_parallel.rank=$r"
         --set "runtime.data_parallel.store_address=127.0.0.1:$((29600 + n))"
         --set "a2c.batch_envs=$((batch_envs / learners))")
@@ -66,7 +66,7 @@ for n in $actors_list; do
   for r in "${!pids[@]}"; do
     wait "${pids[$r]}" || { echo "bench_e2e: run with $n actors failed (learner $r):" >&2; tail "$tmp/launch-$n-$r.log" >&2; exit 1; }
   done
-  [ "$learners" -gt 1 ] && dir="$dir/rank0"  # the one writer of metrics.csv
+  [ "$learners" -gt 1 ] && dir="$(run_rank "$dir" 0)"  # the one writer of metrics.csv
   rate=$(awk -F, -v from="$((steps / 5))" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     { s = $col["env_steps"]; t = $col["elapsed_s"] }
     s >= from && !started { s0 = s; t0 = t; started = 1 }

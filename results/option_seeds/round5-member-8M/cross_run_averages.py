@@ -15,15 +15,20 @@ import bisect
 import glob
 import itertools
 import json
+import os
 import random
 import statistics
 import sys
 
+sys.path.insert(0, "tools")
+import rundir  # noqa: E402
+
 
 def load(study):
     runs = {}
-    for f in glob.glob(f"results/option_seeds/{study}/seed-*/heatmap.json"):
-        runs[int(f.split("seed-")[1].split("/")[0])] = json.load(open(f))
+    for d in glob.glob(f"results/option_seeds/{study}/seed-*"):
+        if rundir.exists(d, "heatmap_json"):
+            runs[int(os.path.basename(d)[len("seed-"):])] = json.load(open(rundir.path(d, "heatmap_json")))
     return runs
 
 

@@ -35,6 +35,7 @@ add_library(irvic_learner STATIC
   frozen_models.cpp
   learner.cpp
   learner_checkpoints.cpp
+  line_files.cpp
   metrics_log.cpp
   run_dir_lock.cpp
   run_directory.cpp

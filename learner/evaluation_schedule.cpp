@@ -7,10 +7,16 @@
 #include <fstream>
 
 #include "common/env/seed_streams.h"
+#include "learner/line_files.h"
 #include "learner/run_paths.h"
 
 namespace irvic::learner {
 namespace fs = std::filesystem;
+
+bool better_validation(const EvaluationResult& candidate, const EvaluationResult& best) {
+  return candidate.success_rate > best.success_rate ||
+         (candidate.success_rate == best.success_rate && candidate.average_return > best.average_return);
+}
 
 std::unique_ptr<EvaluationSchedule> EvaluationSchedule::make(const proto::RunConfig& config, std::string run_dir,
                                                              std::function<double()> elapsed_s) {
@@ -66,9 +72,23 @@ void EvaluationSchedule::wait_idle() const {
   if (failure_) std::rethrow_exception(failure_);
 }
 
-void EvaluationSchedule::start_at(uint64_t env_steps) {
+void EvaluationSchedule::schedule_after(uint64_t env_steps) {
   const uint64_t interval = config_.evaluation().interval_env_steps();
   next_validation_steps_ = (env_steps / interval + 1) * interval;
+}
+
+size_t EvaluationSchedule::start_at(uint64_t env_steps) {
+  schedule_after(env_steps);
+  const std::string path = RunPaths(run_dir_).evaluation_csv();
+  if (!fs::exists(path)) return 0;
+  const std::vector<std::string> lines = complete_lines(path);
+  std::vector<std::string> kept;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    // Row i's first column is its env steps; the header (i = 0) stays.
+    if (i == 0 || std::stoull(lines[i].substr(0, lines[i].find(','))) <= env_steps) kept.push_back(lines[i]);
+  }
+  rewrite_lines(path, kept);
+  return lines.size() - kept.size();
 }
 
 void EvaluationSchedule::append(const std::string& split, const std::string& parameters, uint64_t version,
@@ -86,7 +106,7 @@ void EvaluationSchedule::append(const std::string& split, const std::string& par
 
 void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, uint64_t env_steps) {
   if (env_steps < next_validation_steps_) return;
-  start_at(env_steps);
+  schedule_after(env_steps);
   Validation v;
   v.parameters.assign(current.flat, current.flat + current.size);
   v.view = current;
@@ -107,7 +127,7 @@ void EvaluationSchedule::validate(const Validation& v) {
   spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
                v.env_steps, v.view.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!best_ || r.average_return > best_->validation.average_return) {
+  if (!best_ || better_validation(r, best_->validation)) {
     best_ = wire::BestByValidation{v.view.version, v.env_steps, r, v.parameters};
   }
 }
@@ -134,7 +154,8 @@ void EvaluationSchedule::final_test(const methods::ParameterView& current, uint6
     best.flat = best_->parameters.data();
     const EvaluationResult best_r = tester_.run(best, seed);
     append("test", "best_validation", best_->version, best_->env_steps, elapsed_s_(), best_r);
-    json["best"] = {{"version", best_->version},
+    json["best"] = {{"rule", kBestRule},
+                    {"version", best_->version},
                     {"env_steps", best_->env_steps},
                     {"validation", result_json(best_->validation)},
                     {"test", result_json(best_r)}};

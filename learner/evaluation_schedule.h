@@ -1,10 +1,11 @@
 #pragma once
 // Held-out evaluation over a goal-driven run: validation every
 // evaluation.interval_env_steps, keeping the best-by-validation parameters
-// (by average return), and at the end of the budget the final and the best
-// parameters on the test layouts. Writes <run dir>/evaluation.csv (every
-// evaluation) and evaluation.json (the end); the best survives a resume
-// through the checkpoint.
+// (the paper's rule: highest validation success, ties by average return),
+// and at the end of the budget the final and the best parameters on the test
+// layouts. Writes <run dir>/evaluation.csv (every evaluation) and
+// evaluation.json (the end); the best survives a resume through the
+// checkpoint, and a resume cuts the evaluations it redoes.
 // Validations run on a thread of their own, on a copy of the parameters, so
 // the update never waits for them (at lag 0 the learner's and the actors'
 // cores are idle in turn); they run one at a time, in order, and each result
@@ -27,8 +28,14 @@
 
 namespace irvic::learner {
 
+// Whether a validation result beats the best so far (EvaluationSchedule::kBestRule).
+bool better_validation(const EvaluationResult& candidate, const EvaluationResult& best);
+
 class EvaluationSchedule {
  public:
+  // How the best-by-validation parameters are chosen, as evaluation.json says.
+  static constexpr const char* kBestRule = "validation success, ties by average return";
+
   // Null when the config asks for no evaluation (interval 0). elapsed_s is
   // the run's clock, written beside each evaluation.
   static std::unique_ptr<EvaluationSchedule> make(const proto::RunConfig& config, std::string run_dir,
@@ -38,8 +45,11 @@ class EvaluationSchedule {
   EvaluationSchedule(const EvaluationSchedule&) = delete;
   EvaluationSchedule& operator=(const EvaluationSchedule&) = delete;
 
-  // The first validation comes at the next interval after env_steps (a resumed run's).
-  void start_at(uint64_t env_steps);
+  // The first validation comes at the next interval after env_steps (a
+  // resumed run's). evaluation.csv's rows after env_steps, the evaluations
+  // this resume redoes, are cut, so no step is evaluated twice; returns how
+  // many.
+  size_t start_at(uint64_t env_steps);
   // When env_steps has reached the next interval: a copy of `current` goes
   // in line for validation, and this returns.
   void maybe_validate(const methods::ParameterView& current, uint64_t env_steps);
@@ -65,6 +75,7 @@ class EvaluationSchedule {
   };
 
   EvaluationSchedule(const proto::RunConfig& config, std::string run_dir, std::function<double()> elapsed_s);
+  void schedule_after(uint64_t env_steps);  // the next validation: the first interval past env_steps
   void append(const std::string& split, const std::string& parameters, uint64_t version, uint64_t env_steps,
               double elapsed_s, const EvaluationResult& r) const;
   void validate(const Validation& v);  // on the worker

@@ -205,7 +205,12 @@ std::string Learner::start() {
                    cut, s.counters().version);
     }
   }
-  if (s.evaluation) s.evaluation->start_at(s.counters().env_steps);
+  if (s.evaluation) {
+    if (const size_t cut = s.evaluation->start_at(s.counters().env_steps); cut > 0) {
+      spdlog::warn("evaluation.csv: cut {} evaluations after {} env steps, which this resume redoes", cut,
+                   s.counters().env_steps);
+    }
+  }
   if (s.writer() && s.counters().env_steps < s.config.runtime().total_env_steps()) s.run_dir->clear_done();
 
   s.control_endpoint = s.actors->bind(s.config.runtime().learner_url());

@@ -61,6 +61,7 @@ void Learner::State::resume() {
   env::Rng::State st;
   for (int i = 0; i < 4; ++i) st.s[i] = d->rng_state[i];
   rng.set_state(st);
+  run_dir->record_resume(d->version, d->env_steps, path);
   spdlog::info("resumed from {}: version {}, {} env steps", path, d->version, d->env_steps);
 }
 

@@ -1,4 +1,5 @@
 #include "learner/metrics_log.h"
+#include "learner/line_files.h"
 #include "learner/run_paths.h"
 
 #include <nlohmann/json.hpp>
@@ -23,37 +24,6 @@ std::string number(double v) {
     std::snprintf(buf, sizeof(buf), "%.6g", v);
   }
   return buf;
-}
-
-// The complete lines of a file (a last line without its newline is a write
-// cut short by a crash, and is left out).
-std::vector<std::string> complete_lines(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  std::vector<std::string> lines;
-  size_t start = 0;
-  for (size_t nl = text.find('\n'); nl != std::string::npos; nl = text.find('\n', start)) {
-    lines.push_back(text.substr(start, nl - start));
-    start = nl + 1;
-  }
-  return lines;
-}
-
-// Rewrites path with `lines`, a subsequence of its complete lines (temp file,
-// rename), unless they are all it holds.
-void rewrite(const std::string& path, const std::vector<std::string>& lines) {
-  uintmax_t bytes = 0;
-  for (const auto& l : lines) bytes += l.size() + 1;
-  if (bytes == std::filesystem::file_size(path)) return;
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    for (const auto& l : lines) out << l << "\n";
-    if (!out) throw std::runtime_error("cannot rewrite " + path + " for the resume");
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 double number_in(const std::string& text, const std::string& path) {
@@ -113,7 +83,7 @@ MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
       }
       dropped_rows_ = lines.size() - kept.size();
     }
-    rewrite(csv_path_, kept);
+    rewrite_lines(csv_path_, kept);
   }
   const std::string jsonl_path = paths.metrics_jsonl();
   if (std::filesystem::exists(jsonl_path)) {
@@ -121,7 +91,7 @@ MetricsLog::MetricsLog(const std::string& run_dir, uint64_t resumed_version) {
     for (const auto& l : complete_lines(jsonl_path)) {
       if (jsonl_version(l, jsonl_path) <= last) kept.push_back(l);
     }
-    rewrite(jsonl_path, kept);
+    rewrite_lines(jsonl_path, kept);
   }
   csv_.open(csv_path_, std::ios::app);
   jsonl_.open(jsonl_path, std::ios::app);

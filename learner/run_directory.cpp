@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -91,6 +92,16 @@ void RunDirectory::write_live_view(const std::string& url) const {
 void RunDirectory::clear_live_view() const {
   std::error_code ec;
   fs::remove(RunPaths(path_).live_view(), ec);
+}
+
+void RunDirectory::record_resume(uint64_t version, uint64_t env_steps, const std::string& checkpoint) const {
+  const std::time_t now = std::time(nullptr);
+  char at[32];
+  std::strftime(at, sizeof(at), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  const nlohmann::json line{{"version", version}, {"env_steps", env_steps}, {"checkpoint", checkpoint}, {"at", at}};
+  std::ofstream f(RunPaths(path_).resumes_jsonl(), std::ios::app);
+  f << line.dump() << "\n";
+  if (!f.flush()) throw std::runtime_error("cannot append to " + RunPaths(path_).resumes_jsonl());
 }
 
 void RunDirectory::write_done(const std::string& json) const {

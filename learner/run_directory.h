@@ -37,6 +37,9 @@ class RunDirectory {
   void write_live_view(const std::string& url) const;
   void clear_live_view() const;
 
+  // A line in resumes.jsonl: this start goes on from `checkpoint` (version, env steps).
+  void record_resume(uint64_t version, uint64_t env_steps, const std::string& checkpoint) const;
+
   // done.json: the run reached its step budget, written last (after the
   // final checkpoint and test), so every tool and runner tells a finished
   // run by this file alone. `json` is its content.

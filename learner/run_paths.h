@@ -26,6 +26,8 @@ class RunPaths {
   std::string metrics_jsonl_xz() const { return in("metrics.jsonl.xz"); }
   std::string evaluation_csv() const { return in("evaluation.csv"); }
   std::string evaluation_json() const { return in("evaluation.json"); }
+  // One JSON line per resume: the checkpoint's version and env steps it went on from.
+  std::string resumes_jsonl() const { return in("resumes.jsonl"); }
   // The one marker of a run that reached its step budget.
   std::string done() const { return in("done.json"); }
   std::string heatmap_json() const { return in("heatmap.json"); }

@@ -28,6 +28,7 @@ FILES = {
     "metrics_jsonl": "metrics.jsonl",
     "metrics_jsonl_xz": "metrics.jsonl.xz",  # as results/ archives it
     "evaluation_csv": "evaluation.csv",
+    "resumes_jsonl": "resumes.jsonl",  # one line per resume: {"version", "env_steps", "checkpoint", "at"}
     "evaluation_json": "evaluation.json",
     "done": "done.json",
     "heatmap_json": "heatmap.json",
@@ -42,6 +43,7 @@ FILES = {
     "churn_launch_log": "churn-launch.log",  # tools/soak/churn.py's
     "wall_s": "wall_s",  # the study runners' wall time of a job
     "cpu": "cpu",        # the CPU model a job or encoder ran on
+    "commit": "commit",  # the code's commit a job ran ("+changes": with uncommitted changes)
     "final_test_rooms_reached": "final_test_rooms_reached",  # the table1 study's cache for older jobs
 }
 

@@ -265,6 +265,13 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       }
     }
   }
+  if (experiment.has_statistics()) {
+    const auto& st = experiment.statistics();
+    if (!env_keys.count(st.env())) problems.push_back("statistics: no transfer env has key '" + st.env() + "'");
+    if (!method_keys.count(st.method())) problems.push_back("statistics: no transfer method has key '" + st.method() + "'");
+    if (!(st.alpha() > 0 && st.alpha() < 1)) problems.push_back("statistics: alpha must be in (0, 1)");
+    if (!(st.level() > 0 && st.level() < 1)) problems.push_back("statistics: level must be in (0, 1)");
+  }
   if (experiment.has_ablation()) ablation_problems(experiment, env_keys, method_keys, repo_root, problems);
   std::set<std::string> comparison_names;
   for (const auto& c : experiment.comparison()) {

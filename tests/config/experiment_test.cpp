@@ -61,6 +61,19 @@ TEST(ExperimentTest, AnEncoderOfTheWrongMethodOrNoRunIsNamed) {
   EXPECT_TRUE(mentions(problems, "encoder 'no-such-run' is no pretraining run of this manifest"));
 }
 
+TEST(ExperimentTest, StatisticsOnAnUnknownEnvOrMethodOrWithABadAlphaAreNamed) {
+  auto e = committed();
+  ASSERT_TRUE(e.has_statistics());
+  EXPECT_TRUE(config::experiment_problems(e, kRoot).empty());
+  e.mutable_statistics()->set_env("n9s9");
+  e.mutable_statistics()->set_method("nobody");
+  e.mutable_statistics()->set_alpha(1.5);
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "statistics: no transfer env has key 'n9s9'"));
+  EXPECT_TRUE(mentions(problems, "statistics: no transfer method has key 'nobody'"));
+  EXPECT_TRUE(mentions(problems, "statistics: alpha must be in (0, 1)"));
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

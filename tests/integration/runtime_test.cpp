@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <set>
 
 #include "tests/integration/process.h"
@@ -202,8 +203,10 @@ TEST_F(RuntimeTest, ActorKilledWithSigkillMidRunAndTheRunStillFinishes) {
 
 TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes) {
   // A checkpoint every second (the run takes a few): the first right after the first update.
+  // Validations every 20k env steps, so the resume has evaluations to keep and to cut.
   const std::vector<std::string> opts = {"--set", "runtime.total_env_steps=250000", "--set",
-                                         "runtime.checkpoint_interval_s=1"};
+                                         "runtime.checkpoint_interval_s=1", "--set",
+                                         "evaluation.interval_env_steps=20000", "--set", "evaluation.episodes=16"};
   auto l = learner(opts);
   auto a0 = actor(0);
   auto a1 = actor(1);
@@ -221,6 +224,13 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   ASSERT_TRUE(wait_for([&] { return latest_checkpoint() >= 1; }, 60));
   EXPECT_EQ(latest_checkpoint(), 1u) << "the first checkpoint comes right after the first update";
   ASSERT_TRUE(wait_for([&] { return latest_checkpoint() >= 100; }, 120));
+  // Killed just after a validation is written, most likely before the next
+  // checkpoint (one a second, a validation every ~0.3 s): the resume redoes it.
+  auto validations = [&] { return occurrences(read_text(run_dir_ + "/evaluation.csv"), ",validation,"); };
+  const size_t validated_before = validations();
+  for (int i = 0; i < 6000 && validations() == validated_before; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   l->signal(SIGKILL);
   ASSERT_EQ(l->wait(10), 128 + SIGKILL);
   const uint64_t saved = latest_checkpoint();
@@ -253,6 +263,23 @@ TEST_F(RuntimeTest, LearnerKilledAndRestartedResumesAtItsSavedVersionAndFinishes
   size_t repeated = 0;
   for (const auto& r : m.rows) repeated += seen.insert(r[m.column("version")]).second ? 0 : 1;
   EXPECT_EQ(repeated, 0u) << "every version once in metrics.csv across the kill";
+  // Every validation step once in evaluation.csv, in order: the ones after the
+  // checkpoint were cut and done again.
+  std::vector<uint64_t> validated;
+  std::istringstream evaluations(read_text(run_dir_ + "/evaluation.csv"));
+  std::string row;
+  std::getline(evaluations, row);  // header
+  while (std::getline(evaluations, row)) {
+    if (row.find(",validation,") != std::string::npos) validated.push_back(std::stoull(row.substr(0, row.find(','))));
+  }
+  EXPECT_EQ(validated.size(), 250000u / 20000u) << read_text(run_dir_ + "/evaluation.csv");
+  EXPECT_TRUE(std::is_sorted(validated.begin(), validated.end()) &&
+              std::adjacent_find(validated.begin(), validated.end()) == validated.end())
+      << read_text(run_dir_ + "/evaluation.csv");
+  // The resume is on record, from the checkpoint it loaded.
+  const std::string resumes = read_text(run_dir_ + "/resumes.jsonl");
+  ASSERT_EQ(occurrences(resumes, "\n"), 1u) << resumes;
+  EXPECT_EQ(nlohmann::json::parse(resumes).at("version").get<uint64_t>(), saved) << resumes;
 }
 
 // The same actor killed 6 times, each soon after it rejoined: an actor that

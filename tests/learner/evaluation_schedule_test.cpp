@@ -87,3 +87,57 @@ TEST(EvaluationSchedule, ValidatesACopyOfTheParametersAsTheyWereWhenItCameDue) {
   EXPECT_NE(rows[0][9], rows[1][9]) << "the two policies get around differently, so the check above tells them apart";
   fs::remove_all(dir);
 }
+
+// The paper's rule: the highest validation success, a tie broken by the
+// average return (a higher return alone does not win).
+TEST(EvaluationSchedule, TheBestIsTheHighestValidationSuccessThenTheHighestReturn) {
+  learner::EvaluationResult best;
+  best.success_rate = 0.5;
+  best.average_return = 0.3;
+  learner::EvaluationResult more_return = best, more_success = best, tie_lower = best;
+  more_return.success_rate = 0.4;
+  more_return.average_return = 0.9;
+  more_success.success_rate = 0.6;
+  more_success.average_return = 0.1;
+  tie_lower.average_return = 0.2;
+  learner::EvaluationResult tie_higher = best;
+  tie_higher.average_return = 0.4;
+  EXPECT_FALSE(learner::better_validation(more_return, best));
+  EXPECT_TRUE(learner::better_validation(more_success, best));
+  EXPECT_FALSE(learner::better_validation(tie_lower, best));
+  EXPECT_TRUE(learner::better_validation(tie_higher, best));
+  EXPECT_FALSE(learner::better_validation(best, best)) << "an equal result keeps the earlier parameters";
+}
+
+// A resume from the checkpoint at 200 env steps cuts the evaluations after it
+// (and a line a crash cut short), which the resumed run does again.
+TEST(EvaluationSchedule, AResumeCutsTheEvaluationsAfterItsCheckpoint) {
+  auto cfg = config::parse_run_config(
+      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
+      "evaluation { interval_env_steps: 100 episodes: 4 }",
+      "test");
+  config::validate(cfg);
+  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-resume-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string header =
+      "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s,"
+      "rooms_reached\n";
+  std::ofstream(dir / "evaluation.csv") << header << "100,1,validation,current,4,0,0,400,1,1\n"
+                                        << "200,2,validation,current,4,0,0,400,2,1\n"
+                                        << "300,3,validation,current,4,0,0,400,3,1\n"
+                                        << "400,4,validation,curr";
+  {
+    auto schedule = learner::EvaluationSchedule::make(cfg, dir.string(), [] { return 0.0; });
+    EXPECT_EQ(schedule->start_at(200), 1u) << "the row at 300 (the partial one is not a row)";
+  }
+  const auto rows = csv_rows((dir / "evaluation.csv").string());
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0][0], "100");
+  EXPECT_EQ(rows[1][0], "200");
+  {
+    auto fresh = learner::EvaluationSchedule::make(cfg, (dir / "none").string(), [] { return 0.0; });
+    EXPECT_EQ(fresh->start_at(0), 0u) << "a new run has nothing to cut";
+  }
+  fs::remove_all(dir);
+}

@@ -1,14 +1,15 @@
 #!/usr/bin/python3
 """The study runner's arithmetic: the Clopper-Pearson interval of a rate over
-seeds, a curriculum's path from metrics rows, an ablation row's settings and
-a comparison's summary of a learning curve."""
+seeds, a curriculum's path from metrics rows, an ablation row's settings, a
+comparison's summary of a learning curve, Table 1's fixed statistics (t
+intervals, Welch, Holm) and a transfer job's record of its resumes."""
 import os
 import sys
 import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import comparison, option_seeds  # noqa: E402
+from experiments import comparison, jobs, option_seeds, significance  # noqa: E402
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -95,6 +96,63 @@ class ComparisonSummary(unittest.TestCase):
         self.assertAlmostEqual(s["last_20pct_mean"], 0.5 * 40 / 40)
         self.assertAlmostEqual(s["second_half_min"], 0.5)
         self.assertEqual(s["elapsed_s"], n - 1)
+
+
+class Significance(unittest.TestCase):
+    # The references are R's: pt, qt, pbeta, t.test(var.equal = FALSE), p.adjust(method = "holm").
+    def test_t_distribution_and_incomplete_beta(self):
+        self.assertAlmostEqual(significance.t_two_sided_p(2.0, 10), 0.07338803, places=7)
+        self.assertAlmostEqual(significance.t_quantile(0.975, 9), 2.262157, places=5)
+        self.assertAlmostEqual(significance.t_quantile(0.975, 1), 12.706205, places=5)
+        self.assertAlmostEqual(significance.regularized_beta(2, 3, 0.4), 0.5248, places=10)
+
+    def test_welch_and_the_mean_interval(self):
+        t, df, p = significance.welch([1, 2, 3, 4, 5], [2, 4, 6, 8, 10])
+        self.assertAlmostEqual(t, -1.897367, places=5)
+        self.assertAlmostEqual(df, 5.882353, places=5)
+        self.assertAlmostEqual(p, 0.1075312, places=6)
+        m, se, low, high = significance.mean_interval([1, 2, 3, 4, 5])
+        self.assertEqual(m, 3)
+        self.assertAlmostEqual(low, 1.036757, places=5)
+        self.assertAlmostEqual(high, 4.963243, places=5)
+
+    def test_holm_is_step_down_and_monotone(self):
+        adjusted = significance.holm([0.01, 0.04, 0.03, float("nan")])
+        self.assertEqual([round(x, 10) for x in adjusted[:3]], [0.03, 0.06, 0.06])
+        self.assertTrue(adjusted[3] != adjusted[3], "nan stays out of the family")
+        self.assertEqual(significance.holm([0.5, 0.6]), [1.0, 1.0], "capped at 1")
+
+
+class JobRecords(unittest.TestCase):
+    def job(self, rows, files=()):
+        d = tempfile.mkdtemp()
+        with open(os.path.join(d, "evaluation.csv"), "w") as f:
+            f.write("env_steps,version,split,parameters,episodes,success_rate,average_return\n")
+            for steps, success in rows:
+                f.write(f"{steps},1,validation,current,256,{success},0\n")
+        for name, text in files:
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
+        return d
+
+    def test_a_step_validated_twice_counts_once_the_resumed_runs(self):
+        d = self.job([(100, 0.1), (200, 0.2), (300, 0.3), (200, 0.25), (300, 0.35), (400, 0.4)])
+        self.assertEqual(jobs.validation_successes(d), [(100, 0.1), (200, 0.25), (300, 0.35), (400, 0.4)])
+        self.assertEqual(jobs.resumes(d), "200;300 validated twice")
+
+    def test_resumes_come_from_the_record_or_are_none(self):
+        recorded = self.job([(100, 0.1)], [("resumes.jsonl", '{"version": 3, "env_steps": 960}\n'
+                                                              '{"version": 9, "env_steps": 2880}\n'), ("commit", "abc\n")])
+        self.assertEqual(jobs.resumes(recorded), "960;2880")
+        self.assertEqual(jobs.resumes(self.job([(100, 0.1)], [("commit", "abc\n")])), "none")
+        self.assertEqual(jobs.resumes(self.job([(100, 0.1)])), "not recorded")
+
+    def test_a_job_resumed_under_another_commit_keeps_both(self):
+        d = self.job([])
+        jobs.record(d, "commit", "abc")
+        jobs.record(d, "commit", "abc")
+        jobs.record(d, "commit", "def")
+        self.assertEqual(jobs.job_commit(d), "abc;def")
 
 
 if __name__ == "__main__":

@@ -60,6 +60,21 @@ def parse_seeds(text, default_count):
         raise StudyError(f"--seeds takes N (seeds 1..N), FIRST-LAST or a list like 201,203; got {text!r}")
 
 
+# The code whose change moves a run: a commit with changes there is marked "+changes".
+CODE_PATHS = ["common", "learner", "actor", "proto", "configs", "tools/heatmap", "tools/evaluate"]
+
+
+def code_commit():
+    """The commit of the binaries: $IRVIC_COMMIT where $IRVIC_BIN holds another build's, else HEAD
+    (with "+changes" when the code differs from it)."""
+    if os.environ.get("IRVIC_COMMIT"):
+        return os.environ["IRVIC_COMMIT"]
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                          cwd=ROOT).stdout.strip()
+    changed = subprocess.run(["git", "diff", "--quiet", "HEAD", "--", *CODE_PATHS], cwd=ROOT).returncode != 0
+    return head + ("+changes" if changed else "")
+
+
 def named_studies(studies, names, kind):
     """The studies NAMES of a manifest's list (all when none is named); an unknown name is an error."""
     known = {s["name"]: s for s in studies}

@@ -12,10 +12,10 @@ import shutil
 import subprocess
 import time
 
-from experiments.common import ROOT, StudyError, cpu_model, keep_metrics_compressed, rundir
+from experiments.common import ROOT, StudyError, code_commit, cpu_model, keep_metrics_compressed, rundir
 
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
-ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu")
+ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu", "commit", "resumes_jsonl")
 
 
 def archive_dir(d):
@@ -70,12 +70,52 @@ def job_cpu(d):
         return f.read().strip()
 
 
+def job_commit(d):
+    """The commit a finished job ran, or "not recorded" for jobs that predate the record."""
+    if not rundir.exists(d, "commit"):
+        return "not recorded"
+    with open(rundir.path(d, "commit")) as f:
+        return f.read().strip()
+
+
+def resumes(d):
+    """A job's resumes: the env steps each went on from ("3500800;7001600"), "none";
+    for jobs from before resumes.jsonl, "not recorded", or the steps its
+    evaluation.csv shows validated twice ("3500800 validated twice")."""
+    if rundir.exists(d, "resumes_jsonl"):
+        with open(rundir.path(d, "resumes_jsonl")) as f:
+            steps = [str(json.loads(line)["env_steps"]) for line in f if line.strip()]
+        return ";".join(steps) or "none"
+    if rundir.exists(d, "commit"):  # recorded from the start: no file, no resume
+        return "none"
+    seen, repeated = set(), []
+    with open(rundir.path(d, "evaluation_csv")) as f:
+        for r in csv.DictReader(f):
+            if r["split"] == "validation":
+                if r["env_steps"] in seen and r["env_steps"] not in repeated:
+                    repeated.append(r["env_steps"])
+                seen.add(r["env_steps"])
+    return f"{';'.join(repeated)} validated twice" if repeated else "not recorded"
+
+
 def wall_s(d):
     """A finished job's wall time (s), nan when not recorded."""
     if not rundir.exists(d, "wall_s"):
         return math.nan
     with open(rundir.path(d, "wall_s")) as f:
         return float(f.read())
+
+
+def record(d, name, value):
+    """Writes value to run file `name`; a job resumed under another value keeps both ("a;b")."""
+    values = []
+    if rundir.exists(d, name):
+        with open(rundir.path(d, name)) as f:
+            values = f.read().strip().split(";")
+    if value not in values:
+        values.append(value)
+    with open(rundir.path(d, name), "w") as f:
+        f.write(";".join(values) + "\n")
 
 
 def launch(d, command, files=ARCHIVED_FILES):
@@ -86,8 +126,8 @@ def launch(d, command, files=ARCHIVED_FILES):
         archive_if_missing(d, files)
         return d, "done before", 0.0
     os.makedirs(d, exist_ok=True)
-    with open(rundir.path(d, "cpu"), "w") as f:
-        f.write(cpu_model() + "\n")
+    record(d, "cpu", cpu_model())
+    record(d, "commit", code_commit())
     start = time.time()
     with open(rundir.path(d, "launch_log"), "a") as log:
         rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
@@ -111,13 +151,15 @@ def launch_command(config, run_dir, sets, actors=2):
 
 
 def validation_successes(d):
-    """[(env steps, success)] of a job's validation evaluations, in order."""
-    out = []
+    """[(env steps, success)] of a job's validation evaluations by env steps; a
+    step validated twice (a resume before 2026-12-25 redid it without cutting
+    the first) counts once, the resumed run's."""
+    by_steps = {}
     with open(rundir.path(d, "evaluation_csv")) as f:
         for r in csv.DictReader(f):
             if r["split"] == "validation":
-                out.append((int(r["env_steps"]), float(r["success_rate"])))
-    return out
+                by_steps[int(r["env_steps"])] = float(r["success_rate"])
+    return sorted(by_steps.items())
 
 
 def dips_after_solving(hist, solved=0.9, dip=0.8):

@@ -18,16 +18,14 @@ import statistics
 import subprocess
 import time
 
-from experiments.common import (ROOT, StudyError, at_root, cpu_model, irvic_tool, keep_metrics_compressed,
-                                load_manifest, named_studies, rundir)
+from experiments.common import (ROOT, StudyError, at_root, code_commit, cpu_model, irvic_tool,
+                                keep_metrics_compressed, load_manifest, named_studies, rundir)
 
 MANIFEST = "configs/experiments/option_seeds.pbtxt"
 RUNS = os.path.join(ROOT, "runs", "seeds")
 ARCHIVE = os.path.join(ROOT, "results", "option_seeds")
 COLUMNS = ["seed", "commit", "cpu", "K", "options_reached", "empowerment", "doorway_ratio", "doorway_percentile",
            "doorway_auc", "auc_low", "auc_high", "in_range", "training_s", "args"]
-# The code whose change moves a run: a commit with changes there is marked "+changes".
-CODE_PATHS = ["common", "learner", "actor", "proto", "configs", "tools/heatmap"]
 
 
 def clopper_pearson(k, n, alpha=0.05):
@@ -53,16 +51,6 @@ def verdict_flags():
     out = subprocess.run(["bash", "-c", script], capture_output=True, text=True, check=True, cwd=ROOT).stdout
     mapped, flags = out.split("---\n")
     return mapped.split(), flags.split()
-
-
-def commit():
-    """The commit of the binaries: $IRVIC_COMMIT where $IRVIC_BIN holds another build's, else HEAD."""
-    if os.environ.get("IRVIC_COMMIT"):
-        return os.environ["IRVIC_COMMIT"]
-    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                          cwd=ROOT).stdout.strip()
-    changed = subprocess.run(["git", "diff", "--quiet", "HEAD", "--", *CODE_PATHS], cwd=ROOT).returncode != 0
-    return head + ("+changes" if changed else "")
 
 
 def read_table(path):
@@ -149,7 +137,7 @@ def run_seed(study, seed, mapped, flags):
 
     def fmt(key, digits=3):
         return "" if h.get(key) is None else f"{h[key]:.{digits}f}"
-    row = {"seed": seed, "commit": commit(), "cpu": cpu_model(), "K": h["K"],
+    row = {"seed": seed, "commit": code_commit(), "cpu": cpu_model(), "K": h["K"],
            "options_reached": fmt("options_reached", 0), "empowerment": fmt("empowerment"),
            "doorway_ratio": fmt("doorway_ratio", 2), "doorway_percentile": fmt("doorway_percentile", 2),
            "doorway_auc": fmt("doorway_auc"), "auc_low": fmt("doorway_auc_low"), "auc_high": fmt("doorway_auc_high"),

@@ -7,7 +7,7 @@ import math
 import os
 import subprocess
 
-from experiments import jobs
+from experiments import jobs, significance
 from experiments.common import at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
 from experiments.transfer import Transfer, job_dir
 
@@ -49,6 +49,7 @@ def collect(root, envs, methods, seeds):
                 validation = [s for _, s in hist]
                 after, dips = jobs.dips_after_solving(hist)
                 rows.append({"env": env, "method": method, "seed": seed, "env_steps": e["env_steps"],
+                             "best_rule": e.get("best", {}).get("rule", "validation return"),
                              "final_test_success": e["final"]["test"]["success_rate"],
                              "final_test_return": e["final"]["test"]["average_return"],
                              "best_validation_version": best["version"],
@@ -57,7 +58,10 @@ def collect(root, envs, methods, seeds):
                              "final_test_rooms_reached": final_test_rooms_reached(d, e),
                              "running_best_validation_success": max(validation) if validation else math.nan,
                              "validations_after_solving": after, "dips_after_solving": dips,
-                             "learner_elapsed_s": e["elapsed_s"], "wall_s": wall, "cpu": jobs.job_cpu(d)})
+                             "validation_success_mean": (sum(validation) / len(validation) if validation
+                                                         else math.nan),
+                             "learner_elapsed_s": e["elapsed_s"], "wall_s": wall, "cpu": jobs.job_cpu(d),
+                             "commit": jobs.job_commit(d), "resumes": jobs.resumes(d)})
     return rows
 
 
@@ -70,13 +74,80 @@ def cell(rows, env, method, key, scale=100.0, digits=1):
     return f"{m:.{digits}f}{se_text} (n={len(xs)})"
 
 
+def values(rows, env, method, key, scale=100.0):
+    return [scale * r[key] for r in rows if r["env"] == env and r["method"] == method and math.isfinite(r[key])]
+
+
+def interval_cell(xs, level):
+    """A cell as mean ± s.e. [interval]; all seeds equal: the value, not an interval."""
+    if not xs:
+        return "not run"
+    if len(set(xs)) == 1:
+        return f"{xs[0]:.1f} on all {len(xs)} seeds"
+    m, se, low, high = significance.mean_interval(xs, level)
+    return f"{m:.1f} ± {se:.1f} [{low:.1f}, {high:.1f}] (n={len(xs)})"
+
+
+# The metrics Table 1's tests compare (TransferStatistics in proto/irvic/experiment.proto).
+TESTED = [("best_validation_test_success", "primary: best-by-validation test success (%)"),
+          ("validation_success_mean", "secondary: mean validation success over training (%)")]
+
+
+def statistics_lines(transfer, rows, envs, order):
+    """The manifest's tests fixed in advance: every cell's interval, then on its
+    env its method against each other one, Welch with Holm's correction."""
+    spec = transfer.manifest.get("statistics")
+    if not spec:
+        return []
+    level, alpha, env, ref = float(spec["level"]), float(spec["alpha"]), spec["env"], spec["method"]
+    lines = [f"## Intervals and tests (fixed in configs/experiments/paper.pbtxt before the confirmatory run)", "",
+             f"Best-by-validation test success (%) per cell: mean ± standard error [Student-t {level:.0%} interval].",
+             "", "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
+    for m in order:
+        lines.append(f"| {transfer.labels[m]} | " +
+                     " | ".join(interval_cell(values(rows, e, m, "best_validation_test_success"), level) for e in envs)
+                     + " |")
+    lines.append("")
+    others = [m for m in order if m != ref]
+    for key, title in TESTED:
+        ref_xs = values(rows, env, ref, key)
+        tests = []
+        for m in others:
+            xs = values(rows, env, m, key)
+            tests.append(significance.welch(ref_xs, xs) if len(ref_xs) >= 2 and len(xs) >= 2 else
+                         (math.nan, math.nan, math.nan))
+        adjusted = significance.holm([p for _, _, p in tests])
+        lines += [f"MR-{env.upper()}, {title}: {transfer.labels[ref]} against each other method, Welch's t-test, "
+                  f"Holm's correction over the {len(others)} pairs (family-wise alpha {alpha:g}).", "",
+                  f"| against | {transfer.labels[ref]} | other | difference | t | df | p | Holm p | at alpha {alpha:g} |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for m, (t, df, p), q in zip(others, tests, adjusted):
+            xs = values(rows, env, m, key)
+            if not xs or not ref_xs:
+                lines.append(f"| {transfer.labels[m]} | | not run | | | | | | |")
+                continue
+            diff = sum(ref_xs) / len(ref_xs) - sum(xs) / len(xs)
+            verdict = "n/a" if math.isnan(q) else ("differs" if q < alpha else "not shown to differ")
+            lines.append(f"| {transfer.labels[m]} | {sum(ref_xs) / len(ref_xs):.1f} | {sum(xs) / len(xs):.1f} | "
+                         f"{diff:+.1f} | {t:.2f} | {df:.1f} | {p:.3g} | {q:.3g} | {verdict} |")
+        lines.append("")
+    mixed = sorted({(r["env"], r["method"]) for r in rows} - {
+        (e, m) for e in envs for m in order
+        if len({r["cpu"] for r in rows if r["env"] == e and r["method"] == m}) <= 1})
+    if mixed:
+        lines += ["Cells whose jobs ran on more than one CPU model (or where one is not recorded): " +
+                  ", ".join(f"{e}/{m}" for e, m in mixed) + ".", ""]
+    return lines
+
+
 def write_tables(transfer, rows, envs, methods, results, command):
     os.makedirs(results, exist_ok=True)
     with open(os.path.join(results, "table1.csv"), "w", newline="") as f:
         fields = ["env", "method", "seed", "env_steps", "final_test_success", "final_test_return",
                   "best_validation_version", "best_validation_test_success", "best_validation_test_return",
                   "final_test_rooms_reached", "running_best_validation_success", "validations_after_solving",
-                  "dips_after_solving", "learner_elapsed_s", "wall_s", "cpu"]
+                  "dips_after_solving", "learner_elapsed_s", "wall_s", "cpu", "best_rule", "validation_success_mean",
+                  "commit", "resumes"]
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
@@ -123,6 +194,13 @@ def write_tables(transfer, rows, envs, methods, results, command):
     lines += section("Collapse after solving",
                      "Per cell: the mean over seeds of best-by-validation minus final test success (points), and of "
                      "the validations after a seed's first one at 0.9 or more, how many fell under 0.8.", collapse)
+    lines += statistics_lines(transfer, rows, envs, order)
+    rules = sorted({r["best_rule"] for r in rows})
+    lines += ["Best-by-validation parameters chosen by " + "; ".join(
+        f"{rule} ({sum(r['best_rule'] == rule for r in rows)} jobs)" for rule in rules) +
+        " (docs/transfer.md). Resumed jobs: " +
+        (", ".join(f"{r['env']}/{r['method']}/seed-{r['seed']} ({r['resumes']})" for r in rows
+                   if r["resumes"] not in ("none", "not recorded")) or "none seen") + ".", ""]
     walls = [r["wall_s"] for r in rows if math.isfinite(r["wall_s"])]
     if walls:
         lines.append(f"{len(rows)} jobs; wall time per job {min(walls):.0f}-{max(walls):.0f} s, "

@@ -28,6 +28,7 @@ FILES = {
     "metrics_jsonl": "metrics.jsonl",
     "metrics_jsonl_xz": "metrics.jsonl.xz",  # as results/ archives it
     "evaluation_csv": "evaluation.csv",
+    "held_out_json": "held_out.json",  # irvic-evaluate's JSON on the layouts drawn after a study's freeze
     "resumes_jsonl": "resumes.jsonl",  # one line per resume: {"version", "env_steps", "checkpoint", "at"}
     "evaluation_json": "evaluation.json",
     "done": "done.json",

@@ -240,6 +240,9 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
     if (!env_keys.insert(e.key()).second) problems.push_back(who + " is listed twice");
     if (e.total_env_steps() == 0) problems.push_back(who + " has no total_env_steps");
     if (e.validation_interval_env_steps() == 0) problems.push_back(who + " has no validation_interval_env_steps");
+    if (e.held_out_layouts() < 0 || e.held_out_layouts() > 4096) {
+      problems.push_back(who + ": held_out_layouts must be 0-4096 (irvic-evaluate's episodes)");
+    }
     const auto c = checked_config(repo_root, e.config(), {}, who, problems);
     if (c && !c->method().has_goal()) problems.push_back(who + ": " + e.config() + " is not a goal (transfer) config");
   }

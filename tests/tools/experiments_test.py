@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import comparison, jobs, option_seeds, significance  # noqa: E402
+from experiments import comparison, jobs, option_seeds, significance, transfer  # noqa: E402
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -121,6 +121,15 @@ class Significance(unittest.TestCase):
         self.assertEqual([round(x, 10) for x in adjusted[:3]], [0.03, 0.06, 0.06])
         self.assertTrue(adjusted[3] != adjusted[3], "nan stays out of the family")
         self.assertEqual(significance.holm([0.5, 0.6]), [1.0, 1.0], "capped at 1")
+
+
+class HeldOutLayouts(unittest.TestCase):
+    def test_seeds_follow_the_commit_and_miss_every_split(self):
+        first, last = transfer.held_out_seeds("ffffffffff" + "0" * 30, 256)
+        self.assertEqual(last - first, 255)
+        self.assertGreaterEqual(transfer.held_out_seeds("0" * 40, 256)[0], 3 << 40, "past train, validation, test")
+        self.assertLess(last, 4 << 40)
+        self.assertNotEqual(transfer.held_out_seeds("1234567890abc", 4), transfer.held_out_seeds("1234567891abc", 4))
 
 
 class JobRecords(unittest.TestCase):

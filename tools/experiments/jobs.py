@@ -15,7 +15,8 @@ import time
 from experiments.common import ROOT, StudyError, code_commit, cpu_model, keep_metrics_compressed, rundir
 
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
-ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu", "commit", "resumes_jsonl")
+ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu", "commit", "resumes_jsonl",
+                  "held_out_json")
 
 
 def archive_dir(d):

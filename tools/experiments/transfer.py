@@ -2,10 +2,49 @@
 MultiRoom env with a method's exploration bonus, kappa and frozen encoder as
 a manifest's transfer_env / transfer_method entries say; the encoders are its
 pretraining runs (experiments.pretraining)."""
+import json
 import os
+import subprocess
 
 from experiments import jobs, pretraining
-from experiments.common import StudyError, load_manifest
+from experiments.common import ROOT, StudyError, at_root, irvic_tool, load_manifest, rundir
+
+# Layouts drawn after a freeze: seeds from 3 * 2^40 on (train seeds are under
+# 2^40, validation's and test's at 2^40 and 2^41: common/env/layout_sets.h).
+HELD_OUT_SEED_BASE = 3 << 40
+
+
+def freeze_commit(manifest_path):
+    """The commit that last changed the manifest, which must have no uncommitted changes."""
+    path = at_root(manifest_path)
+    if subprocess.run(["git", "diff", "--quiet", "HEAD", "--", path], cwd=ROOT).returncode != 0:
+        raise StudyError(f"{manifest_path} has uncommitted changes: commit it first (the held-out layouts "
+                         "derive from the commit that froze it)")
+    commit = subprocess.run(["git", "log", "-1", "--format=%H", "--", path], capture_output=True, text=True,
+                            cwd=ROOT).stdout.strip()
+    if not commit:
+        raise StudyError(f"{manifest_path} is not committed: commit it first")
+    return commit
+
+
+def held_out_seeds(commit, count):
+    """(first, last) layout seed of the `count` held-out layouts of a freeze commit."""
+    first = HELD_OUT_SEED_BASE + int(commit[:10], 16)
+    return first, first + count - 1
+
+
+def score_held_out(d, commit, count):
+    """irvic-evaluate of run dir d's final parameters on the freeze's held-out layouts, to held_out.json."""
+    first, last = held_out_seeds(commit, count)
+    r = subprocess.run([irvic_tool("irvic-evaluate"), "--run-dir", d, "--layout-seeds", f"{first}-{last}"],
+                       capture_output=True, text=True, cwd=ROOT)
+    if r.returncode != 0:
+        raise StudyError(f"held-out evaluation of {d} failed: {r.stderr.strip()}")
+    out = json.loads(r.stdout)
+    out["freeze_commit"] = commit
+    with open(rundir.path(d, "held_out_json"), "w") as f:
+        f.write(json.dumps(out) + "\n")
+    jobs.archive(d, ("held_out_json",))
 
 
 class Transfer:
@@ -18,6 +57,7 @@ class Transfer:
         # env -> (config, step budget, validation interval)
         self.envs = {e["key"]: (e["config"], int(e["total_env_steps"]), int(e["validation_interval_env_steps"]))
                      for e in m.get("transfer_env", [])}
+        self.held_out = {e["key"]: int(e.get("held_out_layouts", 0)) for e in m.get("transfer_env", [])}
         # method -> (bonus kind, kappa per env)
         self.methods = {t["key"]: (t["bonus"], {o["env"]: o.get("kappa", 0.0) for o in t["env"]})
                         for t in m.get("transfer_method", [])}
@@ -65,7 +105,11 @@ class Transfer:
                     raise StudyError(f"encoder {encoder} is not pretrained: run tools/run_experiment.py pretraining "
                                      f"{encoder} (the transfer studies do it first for their methods)")
                 extra = [f"method.goal.bonus.pretrained_run={run_dir}"]
-            return jobs.launch(d, jobs.launch_command(config, d, sets + extra))
+            result = jobs.launch(d, jobs.launch_command(config, d, sets + extra))
+            count = self.held_out.get(env, 0)
+            if count and not rundir.exists(d, "held_out_json") and os.path.isdir(rundir.path(d, "checkpoints")):
+                score_held_out(d, freeze_commit(self.manifest_path), count)
+            return result
         return self.steps(env, scale), run
 
 

@@ -29,7 +29,7 @@ def freeze_commit(manifest_path):
 
 def held_out_seeds(commit, count):
     """(first, last) layout seed of the `count` held-out layouts of a freeze commit."""
-    first = HELD_OUT_SEED_BASE + int(commit[:10], 16)
+    first = HELD_OUT_SEED_BASE + int(commit[:10], 16) % ((1 << 40) - 4096)  # the last stays under 4 * 2^40
     return first, first + count - 1
 
 

@@ -80,6 +80,21 @@ std::string write_checkpoint(const std::string& dir, const wire::CheckpointData&
   return path;
 }
 
+std::vector<std::pair<std::string, wire::CheckpointData>> load_checkpoints(const std::string& dir) {
+  std::vector<std::pair<std::string, wire::CheckpointData>> out;
+  for (const auto& path : checkpoint_files(dir)) {
+    std::ifstream f(path, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    try {
+      out.emplace_back(path.string(), wire::decode_checkpoint(ss.str()));
+    } catch (const std::exception& e) {
+      spdlog::warn("skipping checkpoint {}: {}", path.string(), e.what());
+    }
+  }
+  return out;
+}
+
 std::optional<wire::CheckpointData> load_latest_checkpoint(const std::string& dir, std::string* loaded_path) {
   const auto files = checkpoint_files(dir);
   std::string rejected;

@@ -124,6 +124,7 @@ void EvaluationSchedule::maybe_validate(const methods::ParameterView& current, u
 void EvaluationSchedule::validate(const Validation& v) {
   const EvaluationResult r = validator_.run(v.view, env::seed_streams::validation_actions(config_.seed(), v.env_steps));
   append("validation", "current", v.view.version, v.env_steps, v.elapsed_s, r);
+  if (keep_) keep_(v.view.version, v.env_steps, v.parameters);
   spdlog::info("validation at {} env steps (v{}): success {:.3f}, return {:.3f}, rooms reached {:.2f} over {} episodes",
                v.env_steps, v.view.version, r.success_rate, r.average_return, r.rooms_reached, r.episodes);
   std::lock_guard<std::mutex> lock(mutex_);

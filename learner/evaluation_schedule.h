@@ -59,6 +59,12 @@ class EvaluationSchedule {
   // best on the test layouts.
   void final_test(const methods::ParameterView& current, uint64_t env_steps);
 
+  // With a keeper (evaluation.keep_validated_parameters), each validation's
+  // parameters go to it once validated, on the schedule's thread. Set before
+  // the first validation.
+  using Keeper = std::function<void(uint64_t version, uint64_t env_steps, const std::vector<float>& parameters)>;
+  void keep_validated(Keeper keep) { keep_ = std::move(keep); }
+
   // The best so far, for the checkpoint (after the validations in line, so a
   // checkpoint never lacks one the run has passed), and back from one
   // (ignored when its parameters are not the model's size).
@@ -86,6 +92,7 @@ class EvaluationSchedule {
   std::function<double()> elapsed_s_;
   Evaluator validator_, tester_;
   uint64_t next_validation_steps_ = 0;
+  Keeper keep_;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;

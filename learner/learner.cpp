@@ -169,6 +169,7 @@ std::string Learner::start() {
   s.batcher = std::make_unique<Batcher>(fields, s.config.a2c().rollout_steps(), config::env_spec(s.config).view_size);
   ActorService::require_rollouts_fit(s.config, s.run_dir->run_id(), fields);
   if (s.writer()) s.evaluation = EvaluationSchedule::make(s.config, s.run_dir->path(), [&s] { return s.progress->elapsed_s(); });
+  if (s.evaluation && s.config.evaluation().keep_validated_parameters()) s.keep_validated_parameters();
 
   ActorServiceOptions ao;
   ao.config = &s.config;

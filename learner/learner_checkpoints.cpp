@@ -30,6 +30,20 @@ wire::CheckpointData Learner::State::checkpoint_data() const {
   return d;
 }
 
+void Learner::State::keep_validated_parameters() {
+  const RunDirectory* dir = run_dir.get();
+  evaluation->keep_validated([dir, id = dir->run_id(), signature = method->model_signature()](
+                                 uint64_t version, uint64_t env_steps, const std::vector<float>& parameters) {
+    wire::CheckpointData d;  // parameters only: irvic-evaluate takes the method's state from the run's checkpoint
+    d.run_id = id;
+    d.version = version;
+    d.env_steps = env_steps;
+    d.model_signature = signature;
+    d.parameters = parameters;
+    dir->write_validated(d);
+  });
+}
+
 // The final checkpoint, and the one after a lost rank; throws on failure.
 void Learner::State::final_checkpoint() {
   const RunCounters& c = progress->counters;
@@ -62,6 +76,7 @@ void Learner::State::resume() {
   for (int i = 0; i < 4; ++i) st.s[i] = d->rng_state[i];
   rng.set_state(st);
   run_dir->record_resume(d->version, d->env_steps, path);
+  run_dir->cut_validated_after(d->version);
   spdlog::info("resumed from {}: version {}, {} env steps", path, d->version, d->env_steps);
 }
 

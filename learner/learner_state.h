@@ -65,6 +65,8 @@ struct Learner::State {
   wire::CheckpointData checkpoint_data() const;
   void final_checkpoint();
   void resume();
+  // Every validation's parameters to validated/ (evaluation.keep_validated_parameters).
+  void keep_validated_parameters();
   void share_state();
   void restore_counters(const wire::CheckpointData& d);
   void progress_line();

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -92,6 +93,17 @@ void RunDirectory::write_live_view(const std::string& url) const {
 void RunDirectory::clear_live_view() const {
   std::error_code ec;
   fs::remove(RunPaths(path_).live_view(), ec);
+}
+
+void RunDirectory::write_validated(const wire::CheckpointData& data) const {
+  require_finite(data, "validated parameters");
+  learner::write_checkpoint(RunPaths(path_).validated(), data, std::numeric_limits<int>::max());
+}
+
+void RunDirectory::cut_validated_after(uint64_t version) const {
+  for (const auto& [path, data] : load_checkpoints(RunPaths(path_).validated())) {
+    if (data.version > version) fs::remove(path);
+  }
 }
 
 void RunDirectory::record_resume(uint64_t version, uint64_t env_steps, const std::string& checkpoint) const {

@@ -30,6 +30,10 @@ class RunDirectory {
   // The best parameters so far for transfer: artifact/{ckpt-<version>.pb,artifact.json},
   // `description` a JSON value saying why they are the best.
   void write_artifact(const wire::CheckpointData& data, const std::string& description) const;
+  // validated/ckpt-<version>.pb: the parameters of one validation, every one kept.
+  void write_validated(const wire::CheckpointData& data) const;
+  // A resume to `version` removes the validated parameters after it (their validations are redone).
+  void cut_validated_after(uint64_t version) const;
   void save_config(const proto::RunConfig& config) const;
   // Where the learner listens, for launch scripts and irvic-stats.
   void write_endpoint(const std::string& endpoint) const;

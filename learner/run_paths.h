@@ -17,6 +17,8 @@ class RunPaths {
   std::string lock() const { return in("learner.lock"); }
   std::string endpoint() const { return in("endpoint"); }
   std::string checkpoints() const { return in("checkpoints"); }
+  // The parameters of every validation (evaluation.keep_validated_parameters), as checkpoint files.
+  std::string validated() const { return in("validated"); }
   // The transfer artifact: the best checkpoint so far and artifact.json saying why.
   std::string artifact() const { return in("artifact"); }
   std::string artifact_description() const { return in("artifact/artifact.json"); }
@@ -42,7 +44,7 @@ class RunPaths {
   static bool is_own_folder(const std::string& dir) {
     const std::string parent = dir.substr(0, dir.find_last_of('/'));
     const RunPaths p(parent);
-    return dir == p.checkpoints() || dir == p.artifact() || dir == p.actor_logs();
+    return dir == p.checkpoints() || dir == p.artifact() || dir == p.actor_logs() || dir == p.validated();
   }
 
  private:

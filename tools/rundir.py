@@ -22,6 +22,8 @@ FILES = {
     "endpoint": "endpoint",
     "live_view": "live_view",  # the learner's live view address while it runs
     "checkpoints": "checkpoints",
+    "validated": "validated",  # the parameters of every validation (evaluation.keep_validated_parameters)
+    "test_curve_json": "test_curve.json",  # irvic-evaluate --parameters validated on the test layouts
     "artifact": "artifact",
     "artifact_description": os.path.join("artifact", "artifact.json"),
     "metrics_csv": "metrics.csv",

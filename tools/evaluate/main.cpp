@@ -1,12 +1,15 @@
 // irvic-evaluate --run-dir DIR [--split test|validation | --layout-seeds A-B|A,B,...|FILE]
-//   [--parameters final|best] [--episodes N] [--seed S]: the held-out evaluation
+//   [--parameters final|best|validated] [--episodes N] [--seed S]: the held-out evaluation
 // of a goal-driven run (transfer or InfoBot) from its newest checkpoint, after
 // the fact: the same Evaluator the learner runs (sampled policy, no bonus, one
 // episode per layout, in order), printed as one JSON line. --layout-seeds
 // scores any layouts of the run's env, chosen after training: a range A-B
 // (inclusive), a comma list, or a file of seeds (one per line, # comments);
 // episodes default to one per seed. "best" is the best-by-validation parameters
-// the checkpoint carries. The default seed is the learner's final-test seed,
+// the checkpoint carries; "validated" each validation's parameters the run
+// kept (evaluation.keep_validated_parameters), one JSON line each, in order of
+// env steps (the paper's Figure 3: test return over training). The default
+// seed is the learner's final-test seed,
 // so on the machine that ran it the final test of a finished run is
 // reproduced exactly.
 #include <CLI/CLI.hpp>
@@ -17,6 +20,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "common/config/run_config.h"
 #include "common/methods/learner_registry.h"
@@ -80,7 +85,8 @@ int main(int argc, char** argv) {
       app.add_option("--split", split_name, "layout set")->check(CLI::IsMember({"validation", "test"}));
   app.add_option("--layout-seeds", layout_seeds, "layouts by seed instead of a split: A-B, A,B,... or a file")
       ->excludes(split_option);
-  app.add_option("--parameters", which, "final or best-by-validation")->check(CLI::IsMember({"final", "best"}));
+  app.add_option("--parameters", which, "final, best-by-validation, or every validated one")
+      ->check(CLI::IsMember({"final", "best", "validated"}));
   app.add_option("--episodes", episodes, "episodes (default: the run's evaluation.episodes, or one per layout seed)")
       ->check(CLI::Range(1, 4096));
   auto* seed_option = app.add_option("--seed", seed, "drives the sampled actions (default: the final test's)");
@@ -119,22 +125,38 @@ int main(int argc, char** argv) {
         throw std::runtime_error(path + " has no best-by-validation parameters (no validation ran yet)");
       parameters = ckpt->best_by_validation->parameters;
     }
-    methods::ParameterView view;
-    view.version = ckpt->version;
-    view.flat = parameters.data();
-    view.size = static_cast<int64_t>(parameters.size());
-    view.state = method->actor_state();
-
+    // (path, version, env steps, parameters) of each evaluation
+    std::vector<std::tuple<std::string, uint64_t, uint64_t, std::vector<float>>> scored;
+    if (which == "validated") {
+      for (auto& [file, kept] : learner::load_checkpoints(paths.validated())) {
+        if (kept.model_signature != method->model_signature())
+          throw std::runtime_error(file + " holds a different model than " + paths.config() + " builds");
+        scored.emplace_back(file, kept.version, kept.env_steps, std::move(kept.parameters));
+      }
+      if (scored.empty())
+        throw std::runtime_error("no validated parameters in " + paths.validated() +
+                                 ": the run needs evaluation.keep_validated_parameters");
+      std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return std::get<2>(a) < std::get<2>(b); });
+    } else {
+      scored.emplace_back(path, ckpt->version, ckpt->env_steps, std::move(parameters));
+    }
     if (!*seed_option) seed = learner::final_test_seed(cfg);
     const learner::Evaluator evaluator = layout_seeds.empty()
                                              ? learner::Evaluator(cfg, env::split_from_name(split_name))
                                              : learner::Evaluator(cfg, layouts);
-    const learner::EvaluationResult r = evaluator.run(view, seed);
-    const nlohmann::json out{{"run_dir", run_dir},         {"checkpoint", path},          {"env_steps", ckpt->env_steps},
-                             {"parameters", which},        {"split", layouts_name},       {"episodes", r.episodes},
-                             {"success_rate", r.success_rate}, {"average_return", r.average_return},
-                             {"episode_length", r.episode_length}, {"rooms_reached", r.rooms_reached}};
-    std::printf("%s\n", out.dump().c_str());
+    for (auto& [file, version, env_steps, flat] : scored) {
+      methods::ParameterView view;
+      view.version = version;
+      view.flat = flat.data();
+      view.size = static_cast<int64_t>(flat.size());
+      view.state = method->actor_state();
+      const learner::EvaluationResult r = evaluator.run(view, seed);
+      const nlohmann::json out{{"run_dir", run_dir},         {"checkpoint", file},          {"env_steps", env_steps},
+                               {"parameters", which},        {"split", layouts_name},       {"episodes", r.episodes},
+                               {"success_rate", r.success_rate}, {"average_return", r.average_return},
+                               {"episode_length", r.episode_length}, {"rooms_reached", r.rooms_reached}};
+      std::printf("%s\n", out.dump().c_str());
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "irvic-evaluate: %s\n", e.what());
     return 1;

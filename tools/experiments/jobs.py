@@ -16,7 +16,7 @@ from experiments.common import ROOT, StudyError, code_commit, cpu_model, keep_me
 
 ARCHIVE = os.path.join(ROOT, "results", "jobs")
 ARCHIVED_FILES = ("done", "evaluation_json", "evaluation_csv", "wall_s", "config", "cpu", "commit", "resumes_jsonl",
-                  "held_out_json")
+                  "held_out_json", "test_curve_json")
 
 
 def archive_dir(d):

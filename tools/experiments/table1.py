@@ -229,42 +229,61 @@ def write_tables(transfer, rows, envs, methods, results, command):
 
 
 def validation_curve(d):
+    """(env steps, validation success) of a job."""
     hist = jobs.validation_successes(d)
     return [h[0] for h in hist], [h[1] for h in hist]
 
 
+def test_curve(d):
+    """(env steps, average test return) of each validation's parameters (test_curve.json), None if not scored."""
+    if not rundir.exists(d, "test_curve_json"):
+        return None
+    with open(rundir.path(d, "test_curve_json")) as f:
+        points = [json.loads(line) for line in f if line.strip()]
+    return [p["env_steps"] for p in points], [p["average_return"] for p in points]
+
+
+# The figures per env: (file under results/, curve of a job, y label, title).
+FIGURES = [("curves/{env}.png", validation_curve, "success (validation layouts, 256 episodes)",
+            "Transfer to MultiRoom-{ENV}: mean ± standard error over seeds"),
+           ("figure3_{env}.png", test_curve, "average return (test layouts, 256 episodes)",
+            "Figure 3, MultiRoom-{ENV}: test return over training, mean ± standard error over seeds")]
+
+
 def plot_curves(transfer, root, envs, methods, seeds, results):
+    """Each figure of FIGURES for each env with curves: per method the mean over seeds with a s.e. band."""
     plt = pyplot()
     if plt is None:
         return
     os.makedirs(os.path.join(results, "curves"), exist_ok=True)
     for env in envs:
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        drawn = False
-        for method in methods:
-            found = [jobs.result_dir(job_dir(root, env, method, s)) for s in seeds]
-            curves = [validation_curve(d) for d in found if d]
-            if not curves:
+        for file, curve_of, ylabel, title in FIGURES:
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            drawn = False
+            for method in methods:
+                found = [jobs.result_dir(job_dir(root, env, method, s)) for s in seeds]
+                curves = [c for c in (curve_of(d) for d in found if d) if c and c[0]]
+                if not curves:
+                    continue
+                n = min(len(c[0]) for c in curves)
+                xs = curves[0][0][:n]
+                stats = [mean_se([c[1][i] for c in curves]) for i in range(n)]
+                m = [st[0] for st in stats]
+                se = [st[1] if math.isfinite(st[1]) else 0.0 for st in stats]
+                ax.plot(xs, m, label=f"{transfer.labels[method]} ({len(curves)} seeds)")
+                ax.fill_between(xs, [a - b for a, b in zip(m, se)], [a + b for a, b in zip(m, se)], alpha=0.2)
+                drawn = True
+            if not drawn:
+                plt.close(fig)
                 continue
-            n = min(len(c[0]) for c in curves)
-            xs = curves[0][0][:n]
-            stats = [mean_se([c[1][i] for c in curves]) for i in range(n)]
-            m = [s[0] for s in stats]
-            se = [s[1] if math.isfinite(s[1]) else 0.0 for s in stats]
-            ax.plot(xs, m, label=f"{transfer.labels[method]} ({len(curves)} seeds)")
-            ax.fill_between(xs, [a - b for a, b in zip(m, se)], [a + b for a, b in zip(m, se)], alpha=0.2)
-            drawn = True
-        if not drawn:
+            ax.set_xlabel("env steps")
+            ax.set_ylabel(ylabel)
+            ax.set_title(title.format(ENV=env.upper()))
+            ax.legend(fontsize=8)
+            path = os.path.join(results, file.format(env=env))
+            fig.savefig(path, dpi=110, bbox_inches="tight")
             plt.close(fig)
-            continue
-        ax.set_xlabel("env steps")
-        ax.set_ylabel("success (validation layouts, 256 episodes)")
-        ax.set_title(f"Transfer to MultiRoom-{env.upper()}: mean ± standard error over seeds")
-        ax.legend(fontsize=8)
-        path = os.path.join(results, "curves", f"{env}.png")
-        fig.savefig(path, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        print(f"wrote {path}")
+            print(f"wrote {path}")
 
 
 def add_arguments(p, transfer_defaults=True):

@@ -33,6 +33,17 @@ def held_out_seeds(commit, count):
     return first, first + count - 1
 
 
+def score_test_curve(d):
+    """irvic-evaluate of every validation's kept parameters on the test layouts, to test_curve.json (JSON lines)."""
+    r = subprocess.run([irvic_tool("irvic-evaluate"), "--run-dir", d, "--parameters", "validated"],
+                       capture_output=True, text=True, cwd=ROOT)
+    if r.returncode != 0:
+        raise StudyError(f"test curve of {d} failed: {r.stderr.strip()}")
+    with open(rundir.path(d, "test_curve_json"), "w") as f:
+        f.write(r.stdout)
+    jobs.archive(d, ("test_curve_json",))
+
+
 def score_held_out(d, commit, count):
     """irvic-evaluate of run dir d's final parameters on the freeze's held-out layouts, to held_out.json."""
     first, last = held_out_seeds(commit, count)
@@ -58,6 +69,7 @@ class Transfer:
         self.envs = {e["key"]: (e["config"], int(e["total_env_steps"]), int(e["validation_interval_env_steps"]))
                      for e in m.get("transfer_env", [])}
         self.held_out = {e["key"]: int(e.get("held_out_layouts", 0)) for e in m.get("transfer_env", [])}
+        self.test_curve = {e["key"]: bool(e.get("test_curve", False)) for e in m.get("transfer_env", [])}
         # method -> (bonus kind, kappa per env)
         self.methods = {t["key"]: (t["bonus"], {o["env"]: o.get("kappa", 0.0) for o in t["env"]})
                         for t in m.get("transfer_method", [])}
@@ -94,6 +106,8 @@ class Transfer:
                 f"method.goal.bonus.kind={kind}", f"method.goal.bonus.kappa={kappas[env]}",
                 f"runtime.total_env_steps={self.steps(env, scale)}",
                 f"evaluation.interval_env_steps={max(1, int(interval * scale))}"]
+        if self.test_curve.get(env):
+            sets.append("evaluation.keep_validated_parameters=true")
         sets += overrides
         encoder = encoder or self.encoders.get(method, {}).get(env)
 
@@ -109,6 +123,8 @@ class Transfer:
             count = self.held_out.get(env, 0)
             if count and not rundir.exists(d, "held_out_json") and os.path.isdir(rundir.path(d, "checkpoints")):
                 score_held_out(d, freeze_commit(self.manifest_path), count)
+            if not rundir.exists(d, "test_curve_json") and os.path.isdir(rundir.path(d, "validated")):
+                score_test_curve(d)
             return result
         return self.steps(env, scale), run
 

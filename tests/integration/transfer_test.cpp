@@ -9,11 +9,13 @@
 // the setup before (16 envs, CNN trunk, no advantage normalization) gave best
 // 0.05-1.00 and final 0.00-1.00 over seeds 1-5 (final >= 0.75 in 1 of 5).
 // irvic-evaluate then reproduces the logged test evaluations from the last
-// checkpoint.
+// checkpoint, and from the parameters the run kept at every validation.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
 
 #include "tests/integration/process.h"
 
@@ -28,7 +30,8 @@ TEST(TransferTest, CountBonusLearnsMultiRoomN5S4AndTheFinalParametersKeepIt) {
   fs::create_directories(run_dir);
   Process learner({bin + "/irvic-learner", "--config", source + "/configs/transfer/multiroom_n5s4.pbtxt", "--run-dir",
                    run_dir, "--embedded-actors", "2", "--set", "runtime.learner_url=inproc://transfer", "--set",
-                   "runtime.min_actors=2", "--set", "method.goal.bonus.kind=COUNT", "--set", "seed=1", "--quiet"},
+                   "runtime.min_actors=2", "--set", "method.goal.bonus.kind=COUNT", "--set", "seed=1", "--set",
+                   "evaluation.keep_validated_parameters=true", "--quiet"},
                   run_dir + "/learner.log");
   ASSERT_EQ(learner.wait(400), 0) << read_text(run_dir + "/learner.log");
   const nlohmann::json e = nlohmann::json::parse(read_text(run_dir + "/evaluation.json"));
@@ -53,6 +56,24 @@ TEST(TransferTest, CountBonusLearnsMultiRoomN5S4AndTheFinalParametersKeepIt) {
     EXPECT_NEAR(again["average_return"].get<double>(), logged["average_return"].get<double>(), 1e-3) << which;
     EXPECT_NEAR(again["rooms_reached"].get<double>(), logged["rooms_reached"].get<double>(), 1e-4) << which;
   }
+  // Every validation's parameters on the test layouts, in order: the best's and
+  // the last (the final parameters: the last validation is at the end) score
+  // as the logged tests.
+  const std::string curve = run_dir + "/evaluate-validated.jsonl";
+  Process validated({bin + "/irvic-evaluate", "--run-dir", run_dir, "--parameters", "validated"}, curve);
+  ASSERT_EQ(validated.wait(300), 0) << read_text(curve);
+  std::vector<nlohmann::json> points;
+  std::istringstream lines(read_text(curve));
+  for (std::string line; std::getline(lines, line);) points.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(points.size(), 20u) << read_text(curve);
+  for (size_t i = 1; i < points.size(); ++i) EXPECT_GT(points[i]["env_steps"], points[i - 1]["env_steps"]);
+  for (const auto& p : points) {
+    if (p["env_steps"] == e["best"]["env_steps"]) {
+      EXPECT_NEAR(p["rooms_reached"].get<double>(), e["best"]["test"]["rooms_reached"].get<double>(), 1e-4);
+    }
+  }
+  EXPECT_NEAR(points.back()["rooms_reached"].get<double>(), final_test["rooms_reached"].get<double>(), 1e-4);
+  EXPECT_NEAR(points.back()["success_rate"].get<double>(), final_test["success_rate"].get<double>(), 1e-5);
   // --layout-seeds with the test split's own seeds (2^41 + 0..255) scores as the final test.
   const std::string listed = run_dir + "/evaluate-listed.json";
   Process evaluate({bin + "/irvic-evaluate", "--run-dir", run_dir, "--layout-seeds", "2199023255552-2199023255807"},

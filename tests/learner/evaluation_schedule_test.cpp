@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "common/config/run_config.h"
@@ -139,5 +140,39 @@ TEST(EvaluationSchedule, AResumeCutsTheEvaluationsAfterItsCheckpoint) {
     auto fresh = learner::EvaluationSchedule::make(cfg, (dir / "none").string(), [] { return 0.0; });
     EXPECT_EQ(fresh->start_at(0), 0u) << "a new run has nothing to cut";
   }
+  fs::remove_all(dir);
+}
+
+// evaluation.keep_validated_parameters: the keeper gets each validation's
+// parameters as they were when it came due, in order, on the schedule's thread.
+TEST(EvaluationSchedule, TheKeeperGetsEveryValidationsParameters) {
+  auto cfg = config::parse_run_config(
+      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
+      "evaluation { interval_env_steps: 100 episodes: 4 keep_validated_parameters: true }",
+      "test");
+  config::validate(cfg);
+  methods::GoalLearner learner(cfg);
+  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-keeper-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::vector<float> params(learner.parameters(), learner.parameters() + learner.parameter_count());
+  const std::vector<float> first = params;
+  std::vector<std::tuple<uint64_t, uint64_t, std::vector<float>>> kept;
+  {
+    auto schedule = learner::EvaluationSchedule::make(cfg, dir.string(), [] { return 0.0; });
+    schedule->keep_validated([&kept](uint64_t version, uint64_t env_steps, const std::vector<float>& p) {
+      kept.emplace_back(version, env_steps, p);
+    });
+    schedule->start_at(0);
+    schedule->maybe_validate({1, params.data(), learner.parameter_count(), learner.actor_state()}, 100);
+    for (float& x : params) x *= 0.5f;  // training goes on
+    schedule->maybe_validate({2, params.data(), learner.parameter_count(), learner.actor_state()}, 200);
+    schedule->wait_idle();
+  }
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(std::get<0>(kept[0]), 1u);
+  EXPECT_EQ(std::get<1>(kept[1]), 200u);
+  EXPECT_EQ(std::get<2>(kept[0]), first);
+  EXPECT_EQ(std::get<2>(kept[1]), params);
   fs::remove_all(dir);
 }

@@ -223,3 +223,27 @@ TEST(RunDirDone, ALearnerStartedShortOfItsBudgetRemovesTheDoneMarker) {
   EXPECT_FALSE(fs::exists(dir + "/done.json"));
   fs::remove_all(dir);
 }
+
+// Validated parameters (evaluation.keep_validated_parameters): every one kept,
+// and a resume to version 2 removes those after it, which it validates again.
+TEST(RunDirValidated, EveryOneIsKeptAndAResumeCutsThoseAfterIt) {
+  const std::string dir = fresh_dir("run_dir_validated");
+  {
+    const learner::RunDirectory run(dir);
+    for (uint64_t v = 1; v <= 3; ++v) {
+      wire::CheckpointData d;
+      d.version = v;
+      d.env_steps = 100 * v;
+      d.model_signature = "test";
+      d.parameters = {static_cast<float>(v)};
+      run.write_validated(d);
+    }
+    EXPECT_EQ(learner::load_checkpoints(dir + "/validated").size(), 3u);
+    run.cut_validated_after(2);
+  }
+  const auto kept = learner::load_checkpoints(dir + "/validated");
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[1].second.env_steps, 200u);
+  EXPECT_EQ(kept[1].second.parameters, std::vector<float>{2.0f});
+  fs::remove_all(dir);
+}

@@ -259,6 +259,11 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       problems.push_back("beta_sweep: no transfer env has key '" + sweep.transfer_env() + "'");
     }
     if (!method_keys.count(sweep.method())) problems.push_back("beta_sweep: no transfer method has key '" + sweep.method() + "'");
+    for (const auto& b : sweep.beta()) {
+      char* end = nullptr;
+      const double v = std::strtod(b.c_str(), &end);
+      if (b.empty() || *end != '\0' || !(v >= 0)) problems.push_back("beta_sweep: beta '" + b + "' is not a number >= 0");
+    }
   }
   for (const auto& f : experiment.pretraining_figure()) {
     if (f.path().empty()) problems.push_back("a pretraining_figure has no path");

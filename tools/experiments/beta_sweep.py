@@ -157,9 +157,9 @@ def write(sweep, root, betas, seeds, overrides, results, command):
 
 def add_arguments(p):
     table1.add_arguments(p)
-    p.add_argument("--betas", default="0,1e-6,1e-4,1e-3,1e-2",
-                   help="the betas to run; the report has every beta and seed that has finished jobs or was in the "
-                        "last report")
+    p.add_argument("--betas", default=None,
+                   help="comma-separated betas to run (default: the manifest's beta_sweep.beta); the report has "
+                        "every beta and seed that has finished jobs or was in the last report")
     p.add_argument("--kappa", choices=("fixed", "matched"), default="fixed",
                    help="the method's kappa for every beta (fixed), or scaled per encoder so its mean bonus "
                         "(irvic-bonus-map) is the Table 1 encoder's (matched): beta_sweep.* or beta_sweep_matched_bonus.*")
@@ -169,7 +169,9 @@ def main(a):
     transfer = Transfer(a.manifest or "configs/experiments/paper.pbtxt")
     sweep = Sweep(transfer, a.kappa)
     root, results = table1.roots(a)
-    betas = [b for b in a.betas.split(",") if b]
+    betas = [b for b in a.betas.split(",") if b] if a.betas else list(sweep.spec.get("beta", []))
+    if not betas:
+        raise StudyError("no betas: give --betas or list them in the manifest's beta_sweep.beta")
     for b in betas:
         try:
             float(b)

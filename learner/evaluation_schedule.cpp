@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include "common/env/seed_streams.h"
 #include "learner/line_files.h"
@@ -84,8 +85,19 @@ size_t EvaluationSchedule::start_at(uint64_t env_steps) {
   const std::vector<std::string> lines = complete_lines(path);
   std::vector<std::string> kept;
   for (size_t i = 0; i < lines.size(); ++i) {
-    // Row i's first column is its env steps; the header (i = 0) stays.
-    if (i == 0 || std::stoull(lines[i].substr(0, lines[i].find(','))) <= env_steps) kept.push_back(lines[i]);
+    if (i == 0) {  // the header stays
+      kept.push_back(lines[i]);
+      continue;
+    }
+    uint64_t row_steps = 0;  // a row's first column is its env steps
+    const std::string first = lines[i].substr(0, lines[i].find(','));
+    try {
+      row_steps = std::stoull(first);
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + " line " + std::to_string(i + 1) + " is not an evaluation row ('" +
+                               lines[i].substr(0, 40) + "'); move the file aside to resume");
+    }
+    if (row_steps <= env_steps) kept.push_back(lines[i]);
   }
   rewrite_lines(path, kept);
   return lines.size() - kept.size();

@@ -140,6 +140,18 @@ TEST(EvaluationSchedule, AResumeCutsTheEvaluationsAfterItsCheckpoint) {
     auto fresh = learner::EvaluationSchedule::make(cfg, (dir / "none").string(), [] { return 0.0; });
     EXPECT_EQ(fresh->start_at(0), 0u) << "a new run has nothing to cut";
   }
+  std::ofstream(dir / "evaluation.csv", std::ios::app) << "garbage,1\n";
+  {
+    auto schedule = learner::EvaluationSchedule::make(cfg, dir.string(), [] { return 0.0; });
+    try {
+      schedule->start_at(200);
+      ADD_FAILURE() << "a line that is no row must stop the resume";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("line 4 is not an evaluation row ('garbage,1'); move the file aside"),
+                std::string::npos)
+          << e.what();
+    }
+  }
   fs::remove_all(dir);
 }
 

@@ -119,6 +119,11 @@ add_test(NAME runners.table1_report_from_the_archived_jobs
     --results "${CMAKE_CURRENT_BINARY_DIR}/transfer_report")
 set_tests_properties(runners.table1_report_from_the_archived_jobs PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*table1.md")
+add_test(NAME runners.kappa_selection_report_from_the_archived_jobs
+  COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" kappa --report-only
+    --results "${CMAKE_CURRENT_BINARY_DIR}/kappa_report")
+set_tests_properties(runners.kappa_selection_report_from_the_archived_jobs PROPERTIES
+  ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" PASS_REGULAR_EXPRESSION "wrote .*diayn-n6s25-matched-encoder.md")
 # A sweep run naming one beta and one seed still reports every beta and seed
 # that has archived jobs (it once rewrote the CSV with the betas named only).
 add_test(NAME runners.beta_sweep_report_keeps_every_finished_beta

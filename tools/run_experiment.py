@@ -10,6 +10,7 @@ configs/experiments/ (checked and read through build/bin/irvic-experiment):
     tools/run_experiment.py comparison [NAME...] [--report-only]   # lag and data-parallel (results/comparisons/)
     tools/run_experiment.py option-seeds NAME [--seeds 141-160]    # the quick start over seeds (results/option_seeds/)
     tools/run_experiment.py option-seeds --report-only             # every option-seeds summary.md
+    tools/run_experiment.py kappa [NAME...] [--report-only]        # a method's kappa on validation (results/kappa_selection/)
 
 Each study's jobs are kept small in results/jobs/ (committed), so a job that
 finished on any machine is not run again and --report-only regenerates a
@@ -22,7 +23,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from experiments import ablation, beta_sweep, comparison, option_seeds, pretraining, table1  # noqa: E402
+from experiments import ablation, beta_sweep, comparison, kappa_selection, option_seeds, pretraining, table1  # noqa: E402
 from experiments.common import StudyError  # noqa: E402
 
 STUDIES = {
@@ -32,6 +33,7 @@ STUDIES = {
     "ablation": (ablation, "our transfer setup against the authors' (configs/experiments/ablation.pbtxt)"),
     "comparison": (comparison, "policy lag and data-parallel learners (configs/experiments/comparisons.pbtxt)"),
     "option-seeds": (option_seeds, "the quick start over seeds (configs/experiments/option_seeds.pbtxt)"),
+    "kappa": (kappa_selection, "a transfer method's kappa chosen on validation, on tuning seeds (paper.pbtxt)"),
 }
 
 

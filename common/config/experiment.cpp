@@ -106,6 +106,21 @@ void comparison_problems(const proto::Comparison& c, const std::string& repo_roo
   }
 }
 
+// What is wrong with `encoder` as the frozen model of a `bonus` bonus ("" if nothing).
+std::string encoder_misfit(const proto::Experiment& experiment, const std::string& repo_root, proto::BonusConfig::Kind bonus,
+                           const std::string& encoder) {
+  const auto p = find_pretraining(experiment, encoder);
+  if (!p) return "encoder '" + encoder + "' is no pretraining run of this manifest";
+  std::vector<std::string> ignored;  // its own problems are reported with the pretraining runs
+  const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
+  if (!c) return "";
+  // The bonus's source method, and for option discovery the objective the bonus names.
+  const bool fits = c->method().method_case() == methods::bonus_source_method(bonus) &&
+                    (!c->method().has_options() ||
+                     (c->method().options().objective() == proto::OptionConfig::DIAYN) == (bonus == proto::BonusConfig::DIAYN));
+  return fits ? "" : "encoder '" + encoder + "' is not a " + proto::BonusConfig::Kind_Name(bonus) + " pretraining run";
+}
+
 // Each transfer method: a key and label, an entry per env, and an encoder
 // of the right pretraining method where its bonus needs one.
 std::set<std::string> transfer_method_problems(const proto::Experiment& experiment, const std::set<std::string>& env_keys,
@@ -131,22 +146,8 @@ std::set<std::string> transfer_method_problems(const proto::Experiment& experime
         problems.push_back(where + ": a " + proto::BonusConfig::Kind_Name(m.bonus()) + " bonus needs an encoder");
         continue;
       }
-      const auto p = find_pretraining(experiment, on.encoder());
-      if (!p) {
-        problems.push_back(where + ": encoder '" + on.encoder() + "' is no pretraining run of this manifest");
-        continue;
-      }
-      std::vector<std::string> ignored;  // its own problems are reported above
-      const auto c = checked_config(repo_root, p->config(), sets_of(*p), "", ignored);
-      if (!c) continue;
-      // The bonus's source method, and for option discovery the objective the bonus names.
-      const bool fits = c->method().method_case() == methods::bonus_source_method(m.bonus()) &&
-                        (!c->method().has_options() ||
-                         (c->method().options().objective() == proto::OptionConfig::DIAYN) ==
-                             (m.bonus() == proto::BonusConfig::DIAYN));
-      if (!fits) {
-        problems.push_back(where + ": encoder '" + on.encoder() + "' is not a " +
-                           proto::BonusConfig::Kind_Name(m.bonus()) + " pretraining run");
+      if (const std::string misfit = encoder_misfit(experiment, repo_root, m.bonus(), on.encoder()); !misfit.empty()) {
+        problems.push_back(where + ": " + misfit);
       }
     }
     for (const auto& k : env_keys) {
@@ -279,6 +280,28 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
     if (!method_keys.count(st.method())) problems.push_back("statistics: no transfer method has key '" + st.method() + "'");
     if (!(st.alpha() > 0 && st.alpha() < 1)) problems.push_back("statistics: alpha must be in (0, 1)");
     if (!(st.level() > 0 && st.level() < 1)) problems.push_back("statistics: level must be in (0, 1)");
+  }
+  std::set<std::string> kappa_selection_names;
+  for (const auto& k : experiment.kappa_selection()) {
+    const std::string who = "kappa_selection '" + k.name() + "'";
+    if (k.name().empty()) problems.push_back("a kappa_selection has no name");
+    if (!kappa_selection_names.insert(k.name()).second) problems.push_back(who + " is listed twice");
+    if (!env_keys.count(k.env())) problems.push_back(who + ": no transfer env has key '" + k.env() + "'");
+    const proto::TransferMethod* method = nullptr;
+    for (const auto& m : experiment.transfer_method()) {
+      if (m.key() == k.method()) method = &m;
+    }
+    if (!method) problems.push_back(who + ": no transfer method has key '" + k.method() + "'");
+    if (k.kappa_size() == 0) problems.push_back(who + " has no kappa to choose from");
+    for (const double kappa : k.kappa()) {
+      if (!std::isfinite(kappa) || kappa < 0) problems.push_back(who + ": kappa " + std::to_string(kappa) + " is not >= 0");
+    }
+    if (k.seed_size() == 0) problems.push_back(who + " has no seed");
+    if (method && !k.encoder().empty()) {
+      if (const std::string misfit = encoder_misfit(experiment, repo_root, method->bonus(), k.encoder()); !misfit.empty()) {
+        problems.push_back(who + ": " + misfit);
+      }
+    }
   }
   if (experiment.has_ablation()) ablation_problems(experiment, env_keys, method_keys, repo_root, problems);
   std::set<std::string> comparison_names;

@@ -74,6 +74,30 @@ TEST(ExperimentTest, StatisticsOnAnUnknownEnvOrMethodOrWithABadAlphaAreNamed) {
   EXPECT_TRUE(mentions(problems, "statistics: alpha must be in (0, 1)"));
 }
 
+TEST(ExperimentTest, AKappaSelectionWithAnUnknownMethodAWrongEncoderOrNoKappaIsNamed) {
+  auto e = committed();
+  ASSERT_GE(e.kappa_selection_size(), 1);
+  auto* k = e.add_kappa_selection();
+  k->set_name("bad");
+  k->set_method("nobody");
+  k->set_env("n6s25");
+  k->add_seed(11);
+  auto* wrong = e.add_kappa_selection();
+  wrong->set_name("wrong-encoder");
+  wrong->set_method("diayn");
+  wrong->set_env("n6s25");
+  wrong->set_encoder("multiroom-n2s10-irvic-b1e-2-h128-orth");
+  wrong->add_kappa(-1);
+  wrong->add_seed(11);
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "kappa_selection 'bad': no transfer method has key 'nobody'"));
+  EXPECT_TRUE(mentions(problems, "kappa_selection 'bad' has no kappa to choose from"));
+  EXPECT_TRUE(mentions(problems, "kappa_selection 'wrong-encoder': encoder 'multiroom-n2s10-irvic-b1e-2-h128-orth' is "
+                                 "not a DIAYN pretraining run"));
+  EXPECT_TRUE(mentions(problems, "kappa_selection 'wrong-encoder': kappa -1"));
+  EXPECT_EQ(problems.size(), 4u) << "the committed selections are sound";
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import comparison, jobs, option_seeds, significance, transfer  # noqa: E402
+from experiments import comparison, jobs, kappa_selection, option_seeds, significance, transfer  # noqa: E402
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -121,6 +121,15 @@ class Significance(unittest.TestCase):
         self.assertEqual([round(x, 10) for x in adjusted[:3]], [0.03, 0.06, 0.06])
         self.assertTrue(adjusted[3] != adjusted[3], "nan stays out of the family")
         self.assertEqual(significance.holm([0.5, 0.6]), [1.0, 1.0], "capped at 1")
+
+
+class KappaChoice(unittest.TestCase):
+    def test_the_highest_mean_wins_ties_go_to_the_smaller_kappa_unfinished_ones_do_not_compete(self):
+        nan = float("nan")
+        self.assertEqual(kappa_selection.choose({0.01: 0.5, 0.03: 0.7, 0.1: 0.6}), 0.03)
+        self.assertEqual(kappa_selection.choose({0.1: 0.7, 0.03: 0.7}), 0.03)
+        self.assertEqual(kappa_selection.choose({0.01: nan, 0.03: 0.2}), 0.03)
+        self.assertIsNone(kappa_selection.choose({0.01: nan}))
 
 
 class HeldOutLayouts(unittest.TestCase):

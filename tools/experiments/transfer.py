@@ -110,6 +110,9 @@ class Transfer:
             sets.append("evaluation.keep_validated_parameters=true")
         sets += overrides
         encoder = encoder or self.encoders.get(method, {}).get(env)
+        # Before any training: a held-out score needs the manifest committed.
+        count = self.held_out.get(env, 0)
+        commit = freeze_commit(self.manifest_path) if count else None
 
         def run():
             extra = []
@@ -120,9 +123,8 @@ class Transfer:
                                      f"{encoder} (the transfer studies do it first for their methods)")
                 extra = [f"method.goal.bonus.pretrained_run={run_dir}"]
             result = jobs.launch(d, jobs.launch_command(config, d, sets + extra))
-            count = self.held_out.get(env, 0)
             if count and not rundir.exists(d, "held_out_json") and os.path.isdir(rundir.path(d, "checkpoints")):
-                score_held_out(d, freeze_commit(self.manifest_path), count)
+                score_held_out(d, commit, count)
             if not rundir.exists(d, "test_curve_json") and os.path.isdir(rundir.path(d, "validated")):
                 score_test_curve(d)
             return result

@@ -38,18 +38,30 @@ std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
   return rows;
 }
 
+// A goal-driven N3S4 config validating every 100 env steps, with `evaluation` extra fields.
+proto::RunConfig validating_config(int episodes, const std::string& extra = "") {
+  auto cfg = config::parse_run_config(
+      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
+      "evaluation { interval_env_steps: 100 episodes: " + std::to_string(episodes) + " " + extra + " }",
+      "test");
+  config::validate(cfg);
+  return cfg;
+}
+
+// An empty directory of its own under /tmp.
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
 }  // namespace
 
 TEST(EvaluationSchedule, ValidatesACopyOfTheParametersAsTheyWereWhenItCameDue) {
-  auto cfg = config::parse_run_config(
-      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
-      "evaluation { interval_env_steps: 100 episodes: 32 }",
-      "test");
-  config::validate(cfg);
+  const auto cfg = validating_config(32);
   methods::GoalLearner learner(cfg);
-  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-schedule-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("schedule");
   const std::vector<float> first(learner.parameters(), learner.parameters() + learner.parameter_count());
   std::vector<float> second = first;
   for (size_t i = 0; i < second.size(); i += 3) second[i] *= -2.0f;  // another policy
@@ -113,14 +125,8 @@ TEST(EvaluationSchedule, TheBestIsTheHighestValidationSuccessThenTheHighestRetur
 // A resume from the checkpoint at 200 env steps cuts the evaluations after it
 // (and a line a crash cut short), which the resumed run does again.
 TEST(EvaluationSchedule, AResumeCutsTheEvaluationsAfterItsCheckpoint) {
-  auto cfg = config::parse_run_config(
-      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
-      "evaluation { interval_env_steps: 100 episodes: 4 }",
-      "test");
-  config::validate(cfg);
-  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-resume-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const auto cfg = validating_config(4);
+  const fs::path dir = fresh_dir("resume");
   const std::string header =
       "env_steps,version,split,parameters,episodes,success_rate,average_return,episode_length,elapsed_s,"
       "rooms_reached\n";
@@ -158,15 +164,9 @@ TEST(EvaluationSchedule, AResumeCutsTheEvaluationsAfterItsCheckpoint) {
 // evaluation.keep_validated_parameters: the keeper gets each validation's
 // parameters as they were when it came due, in order, on the schedule's thread.
 TEST(EvaluationSchedule, TheKeeperGetsEveryValidationsParameters) {
-  auto cfg = config::parse_run_config(
-      "env { name: 'MultiRoom-N3-S4-V3' max_steps: 400 } method { goal {} } "
-      "evaluation { interval_env_steps: 100 episodes: 4 keep_validated_parameters: true }",
-      "test");
-  config::validate(cfg);
+  const auto cfg = validating_config(4, "keep_validated_parameters: true");
   methods::GoalLearner learner(cfg);
-  const fs::path dir = fs::temp_directory_path() / ("irvic-evaluation-keeper-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("keeper");
   std::vector<float> params(learner.parameters(), learner.parameters() + learner.parameter_count());
   const std::vector<float> first = params;
   std::vector<std::tuple<uint64_t, uint64_t, std::vector<float>>> kept;

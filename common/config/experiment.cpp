@@ -303,6 +303,19 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       }
     }
   }
+  std::set<std::string> earlier_table_names;
+  for (const auto& t : experiment.earlier_table1()) {
+    const std::string who = "earlier_table1 '" + t.name() + "'";
+    if (t.name().empty()) problems.push_back("an earlier_table1 has no name");
+    if (!earlier_table_names.insert(t.name()).second) problems.push_back(who + " is listed twice");
+    if (t.env_size() == 0) problems.push_back(who + " has no env");
+    for (const auto& e : t.env()) {
+      if (!env_keys.count(e)) problems.push_back(who + ": no transfer env has key '" + e + "'");
+    }
+    if (!t.name().empty() && !std::filesystem::is_directory(repo_root + "/results/jobs/" + t.name())) {
+      problems.push_back(who + ": its jobs are not archived in results/jobs/" + t.name());
+    }
+  }
   if (experiment.has_ablation()) ablation_problems(experiment, env_keys, method_keys, repo_root, problems);
   std::set<std::string> comparison_names;
   for (const auto& c : experiment.comparison()) {

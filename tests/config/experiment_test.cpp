@@ -98,6 +98,20 @@ TEST(ExperimentTest, AKappaSelectionWithAnUnknownMethodAWrongEncoderOrNoKappaIsN
   EXPECT_EQ(problems.size(), 4u) << "the committed selections are sound";
 }
 
+TEST(ExperimentTest, AnEarlierTableWithAnUnknownEnvOrNoArchivedJobsIsNamed) {
+  auto e = committed();
+  ASSERT_GE(e.earlier_table1_size(), 1);
+  auto* t = e.add_earlier_table1();
+  t->set_name("never-run");
+  t->add_env("n9s9");
+  *e.add_earlier_table1() = e.earlier_table1(0);
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "earlier_table1 'never-run': no transfer env has key 'n9s9'"));
+  EXPECT_TRUE(mentions(problems, "earlier_table1 'never-run': its jobs are not archived in results/jobs/never-run"));
+  EXPECT_TRUE(mentions(problems, "earlier_table1 '" + e.earlier_table1(0).name() + "' is listed twice"));
+  EXPECT_EQ(problems.size(), 3u) << "the committed earlier tables are sound";
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

@@ -2,14 +2,15 @@
 """The study runner's arithmetic: the Clopper-Pearson interval of a rate over
 seeds, a curriculum's path from metrics rows, an ablation row's settings, a
 comparison's summary of a learning curve, Table 1's fixed statistics (t
-intervals, Welch, Holm) and a transfer job's record of its resumes."""
+intervals, Welch, Holm), a transfer job's record of its resumes and which
+kept runs the pretraining report draws."""
 import os
 import sys
 import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import comparison, jobs, kappa_selection, option_seeds, significance, transfer  # noqa: E402
+from experiments import comparison, jobs, kappa_selection, option_seeds, pretraining, significance, transfer  # noqa: E402
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -171,6 +172,27 @@ class JobRecords(unittest.TestCase):
         jobs.record(d, "commit", "abc")
         jobs.record(d, "commit", "def")
         self.assertEqual(jobs.job_commit(d), "abc;def")
+
+
+class PretrainingReport(unittest.TestCase):
+    def test_every_kept_map_is_drawn_a_listed_run_once_a_run_without_a_map_not(self):
+        archive = tempfile.mkdtemp()
+        for name, files in (("listed", ("done.json", "metrics.jsonl.xz", "heatmap.json")),
+                            ("sweep-encoder", ("done.json", "heatmap.json")), ("infobot", ("done.json",))):
+            os.makedirs(os.path.join(archive, name))
+            for f in files:
+                open(os.path.join(archive, name, f), "w").close()
+        drawn = []
+        saved = (pretraining.ARCHIVE, pretraining.RUNS, pretraining.draw_heatmap)
+        pretraining.ARCHIVE, pretraining.RUNS = archive, tempfile.mkdtemp()
+        pretraining.draw_heatmap = lambda d, name: drawn.append((os.path.basename(d), name))
+        try:
+            report = pretraining.Pretraining.__new__(pretraining.Pretraining)
+            report.names, report.figures = ["listed", "never-trained"], []
+            report.report()
+        finally:
+            pretraining.ARCHIVE, pretraining.RUNS, pretraining.draw_heatmap = saved
+        self.assertEqual(drawn, [("listed", "listed"), ("sweep-encoder", "sweep-encoder")])
 
 
 if __name__ == "__main__":

@@ -138,9 +138,13 @@ class Pretraining:
             archive_run(d, name)
 
     def report(self):
-        """Every kept run's heatmap and the pretraining figures, from runs/options or the archive."""
-        for name in self.names:
+        """Every kept run's heatmap (the manifest's runs and every other run kept in
+        results/pretraining, the beta-sweep encoders') and the pretraining figures."""
+        archived = sorted(os.listdir(ARCHIVE)) if os.path.isdir(ARCHIVE) else []
+        for name in self.names + [n for n in archived if n not in self.names]:
             d = kept_run(name)
+            if d is None and rundir.exists(os.path.join(ARCHIVE, name), "heatmap_json"):
+                d = os.path.join(ARCHIVE, name)  # an encoder mapped after its run was gone: no metrics kept
             if d and rundir.exists(d, "heatmap_json"):
                 draw_heatmap(d, name)
         for f in self.figures:

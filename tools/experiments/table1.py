@@ -8,7 +8,7 @@ import os
 import subprocess
 
 from experiments import jobs, significance
-from experiments.common import at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
+from experiments.common import StudyError, at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
 from experiments.transfer import Transfer, job_dir
 
 # The rows' order in the tables.
@@ -118,7 +118,7 @@ def statistics_lines(transfer, rows, envs, order):
                      + " |")
     lines.append("")
     others = [m for m in order if m != ref]
-    for key, title in TESTED:
+    for key, title in TESTED if env in envs else []:
         ref_xs = values(rows, env, ref, key)
         tests = []
         for m in others:
@@ -325,4 +325,19 @@ def main(a):
                  for e in envs for m in methods for s in seeds], a.jobs)
     rows = collect(root, envs, methods, seeds)
     write_tables(transfer, rows, envs, methods, results, a.command)
+    plot_curves(transfer, root, envs, methods, seeds, results)
+    if a.report_only and results == at_root("results") and not (a.envs or a.methods or a.seeds):
+        for earlier in transfer.manifest.get("earlier_table1", []):
+            report_earlier(transfer, earlier, methods, seeds, a.command)
+
+
+def report_earlier(transfer, earlier, methods, seeds, command):
+    """An earlier setup's Table 1 (the manifest's earlier_table1) in results/NAME
+    from its archived jobs, each of which ran under its own kept config."""
+    name, envs = earlier["name"], earlier["env"]
+    root, results = at_root(os.path.join("runs", name)), at_root(os.path.join("results", name))
+    rows = collect(root, envs, methods, seeds)
+    if not rows:
+        raise StudyError(f"earlier_table1 '{name}': no finished job under results/jobs/{name}")
+    write_tables(transfer, rows, envs, methods, results, command)
     plot_curves(transfer, root, envs, methods, seeds, results)

@@ -260,6 +260,18 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       problems.push_back("beta_sweep: no transfer env has key '" + sweep.transfer_env() + "'");
     }
     if (!method_keys.count(sweep.method())) problems.push_back("beta_sweep: no transfer method has key '" + sweep.method() + "'");
+    for (const double f : sweep.kappa_factor()) {
+      if (!std::isfinite(f) || f <= 0) problems.push_back("beta_sweep: kappa_factor " + std::to_string(f) + " is not > 0");
+    }
+    if (sweep.kappa_factor_size() > 0 && sweep.kappa_seed_size() == 0) {
+      problems.push_back("beta_sweep: kappa_factor without a kappa_seed to choose on");
+    }
+    for (const int s : sweep.kappa_seed()) {
+      if (s >= 1 && s <= sweep.seeds()) {
+        problems.push_back("beta_sweep: kappa_seed " + std::to_string(s) + " is one of the reported seeds 1.." +
+                           std::to_string(sweep.seeds()) + "; choose kappa on other seeds");
+      }
+    }
     for (const auto& b : sweep.beta()) {
       char* end = nullptr;
       const double v = std::strtod(b.c_str(), &end);

@@ -112,6 +112,21 @@ TEST(ExperimentTest, AnEarlierTableWithAnUnknownEnvOrNoArchivedJobsIsNamed) {
   EXPECT_EQ(problems.size(), 3u) << "the committed earlier tables are sound";
 }
 
+TEST(ExperimentTest, ABetaSweepChoosingKappaOnAReportedSeedOrByABadFactorIsNamed) {
+  auto e = committed();
+  ASSERT_GE(e.beta_sweep().kappa_seed_size(), 1);
+  auto& sweep = *e.mutable_beta_sweep();
+  sweep.add_kappa_seed(2);
+  sweep.add_kappa_factor(0);
+  auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "beta_sweep: kappa_seed 2 is one of the reported seeds 1..3"));
+  EXPECT_TRUE(mentions(problems, "beta_sweep: kappa_factor 0.000000 is not > 0"));
+  EXPECT_EQ(problems.size(), 2u) << "the committed sweep is sound";
+  sweep.clear_kappa_seed();
+  problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "beta_sweep: kappa_factor without a kappa_seed to choose on"));
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

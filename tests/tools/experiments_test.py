@@ -2,15 +2,16 @@
 """The study runner's arithmetic: the Clopper-Pearson interval of a rate over
 seeds, a curriculum's path from metrics rows, an ablation row's settings, a
 comparison's summary of a learning curve, Table 1's fixed statistics (t
-intervals, Welch, Holm), a transfer job's record of its resumes and which
-kept runs the pretraining report draws."""
+intervals, Welch, Holm), a transfer job's record of its resumes, which
+kept runs the pretraining report draws and the beta sweep's kappa chosen on
+validation."""
 import os
 import sys
 import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import comparison, jobs, kappa_selection, option_seeds, pretraining, significance, transfer  # noqa: E402
+from experiments import beta_sweep, comparison, jobs, kappa_selection, option_seeds, pretraining, significance, transfer  # noqa: E402
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -193,6 +194,44 @@ class PretrainingReport(unittest.TestCase):
         finally:
             pretraining.ARCHIVE, pretraining.RUNS, pretraining.draw_heatmap = saved
         self.assertEqual(drawn, [("listed", "listed"), ("sweep-encoder", "sweep-encoder")])
+
+
+class BetaSweepKappaOnValidation(unittest.TestCase):
+    def sweep(self):
+        sweep = beta_sweep.Sweep.__new__(beta_sweep.Sweep)
+        sweep.spec, sweep.env, sweep.kappa_rule = {"kappa_factor": [0.3, 1, 3], "kappa_seed": [11, 12]}, "n6s25", "validated"
+        sweep.run_root = tempfile.mkdtemp()
+        sweep.candidates = lambda beta: [0.1, 0.3, 1.0]
+        return sweep
+
+    def finish(self, sweep, kappa, seed, successes):
+        d = sweep.selection_dir(sweep.run_root, "1e-3", kappa, seed)
+        os.makedirs(d)
+        with open(os.path.join(d, "evaluation.csv"), "w") as f:
+            f.write("env_steps,version,split,parameters,episodes,success_rate,average_return\n")
+            for i, success in enumerate(successes):
+                f.write(f"{100 * (i + 1)},1,validation,current,256,{success},0\n")
+        with open(os.path.join(d, "done.json"), "w") as f:
+            f.write("{}\n")
+
+    def test_the_best_mean_over_training_wins_once_every_job_has_finished(self):
+        sweep = self.sweep()
+        for seed in (11, 12):
+            self.finish(sweep, 0.1, seed, [0.0, 0.2])    # mean 0.1
+            self.finish(sweep, 0.3, seed, [0.1, 0.5])    # mean 0.3
+        self.finish(sweep, 1.0, 11, [0.9, 0.9])
+        with self.assertRaisesRegex(Exception, "not chosen yet"):
+            sweep.kappa("1e-3")
+        self.finish(sweep, 1.0, 12, [0.0, 0.0])          # mean over seeds 0.45
+        self.assertEqual(sweep.kappa("1e-3"), 1.0)
+        self.assertAlmostEqual(sweep.selection(sweep.run_root, "1e-3")[0.3], 0.3)
+
+    def test_a_tie_goes_to_the_smaller_kappa(self):
+        sweep = self.sweep()
+        for kappa in (0.1, 0.3, 1.0):
+            for seed in (11, 12):
+                self.finish(sweep, kappa, seed, [0.0 if kappa == 0.1 else 0.4])
+        self.assertEqual(sweep.kappa("1e-3"), 0.3)
 
 
 if __name__ == "__main__":

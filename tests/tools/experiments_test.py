@@ -225,6 +225,8 @@ class BetaSweepKappaOnValidation(unittest.TestCase):
         self.finish(sweep, 1.0, 12, [0.0, 0.0])          # mean over seeds 0.45
         self.assertEqual(sweep.kappa("1e-3"), 1.0)
         self.assertAlmostEqual(sweep.selection(sweep.run_root, "1e-3")[0.3], 0.3)
+        known, _ = beta_sweep.runs_known(sweep, sweep.run_root, os.path.join(sweep.run_root, "none.csv"))
+        self.assertEqual(known, {"1e-3"}, "the selections name the betas of a validated sweep")
 
     def test_a_tie_goes_to_the_smaller_kappa(self):
         sweep = self.sweep()

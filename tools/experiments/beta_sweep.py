@@ -62,9 +62,12 @@ class Sweep:
         matched = Sweep(self.transfer, "matched", self.run_root).kappa(beta)
         return sorted({float(f"{matched * f:.3g}") for f in self.spec.get("kappa_factor", [])})
 
+    def selection_root(self, root):
+        return os.path.join(root, f"{self.env}-beta-sweep-kappa-selection")
+
     def selection_dir(self, root, beta, kappa, seed):
-        return os.path.join(root, f"{self.env}-beta-sweep-kappa-selection", f"b{beta}",
-                            f"k{kappa_selection.kappa_text(kappa)}", f"seed-{seed}")
+        return os.path.join(self.selection_root(root), f"b{beta}", f"k{kappa_selection.kappa_text(kappa)}",
+                            f"seed-{seed}")
 
     def selection(self, root, beta):
         """{kappa: mean over the tuning seeds of the mean validation success over
@@ -143,7 +146,7 @@ def runs_known(sweep, root, csv_path):
             most_seeds = max([most_seeds] + [int(s[5:]) for s in os.listdir(os.path.join(top, b))
                                              if s.startswith("seed-") and s[5:].isdigit()])
     if sweep.kappa_rule == "validated":  # its points may be the other sweeps' jobs: the selections say which betas
-        selections = os.path.dirname(os.path.dirname(sweep.selection_dir(root, "0", 1, 1)))
+        selections = sweep.selection_root(root)
         for top in (selections, jobs.archive_dir(selections)):
             if top and os.path.isdir(top):
                 betas |= {b[1:] for b in os.listdir(top) if b.startswith("b")}

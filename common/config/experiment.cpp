@@ -150,8 +150,9 @@ std::set<std::string> transfer_method_problems(const proto::Experiment& experime
         problems.push_back(where + ": " + misfit);
       }
     }
+    if (m.supplementary() && covered.empty()) problems.push_back(who + " runs on no transfer env");
     for (const auto& k : env_keys) {
-      if (!covered.count(k)) problems.push_back(who + " has no entry for transfer env '" + k + "'");
+      if (!covered.count(k) && !m.supplementary()) problems.push_back(who + " has no entry for transfer env '" + k + "'");
     }
   }
   return method_keys;
@@ -290,6 +291,11 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
     const auto& st = experiment.statistics();
     if (!env_keys.count(st.env())) problems.push_back("statistics: no transfer env has key '" + st.env() + "'");
     if (!method_keys.count(st.method())) problems.push_back("statistics: no transfer method has key '" + st.method() + "'");
+    for (const auto& m : experiment.transfer_method()) {
+      if (m.key() == st.method() && m.supplementary()) {
+        problems.push_back("statistics: '" + st.method() + "' is a supplementary row, outside the tests' family");
+      }
+    }
     if (!(st.alpha() > 0 && st.alpha() < 1)) problems.push_back("statistics: alpha must be in (0, 1)");
     if (!(st.level() > 0 && st.level() < 1)) problems.push_back("statistics: level must be in (0, 1)");
   }

@@ -127,6 +127,26 @@ TEST(ExperimentTest, ABetaSweepChoosingKappaOnAReportedSeedOrByABadFactorIsNamed
   EXPECT_TRUE(mentions(problems, "beta_sweep: kappa_factor without a kappa_seed to choose on"));
 }
 
+TEST(ExperimentTest, ASupplementaryRowMayRunOnSomeEnvsButNotOnNoneNorBeTheTestedMethod) {
+  auto e = committed();
+  auto* row = e.add_transfer_method();
+  row->set_key("diayn-h128");
+  row->set_label("DIAYN (128/128)");
+  row->set_bonus(proto::BonusConfig::DIAYN);
+  row->set_supplementary(true);
+  auto* on = row->add_env();
+  on->set_env("n6s25");
+  on->set_kappa(0.1);
+  on->set_encoder("multiroom-n2s10-diayn-h128-orth");
+  EXPECT_TRUE(config::experiment_problems(e, kRoot).empty()) << "one env is enough for a supplementary row";
+  row->clear_env();
+  e.mutable_statistics()->set_method("diayn-h128");
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "transfer method 'diayn-h128' runs on no transfer env"));
+  EXPECT_TRUE(mentions(problems, "statistics: 'diayn-h128' is a supplementary row, outside the tests' family"));
+  EXPECT_EQ(problems.size(), 2u);
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

@@ -11,7 +11,8 @@ import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
-from experiments import beta_sweep, comparison, jobs, kappa_selection, option_seeds, pretraining, significance, transfer  # noqa: E402
+from experiments import (beta_sweep, comparison, jobs, kappa_selection, option_seeds, pretraining, significance,  # noqa: E402
+                         table1, transfer)
 from experiments.ablation import Ablation  # noqa: E402
 
 
@@ -234,6 +235,21 @@ class BetaSweepKappaOnValidation(unittest.TestCase):
             for seed in (11, 12):
                 self.finish(sweep, kappa, seed, [0.0 if kappa == 0.1 else 0.4])
         self.assertEqual(sweep.kappa("1e-3"), 0.3)
+
+
+class Table1Tests(unittest.TestCase):
+    def test_a_supplementary_row_is_tabulated_but_outside_the_tests_family(self):
+        from types import SimpleNamespace
+        spec = {"statistics": {"env": "n6s25", "method": "ref", "alpha": 0.05, "level": 0.95}}
+        t = SimpleNamespace(manifest=spec, labels={"ref": "Ref", "other": "Other", "extra": "Extra"},
+                            supplementary={"extra"})
+        rows = [{"env": "n6s25", "method": m, "seed": s, "cpu": "c", "best_validation_test_success": v,
+                 "validation_success_mean": v} for m, base in (("ref", 0.9), ("other", 0.5), ("extra", 0.7))
+                for s, v in ((1, base), (2, base + 0.02), (3, base - 0.01))]
+        text = "\n".join(table1.statistics_lines(t, rows, ["n6s25"], ["ref", "other", "extra"]))
+        self.assertIn("| Extra | 70.3 ± 0.9", text, "its cell has an interval")
+        self.assertIn("Holm's correction over the 1 pairs", text)
+        self.assertNotIn("| Extra | 90", text, "no test against it")
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ std::string to_json(proto::Experiment e) {
     e.mutable_beta_sweep()->set_seeds(e.beta_sweep().seeds());
   }
   for (auto& p : *e.mutable_pretraining()) p.set_heatmap_episodes(p.heatmap_episodes());
+  for (auto& m : *e.mutable_transfer_method()) m.set_supplementary(m.supplementary());
   if (e.has_ablation()) {
     auto& a = *e.mutable_ablation();
     a.set_env(a.env());

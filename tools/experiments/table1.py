@@ -117,7 +117,7 @@ def statistics_lines(transfer, rows, envs, order):
                      " | ".join(interval_cell(values(rows, e, m, "best_validation_test_success"), level) for e in envs)
                      + " |")
     lines.append("")
-    others = [m for m in order if m != ref]
+    others = [m for m in order if m != ref and m not in transfer.supplementary]
     for key, title in TESTED if env in envs else []:
         ref_xs = values(rows, env, ref, key)
         tests = []
@@ -322,7 +322,7 @@ def main(a):
     if not a.report_only:
         transfer.ensure_encoders(methods, envs)
         run_all([transfer.job(job_dir(root, e, m, s), e, m, s, a.scale, a.set)
-                 for e in envs for m in methods for s in seeds], a.jobs)
+                 for e in envs for m in methods if transfer.runs_on(m, e) for s in seeds], a.jobs)
     rows = collect(root, envs, methods, seeds)
     write_tables(transfer, rows, envs, methods, results, a.command)
     plot_curves(transfer, root, envs, methods, seeds, results)

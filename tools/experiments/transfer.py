@@ -77,6 +77,8 @@ class Transfer:
         self.encoders = {t["key"]: {o["env"]: o["encoder"] for o in t["env"]}
                          for t in m.get("transfer_method", []) if all("encoder" in o for o in t["env"])}
         self.labels = {t["key"]: t["label"] for t in m.get("transfer_method", [])}
+        # Rows beside the paper's methods: on their own envs only, outside the tests.
+        self.supplementary = {t["key"] for t in m.get("transfer_method", []) if t["supplementary"]}
         # The paper's Table 1 (success %), where it has a figure.
         self.paper = {t["key"]: {o["env"]: o["paper_success_percent"] for o in t["env"] if "paper_success_percent" in o}
                       for t in m.get("transfer_method", [])}
@@ -91,9 +93,14 @@ class Transfer:
             if t not in self.methods:
                 raise StudyError(f"unknown method {t} (use {', '.join(self.methods)})")
 
+    def runs_on(self, method, env):
+        """Whether a cell exists: every method has every env but a supplementary row."""
+        return env in self.methods[method][1]
+
     def ensure_encoders(self, methods, envs):
         """Pretrains the encoders these cells need that are missing."""
-        self.pretraining.ensure(sorted({self.encoders[t][e] for t in methods if t in self.encoders for e in envs}))
+        self.pretraining.ensure(sorted({self.encoders[t][e] for t in methods if t in self.encoders for e in envs
+                                        if e in self.encoders[t]}))
 
     def steps(self, env, scale):
         return max(1, int(self.envs[env][1] * scale))

@@ -321,6 +321,16 @@ std::vector<std::string> experiment_problems(const proto::Experiment& experiment
       }
     }
   }
+  std::set<int> tuning_seeds;
+  for (const auto& k : experiment.kappa_selection()) tuning_seeds.insert(k.seed().begin(), k.seed().end());
+  tuning_seeds.insert(experiment.beta_sweep().kappa_seed().begin(), experiment.beta_sweep().kappa_seed().end());
+  std::set<int> confirmatory;
+  for (const int s : experiment.confirmatory_seed()) {
+    const std::string who = "confirmatory_seed " + std::to_string(s);
+    if (!confirmatory.insert(s).second) problems.push_back(who + " is listed twice");
+    if (s >= 1 && s <= experiment.seeds()) problems.push_back(who + " is an exploratory seed (1.." + std::to_string(experiment.seeds()) + ")");
+    if (tuning_seeds.count(s)) problems.push_back(who + " is a tuning seed of a kappa selection or the beta sweep");
+  }
   std::set<std::string> earlier_table_names;
   for (const auto& t : experiment.earlier_table1()) {
     const std::string who = "earlier_table1 '" + t.name() + "'";

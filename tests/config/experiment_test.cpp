@@ -147,6 +147,19 @@ TEST(ExperimentTest, ASupplementaryRowMayRunOnSomeEnvsButNotOnNoneNorBeTheTested
   EXPECT_EQ(problems.size(), 2u);
 }
 
+TEST(ExperimentTest, AConfirmatorySeedThatWasExploredOrTunedOnIsNamed) {
+  auto e = committed();
+  ASSERT_EQ(e.confirmatory_seed_size(), 10);
+  e.add_confirmatory_seed(3);
+  e.add_confirmatory_seed(11);
+  e.add_confirmatory_seed(e.confirmatory_seed(0));
+  const auto problems = config::experiment_problems(e, kRoot);
+  EXPECT_TRUE(mentions(problems, "confirmatory_seed 3 is an exploratory seed (1..10)"));
+  EXPECT_TRUE(mentions(problems, "confirmatory_seed 11 is a tuning seed of a kappa selection or the beta sweep"));
+  EXPECT_TRUE(mentions(problems, "confirmatory_seed 201 is listed twice"));
+  EXPECT_EQ(problems.size(), 3u) << "the committed seeds are sound";
+}
+
 TEST(ExperimentTest, ABadOverrideOrConfigPathIsNamed) {
   auto e = committed();
   e.mutable_pretraining(0)->add_set("method.options.no_such_field=1");

@@ -5,6 +5,7 @@ comparison's summary of a learning curve, Table 1's fixed statistics (t
 intervals, Welch, Holm), a transfer job's record of its resumes, which
 kept runs the pretraining report draws and the beta sweep's kappa chosen on
 validation."""
+import math
 import os
 import sys
 import tempfile
@@ -250,6 +251,29 @@ class Table1Tests(unittest.TestCase):
         self.assertIn("| Extra | 70.3 ± 0.9", text, "its cell has an interval")
         self.assertIn("Holm's correction over the 1 pairs", text)
         self.assertNotIn("| Extra | 90", text, "no test against it")
+
+    def test_the_confirmatory_part_comes_first_and_each_row_says_its_part(self):
+        from types import SimpleNamespace
+        t = SimpleNamespace(manifest={}, labels={"count": "count-based"}, supplementary=set(), paper={})
+        def row(seed, success):
+            return {"env": "n3s4", "method": "count", "seed": seed, "env_steps": 1, "final_test_success": success,
+                    "final_test_return": 0, "best_validation_version": 1, "best_validation_test_success": success,
+                    "best_validation_test_return": 0, "final_test_rooms_reached": 3,
+                    "running_best_validation_success": success, "validations_after_solving": 0,
+                    "dips_after_solving": 0, "learner_elapsed_s": 1, "wall_s": 2.0, "cpu": "c", "best_rule": "r",
+                    "validation_success_mean": success, "commit": "abc", "resumes": "none",
+                    "held_out_test_success": math.nan, "freeze_commit": ""}
+        results = tempfile.mkdtemp()
+        table1.write_tables(t, [("Confirmatory: seeds 201-202", "after the freeze", [row(201, 0.5), row(202, 0.7)]),
+                                ("Exploratory: seeds 1-2", "tuned on", [row(1, 1.0), row(2, 1.0)])],
+                            ["n3s4"], ["count"], results, "cmd")
+        with open(os.path.join(results, "table1.md")) as f:
+            md = f.read()
+        self.assertLess(md.index("## Confirmatory"), md.index("## Exploratory"))
+        self.assertIn("| count-based | 60.0 ± 10.0 (n=2) [n/a] |", md.split("## Exploratory")[0])
+        with open(os.path.join(results, "table1.csv")) as f:
+            self.assertEqual([line.rsplit(",", 1)[1].strip() for line in f][1:],
+                             ["Confirmatory: seeds 201-202"] * 2 + ["Exploratory: seeds 1-2"] * 2)
 
 
 if __name__ == "__main__":

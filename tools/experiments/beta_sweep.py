@@ -241,7 +241,7 @@ def write(sweep, root, betas, seeds, overrides, results, command):
 
 
 def add_arguments(p):
-    table1.add_arguments(p)
+    table1.add_arguments(p, confirmatory=False)
     p.add_argument("--betas", default=None,
                    help="comma-separated betas to run (default: the manifest's beta_sweep.beta); the report has "
                         "every beta and seed that has finished jobs or was in the last report")

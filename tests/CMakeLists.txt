@@ -131,7 +131,7 @@ add_test(NAME runners.beta_sweep_report_keeps_every_finished_beta
     --seeds 1 --results "${CMAKE_CURRENT_BINARY_DIR}/beta_sweep_report")
 set_tests_properties(runners.beta_sweep_report_keeps_every_finished_beta PROPERTIES
   ENVIRONMENT "IRVIC_BIN=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  PASS_REGULAR_EXPRESSION "betas 0, 1e-6, 1e-5, 1e-4, 1e-3, seeds 1-3")
+  PASS_REGULAR_EXPRESSION "betas 0, 1e-6, 1e-5, 1e-4, 1e-3, 1e-1, seeds 1-3")
 add_test(NAME runners.ablation_report_from_the_archived_jobs
   COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/run_experiment.py" ablation --env n6s25 --method count
     --report-only --results "${CMAKE_CURRENT_BINARY_DIR}/ablation_report")

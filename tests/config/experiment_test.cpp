@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -38,7 +39,10 @@ TEST(ExperimentTest, TheCommittedManifestIsSound) {
   const auto problems = config::experiment_problems(e, kRoot);
   for (const auto& p : problems) ADD_FAILURE() << p;
   EXPECT_EQ(e.transfer_env_size(), 3);
-  EXPECT_EQ(e.transfer_method_size(), 7);
+  EXPECT_EQ(e.transfer_method_size(), 8);
+  EXPECT_EQ(std::count_if(e.transfer_method().begin(), e.transfer_method().end(),
+                          [](const proto::TransferMethod& m) { return m.supplementary(); }),
+            1) << "the paper's 7 methods and the DIAYN row at IR-VIC's encoder sizes";
   EXPECT_EQ(e.seeds(), 10);
 }
 
@@ -130,7 +134,7 @@ TEST(ExperimentTest, ABetaSweepChoosingKappaOnAReportedSeedOrByABadFactorIsNamed
 TEST(ExperimentTest, ASupplementaryRowMayRunOnSomeEnvsButNotOnNoneNorBeTheTestedMethod) {
   auto e = committed();
   auto* row = e.add_transfer_method();
-  row->set_key("diayn-h128");
+  row->set_key("diayn-other");
   row->set_label("DIAYN (128/128)");
   row->set_bonus(proto::BonusConfig::DIAYN);
   row->set_supplementary(true);
@@ -140,10 +144,10 @@ TEST(ExperimentTest, ASupplementaryRowMayRunOnSomeEnvsButNotOnNoneNorBeTheTested
   on->set_encoder("multiroom-n2s10-diayn-h128-orth");
   EXPECT_TRUE(config::experiment_problems(e, kRoot).empty()) << "one env is enough for a supplementary row";
   row->clear_env();
-  e.mutable_statistics()->set_method("diayn-h128");
+  e.mutable_statistics()->set_method("diayn-other");
   const auto problems = config::experiment_problems(e, kRoot);
-  EXPECT_TRUE(mentions(problems, "transfer method 'diayn-h128' runs on no transfer env"));
-  EXPECT_TRUE(mentions(problems, "statistics: 'diayn-h128' is a supplementary row, outside the tests' family"));
+  EXPECT_TRUE(mentions(problems, "transfer method 'diayn-other' runs on no transfer env"));
+  EXPECT_TRUE(mentions(problems, "statistics: 'diayn-other' is a supplementary row, outside the tests' family"));
   EXPECT_EQ(problems.size(), 2u);
 }
 

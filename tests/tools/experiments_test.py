@@ -275,6 +275,13 @@ class Table1Tests(unittest.TestCase):
             self.assertEqual([line.rsplit(",", 1)[1].strip() for line in f][1:],
                              ["Confirmatory: seeds 201-202"] * 2 + ["Exploratory: seeds 1-2"] * 2)
 
+    def test_a_confirmatory_run_goes_on_only_under_the_freeze_it_started_under(self):
+        rows = [{"freeze_commit": "a" * 40}, {"freeze_commit": ""}]
+        table1.check_one_freeze(rows, "a" * 40)
+        table1.check_one_freeze([], "b" * 40)
+        with self.assertRaisesRegex(Exception, "started under the manifest of aaaaaaaaaa"):
+            table1.check_one_freeze(rows, "b" * 40)
+
 
 if __name__ == "__main__":
     unittest.main()

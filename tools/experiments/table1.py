@@ -9,7 +9,7 @@ import subprocess
 
 from experiments import jobs, significance
 from experiments.common import StudyError, at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
-from experiments.transfer import Transfer, job_dir
+from experiments.transfer import Transfer, freeze_commit, job_dir
 
 # The rows' order in the tables.
 ORDER = ["infobot", "count", "diayn", "random", "heuristic", "irvic", "none"]
@@ -348,6 +348,8 @@ def main(a):
     if a.confirmatory and not confirmatory:
         raise StudyError(f"{transfer.manifest_path} has no confirmatory_seed")
     seeds = confirmatory if a.confirmatory else parse_seeds(a.seeds, transfer.seeds)
+    if a.confirmatory and not a.report_only:
+        check_one_freeze(collect(root, envs, methods, seeds), freeze_commit(transfer.manifest_path))
     if not a.report_only:
         transfer.ensure_encoders(methods, envs)
         run_all([transfer.job(job_dir(root, e, m, s), e, m, s, a.scale, a.set)
@@ -371,6 +373,17 @@ def main(a):
 EXPLORATORY = ("The table the choices were made on: kappas, the entropy loss, the encoders and the authors' "
                "settings were picked partly on these seeds' test numbers (results/log.md), so it is not evidence "
                "for them.")
+
+
+def check_one_freeze(rows, commit):
+    """Refuses to go on with a confirmatory run whose finished jobs were scored
+    under another freeze: the manifest changed after the run started, so its
+    cells would mix manifests and held-out layouts."""
+    others = sorted({r["freeze_commit"] for r in rows if r["freeze_commit"] and r["freeze_commit"] != commit})
+    if others:
+        raise StudyError(f"the confirmatory run started under the manifest of {', '.join(c[:10] for c in others)} "
+                         f"but it was last changed in {commit[:10]}: go on from a checkout of that commit's "
+                         "manifest (git worktree add), or start a new round on new seeds")
 
 
 def confirmatory_text(rows):

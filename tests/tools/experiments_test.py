@@ -283,5 +283,25 @@ class Table1Tests(unittest.TestCase):
             table1.check_one_freeze(rows, "b" * 40)
 
 
+class TransferJobTests(unittest.TestCase):
+    def test_a_job_chosen_on_validation_keeps_no_parameters_and_scores_no_held_out_layouts(self):
+        t = object.__new__(transfer.Transfer)
+        t.manifest_path = "uncommitted.pbtxt"  # a held-out score would need it committed
+        t.envs = {"n6s25": ("configs/transfer/multiroom_n6s25.pbtxt", 100, 10)}
+        t.held_out, t.test_curve = {"n6s25": 256}, {"n6s25": True}
+        t.methods, t.encoders = {"count": ("COUNT", {"n6s25": 0.1})}, {}
+        launched = []
+        real_launch = transfer.jobs.launch
+        transfer.jobs.launch = lambda d, command: launched.append(command) or (d, "ran", 0.0)
+        try:
+            _, run = t.job(tempfile.mkdtemp(), "n6s25", "count", 11, 1.0, [], scored=False)
+            run()
+        finally:
+            transfer.jobs.launch = real_launch
+        self.assertNotIn("evaluation.keep_validated_parameters=true", launched[0])
+        with self.assertRaisesRegex(Exception, "uncommitted.pbtxt"):
+            t.job(tempfile.mkdtemp(), "n6s25", "count", 11, 1.0, [])  # scored: needs the freeze commit
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -224,7 +224,7 @@ def main(a):
                     with open(os.path.join(d, "sets.txt"), "w") as f:
                         f.write(" ".join(a.set + ([f"encoder={a.encoder}"] if a.encoder else [])) + "\n")
         run_all([transfer.job(job(root, env, method, rn, s), env, method, s, 1.0,
-                              ablation.settings(env, described[r][1]) + a.set, a.encoder)
+                              ablation.settings(env, described[r][1]) + a.set, a.encoder, scored=False)
                  for r, rn in zip(names, run_names) for s in seeds], a.jobs)
     found = jobs.entries(os.path.join(root, env, method))
     order = list(described)

@@ -269,7 +269,7 @@ def main(a):
         transfer.pretraining.ensure([sweep.encoder(b) for b in betas])
         if a.kappa == "validated":
             run_all([transfer.job(sweep.selection_dir(root, b, k, s), sweep.env, sweep.method, s, a.scale,
-                                  a.set + [f"method.goal.bonus.kappa={k}"], sweep.encoder(b))
+                                  a.set + [f"method.goal.bonus.kappa={k}"], sweep.encoder(b), scored=False)
                      for b in betas for k in sweep.candidates(b) for s in sweep.spec["kappa_seed"]], a.jobs)
         run_all([transfer.job(sweep.run_dir(root, b, s, a.set), sweep.env, sweep.method, s, a.scale,
                               a.set + [f"method.goal.bonus.kappa={sweep.kappa(b)}"], sweep.encoder(b))

@@ -105,6 +105,6 @@ def main(a):
             if encoder:
                 transfer.pretraining.ensure([encoder])
             run_all([transfer.job(job_dir(study, k, s), study["env"], study["method"], s, a.scale,
-                                  a.set + [f"method.goal.bonus.kappa={k}"], encoder)
+                                  a.set + [f"method.goal.bonus.kappa={k}"], encoder, scored=False)
                      for k in study["kappa"] for s in study["seed"]], a.jobs)
         report(study, results)

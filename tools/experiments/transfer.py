@@ -105,20 +105,22 @@ class Transfer:
     def steps(self, env, scale):
         return max(1, int(self.envs[env][1] * scale))
 
-    def job(self, d, env, method, seed, scale, overrides, encoder=None):
-        """(env steps, the job in run dir d) for experiments.common.run_all."""
+    def job(self, d, env, method, seed, scale, overrides, encoder=None, scored=True):
+        """(env steps, the job in run dir d) for experiments.common.run_all;
+        scored=False leaves out the env's held-out and test-curve scores (a
+        job chosen on validation only)."""
         config, budget, interval = self.envs[env]
         kind, kappas = self.methods[method]
         sets = [f"seed={seed}", f"name=transfer-{env}-{method}-seed{seed}",
                 f"method.goal.bonus.kind={kind}", f"method.goal.bonus.kappa={kappas[env]}",
                 f"runtime.total_env_steps={self.steps(env, scale)}",
                 f"evaluation.interval_env_steps={max(1, int(interval * scale))}"]
-        if self.test_curve.get(env):
+        if scored and self.test_curve.get(env):
             sets.append("evaluation.keep_validated_parameters=true")
         sets += overrides
         encoder = encoder or self.encoders.get(method, {}).get(env)
         # Before any training: a held-out score needs the manifest committed.
-        count = self.held_out.get(env, 0)
+        count = self.held_out.get(env, 0) if scored else 0
         commit = freeze_commit(self.manifest_path) if count else None
 
         def run():

@@ -275,6 +275,11 @@ class Table1Tests(unittest.TestCase):
             self.assertEqual([line.rsplit(",", 1)[1].strip() for line in f][1:],
                              ["Confirmatory: seeds 201-202"] * 2 + ["Exploratory: seeds 1-2"] * 2)
 
+    def test_a_cells_interval_stays_within_what_a_rate_can_be(self):
+        self.assertEqual(table1.interval_cell([100.0, 100.0, 60.0], 0.95), "86.7 ± 13.3 [29.3, 100.0] (n=3)")
+        self.assertEqual(table1.interval_cell([0.0, 0.0, 3.0], 0.95), "1.0 ± 1.0 [0.0, 5.3] (n=3)")
+        self.assertEqual(table1.interval_cell([100.0] * 4, 0.95), "100.0 on all 4 seeds")
+
     def test_a_confirmatory_run_goes_on_only_under_the_freeze_it_started_under(self):
         rows = [{"freeze_commit": "a" * 40}, {"freeze_commit": ""}]
         table1.check_one_freeze(rows, "a" * 40)

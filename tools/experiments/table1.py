@@ -90,13 +90,14 @@ def values(rows, env, method, key, scale=100.0):
 
 
 def interval_cell(xs, level):
-    """A cell as mean ± s.e. [interval]; all seeds equal: the value, not an interval."""
+    """A success cell (%) as mean ± s.e. [interval cut at 0 and 100, where a
+    rate can be]; all seeds equal: the value, not an interval."""
     if not xs:
         return "not run"
     if len(set(xs)) == 1:
         return f"{xs[0]:.1f} on all {len(xs)} seeds"
     m, se, low, high = significance.mean_interval(xs, level)
-    return f"{m:.1f} ± {se:.1f} [{low:.1f}, {high:.1f}] (n={len(xs)})"
+    return f"{m:.1f} ± {se:.1f} [{max(low, 0.0):.1f}, {min(high, 100.0):.1f}] (n={len(xs)})"
 
 
 # The metrics Table 1's tests compare (TransferStatistics in proto/irvic/experiment.proto).
@@ -112,7 +113,8 @@ def statistics_lines(transfer, rows, envs, order, heading="##"):
         return []
     level, alpha, env, ref = float(spec["level"]), float(spec["alpha"]), spec["env"], spec["method"]
     lines = [f"{heading} Intervals and tests (fixed in configs/experiments/paper.pbtxt before the confirmatory run)", "",
-             f"Best-by-validation test success (%) per cell: mean ± standard error [Student-t {level:.0%} interval].",
+             f"Best-by-validation test success (%) per cell: mean ± standard error [Student-t {level:.0%} interval, "
+             "cut at 0 and 100].",
              "", "| method | " + " | ".join(f"MR-{e.upper()}" for e in envs) + " |", "|---|" + "---|" * len(envs)]
     for m in order:
         lines.append(f"| {transfer.labels[m]} | " +

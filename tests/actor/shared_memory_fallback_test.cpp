@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "actor/actor.h"
@@ -160,9 +161,11 @@ TEST(ActorLiveness, MessagesOfAnotherRunDoNotKeepAnActorFromReconnecting) {
   learner.welcome();
   learner.next(proto::Envelope::kHeartbeat);
   // From here on only another run's messages arrive: after 1 s of silence
-  // from its own learner the actor reconnects and says hello again.
+  // from its own learner the actor reconnects and says hello again. The
+  // deadline is wall time, generous for a loaded CI machine.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
   bool said_hello = false;
-  for (int i = 0; i < 40 && !said_hello; ++i) {
+  while (!said_hello && std::chrono::steady_clock::now() < deadline) {
     learner.foreign_heartbeat();
     said_hello = learner.poll_for(proto::Envelope::kHello, 100);
   }

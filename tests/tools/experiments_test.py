@@ -288,6 +288,23 @@ class Table1Tests(unittest.TestCase):
             table1.check_one_freeze(rows, "b" * 40)
 
 
+class ArchiveTests(unittest.TestCase):
+    def test_the_done_marker_is_archived_last(self):
+        copied = []
+        real_copy, real_archive_dir = jobs.shutil.copyfile, jobs.archive_dir
+        jobs.shutil.copyfile = lambda src, dst: copied.append(os.path.basename(dst))
+        jobs.archive_dir = lambda d: tempfile.mkdtemp()
+        d = tempfile.mkdtemp()
+        for name in ("done", "wall_s", "cpu"):
+            open(jobs.rundir.path(d, name), "w").close()
+        try:
+            jobs.archive(d, ("done", "wall_s", "cpu"))
+        finally:
+            jobs.shutil.copyfile, jobs.archive_dir = real_copy, real_archive_dir
+        self.assertEqual(copied[-1], os.path.basename(jobs.rundir.path(d, "done")))
+        self.assertEqual(len(copied), 3)
+
+
 class TransferJobTests(unittest.TestCase):
     def test_a_job_chosen_on_validation_keeps_no_parameters_and_scores_no_held_out_layouts(self):
         t = object.__new__(transfer.Transfer)

@@ -39,7 +39,8 @@ def archive(d, files=ARCHIVED_FILES):
     if not a:
         return
     os.makedirs(a, exist_ok=True)
-    for name in files:
+    # "done" last: an archive that has it is complete, even after a kill mid-copy.
+    for name in sorted(files, key=lambda n: n == "done"):
         if name == "metrics_jsonl_xz":  # the metrics, compressed
             keep_metrics_compressed(d, a)
         elif rundir.exists(d, name):

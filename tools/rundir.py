@@ -44,7 +44,8 @@ FILES = {
     "launch_log": "launch.log",     # the study runners' log of deploy/launch.sh
     "soak_launch_log": "soak-launch.log",    # tools/soak/soak.py's
     "churn_launch_log": "churn-launch.log",  # tools/soak/churn.py's
-    "wall_s": "wall_s",  # the study runners' wall time of a job
+    "wall_s": "wall_s",  # the study runners' wall time of a job (every segment of a resumed one)
+    "wall_so_far_s": "wall_so_far_s",  # the same while it runs, so a killed segment's time is kept
     "cpu": "cpu",        # the CPU model a job or encoder ran on
     "commit": "commit",  # the code's commit a job ran ("+changes": with uncommitted changes)
     "final_test_rooms_reached": "final_test_rooms_reached",  # the table1 study's cache for older jobs

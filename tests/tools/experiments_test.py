@@ -305,6 +305,22 @@ class ArchiveTests(unittest.TestCase):
         self.assertEqual(len(copied), 3)
 
 
+class WallTimeTests(unittest.TestCase):
+    def test_a_resumed_jobs_wall_time_adds_the_killed_segments(self):
+        d = tempfile.mkdtemp()
+        with open(jobs.rundir.path(d, "wall_so_far_s"), "w") as f:
+            f.write("100.0\n")  # a segment killed after 100 s
+        wall = jobs.run_timed(d, ["sleep", "0.3"], every_s=0.1)
+        self.assertGreaterEqual(wall, 100.3)
+        self.assertLess(wall, 110)
+        with open(jobs.rundir.path(d, "wall_so_far_s")) as f:
+            self.assertAlmostEqual(float(f.read()), wall, places=1)
+
+    def test_a_failed_command_is_an_error_naming_its_log(self):
+        with self.assertRaisesRegex(Exception, "exit 3.*launch.log"):
+            jobs.run_timed(tempfile.mkdtemp(), ["sh", "-c", "exit 3"])
+
+
 class TransferJobTests(unittest.TestCase):
     def test_a_job_chosen_on_validation_keeps_no_parameters_and_scores_no_held_out_layouts(self):
         t = object.__new__(transfer.Transfer)

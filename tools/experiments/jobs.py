@@ -101,7 +101,8 @@ def resumes(d):
 
 
 def wall_s(d):
-    """A finished job's wall time (s), nan when not recorded."""
+    """A finished job's wall time (s) over all its segments (jobs resumed before
+    2026-12-25: the last one's), nan when not recorded."""
     if not rundir.exists(d, "wall_s"):
         return math.nan
     with open(rundir.path(d, "wall_s")) as f:
@@ -130,17 +131,40 @@ def launch(d, command, files=ARCHIVED_FILES):
     os.makedirs(d, exist_ok=True)
     record(d, "cpu", cpu_model())
     record(d, "commit", code_commit())
-    start = time.time()
-    with open(rundir.path(d, "launch_log"), "a") as log:
-        rc = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT).returncode
-    wall = time.time() - start
-    if rc != 0 or not rundir.finished(d):
-        raise StudyError(f"{d} failed (exit {rc}); see {rundir.path(d, 'launch_log')} and "
-                         f"{rundir.path(d, 'learner_log')}")
+    wall = run_timed(d, command)
+    if not rundir.finished(d):
+        raise StudyError(f"{d} failed; see {rundir.path(d, 'launch_log')} and {rundir.path(d, 'learner_log')}")
     with open(rundir.path(d, "wall_s"), "w") as f:
         f.write(f"{wall:.1f}\n")
     archive(d, files)
     return d, "ran", wall
+
+
+def run_timed(d, command, every_s=30):
+    """Runs a job's command (output to its launch.log); returns its wall time
+    over every segment: a segment killed before the end (a session's end) left
+    its time in wall_so_far_s, which the next one goes on from."""
+    before = 0.0
+    if rundir.exists(d, "wall_so_far_s"):
+        with open(rundir.path(d, "wall_so_far_s")) as f:
+            before = float(f.read())
+    start = time.time()
+    with open(rundir.path(d, "launch_log"), "a") as log:
+        proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
+        while True:
+            try:
+                rc = proc.wait(timeout=every_s)
+                break
+            except subprocess.TimeoutExpired:
+                with open(rundir.path(d, "wall_so_far_s"), "w") as f:
+                    f.write(f"{before + time.time() - start:.1f}\n")
+    wall = before + time.time() - start
+    with open(rundir.path(d, "wall_so_far_s"), "w") as f:
+        f.write(f"{wall:.1f}\n")
+    if rc != 0:
+        raise StudyError(f"{d} failed (exit {rc}); see {rundir.path(d, 'launch_log')} and "
+                         f"{rundir.path(d, 'learner_log')}")
+    return wall
 
 
 def launch_command(config, run_dir, sets, actors=2):

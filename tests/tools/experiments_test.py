@@ -321,6 +321,19 @@ class WallTimeTests(unittest.TestCase):
             jobs.run_timed(tempfile.mkdtemp(), ["sh", "-c", "exit 3"])
 
 
+class RunAllTests(unittest.TestCase):
+    def test_a_failed_job_lets_the_others_finish_then_fails_the_study(self):
+        from experiments.common import StudyError, run_all
+        ran = []
+        def ok(name):
+            return lambda: ran.append(name) or (tempfile.mkdtemp(), "ran", 1.0)
+        def broken():
+            raise StudyError("runs/x failed (exit 1)")
+        with self.assertRaisesRegex(StudyError, r"1 of 3 jobs failed .*\n  runs/x failed"):
+            run_all([(10, ok("a")), (10, broken), (10, ok("b"))], 1)
+        self.assertEqual(sorted(ran), ["a", "b"])
+
+
 class TransferJobTests(unittest.TestCase):
     def test_a_job_chosen_on_validation_keeps_no_parameters_and_scores_no_held_out_layouts(self):
         t = object.__new__(transfer.Transfer)

@@ -152,20 +152,31 @@ def run_all(jobs, parallel):
     """Runs jobs, `parallel` at a time. A job is (env_steps, callable returning
     (run dir, "ran" or "done before", wall s)). Prints each as it finishes with
     the study's ETA (the env steps left at the rate the jobs ran so far) and
-    the cores' utilization since the start (all processes on the machine)."""
+    the cores' utilization since the start (all processes on the machine).
+    A job that fails is said at once and the others go on; the study then
+    ends with an error listing the failures."""
     started, cpu_at_start = time.time(), _cpu_times()
     left = sum(steps for steps, _ in jobs)
     ran_steps = 0
+    failures = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, parallel)) as pool:
         futures = {pool.submit(run): steps for steps, run in jobs}
         for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            d, what, wall = fut.result()
             steps = futures[fut]
             left -= steps
+            try:
+                d, what, wall = fut.result()
+            except StudyError as e:
+                failures.append(str(e))
+                print(f"[{i}/{len(jobs)}] FAILED: {e}", flush=True)
+                continue
             ran_steps += steps if what == "ran" else 0
             elapsed = time.time() - started
             eta = f", ETA {left * elapsed / ran_steps / 60:.0f} min" if ran_steps and left else ""
             print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else "") +
                   f"; cores {100 * _utilization(cpu_at_start):.0f}% busy{eta}", flush=True)
+    if failures:
+        raise StudyError(f"{len(failures)} of {len(jobs)} jobs failed (the others finished; rerunning the study "
+                         "reruns only these):\n  " + "\n  ".join(failures))
     print(f"all jobs finished in {(time.time() - started) / 60:.1f} min, the {os.cpu_count()} cores "
           f"{100 * _utilization(cpu_at_start):.0f}% busy")

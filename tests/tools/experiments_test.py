@@ -334,6 +334,18 @@ class RunAllTests(unittest.TestCase):
         self.assertEqual(sorted(ran), ["a", "b"])
 
 
+class EtaTests(unittest.TestCase):
+    def test_a_budget_that_ran_takes_its_own_time_an_unseen_one_goes_by_steps(self):
+        from experiments.common import eta_seconds
+        walls = {500: [30.0, 34.0]}
+        self.assertEqual(eta_seconds([500, 500], walls, 2), 32.0)
+        self.assertEqual(eta_seconds([10000], walls, 2), 10000 * 64.0 / 1000)  # one job left: alone
+        walls[10000] = [290.0]
+        self.assertEqual(eta_seconds([10000, 10000, 500], walls, 2), (290.0 * 2 + 32.0) / 2)
+        self.assertIsNone(eta_seconds([], walls, 2))
+        self.assertIsNone(eta_seconds([500], {}, 2))
+
+
 class TransferJobTests(unittest.TestCase):
     def test_a_job_chosen_on_validation_keeps_no_parameters_and_scores_no_held_out_layouts(self):
         t = object.__new__(transfer.Transfer)

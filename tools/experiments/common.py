@@ -7,6 +7,7 @@ import lzma
 import math
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import time
@@ -148,31 +149,45 @@ def _utilization(since):
     return (busy - since[0]) / max(1, total - since[1])
 
 
+def eta_seconds(left, walls, parallel):
+    """Seconds until jobs of the env-step budgets `left` are done, `parallel`
+    at a time: each takes the mean wall time of the finished jobs of its
+    budget (by env steps from all of them when none of its budget has run);
+    None when nothing ran or nothing is left."""
+    ran = [w for ws in walls.values() for w in ws]
+    if not left or not ran:
+        return None
+    per_step_s = sum(ran) / sum(steps * len(ws) for steps, ws in walls.items())
+    total_s = sum(statistics.fmean(walls[s]) if s in walls else s * per_step_s for s in left)
+    return total_s / max(1, min(parallel, len(left)))
+
+
 def run_all(jobs, parallel):
     """Runs jobs, `parallel` at a time. A job is (env_steps, callable returning
     (run dir, "ran" or "done before", wall s)). Prints each as it finishes with
-    the study's ETA (the env steps left at the rate the jobs ran so far) and
+    the study's ETA (eta_seconds) and
     the cores' utilization since the start (all processes on the machine).
     A job that fails is said at once and the others go on; the study then
     ends with an error listing the failures."""
     started, cpu_at_start = time.time(), _cpu_times()
-    left = sum(steps for steps, _ in jobs)
-    ran_steps = 0
+    left = [steps for steps, _ in jobs]
+    walls = {}  # env steps -> wall times of the jobs of that budget that ran
     failures = []
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, parallel)) as pool:
         futures = {pool.submit(run): steps for steps, run in jobs}
         for i, fut in enumerate(concurrent.futures.as_completed(futures), 1):
             steps = futures[fut]
-            left -= steps
+            left.remove(steps)
             try:
                 d, what, wall = fut.result()
             except StudyError as e:
                 failures.append(str(e))
                 print(f"[{i}/{len(jobs)}] FAILED: {e}", flush=True)
                 continue
-            ran_steps += steps if what == "ran" else 0
-            elapsed = time.time() - started
-            eta = f", ETA {left * elapsed / ran_steps / 60:.0f} min" if ran_steps and left else ""
+            if what == "ran":
+                walls.setdefault(steps, []).append(wall)
+            eta_s = eta_seconds(left, walls, parallel)
+            eta = f", ETA {eta_s / 60:.0f} min" if eta_s is not None else ""
             print(f"[{i}/{len(jobs)}] {os.path.relpath(d, ROOT)}: {what}" + (f" in {wall:.0f} s" if wall else "") +
                   f"; cores {100 * _utilization(cpu_at_start):.0f}% busy{eta}", flush=True)
     if failures:

@@ -5,6 +5,7 @@ comparison's summary of a learning curve, Table 1's fixed statistics (t
 intervals, Welch, Holm), a transfer job's record of its resumes, which
 kept runs the pretraining report draws and the beta sweep's kappa chosen on
 validation."""
+import json
 import math
 import os
 import sys
@@ -281,11 +282,23 @@ class Table1Tests(unittest.TestCase):
         self.assertEqual(table1.interval_cell([100.0] * 4, 0.95), "100.0 on all 4 seeds")
 
     def test_a_confirmatory_run_goes_on_only_under_the_freeze_it_started_under(self):
-        rows = [{"freeze_commit": "a" * 40}, {"freeze_commit": ""}]
+        rows = ["a" * 40, ""]
         table1.check_one_freeze(rows, "a" * 40)
         table1.check_one_freeze([], "b" * 40)
         with self.assertRaisesRegex(Exception, "started under the manifest of aaaaaaaaaa"):
             table1.check_one_freeze(rows, "b" * 40)
+
+
+    def test_the_freezes_are_read_from_finished_jobs_held_out_scores_only(self):
+        root = tempfile.mkdtemp()
+        for seed, freeze, done in ((201, "a" * 40, True), (202, "b" * 40, False)):
+            d = table1.job_dir(root, "n6s25", "irvic", seed)
+            os.makedirs(d)
+            with open(jobs.rundir.path(d, "held_out_json"), "w") as f:
+                json.dump({"success_rate": 0.9, "freeze_commit": freeze}, f)
+            if done:
+                open(jobs.rundir.path(d, "done"), "w").close()
+        self.assertEqual(table1.scored_freezes(root, ["n6s25"], ["irvic"], [201, 202, 203]), ["a" * 40])
 
 
 class ArchiveTests(unittest.TestCase):

@@ -149,6 +149,13 @@ def run_timed(d, command, every_s=30):
         with open(rundir.path(d, "wall_so_far_s")) as f:
             before = float(f.read())
     start = time.time()
+
+    def keep_wall_so_far():
+        wall = before + time.time() - start
+        with open(rundir.path(d, "wall_so_far_s"), "w") as f:
+            f.write(f"{wall:.1f}\n")
+        return wall
+
     with open(rundir.path(d, "launch_log"), "a") as log:
         proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, cwd=ROOT)
         while True:
@@ -156,11 +163,8 @@ def run_timed(d, command, every_s=30):
                 rc = proc.wait(timeout=every_s)
                 break
             except subprocess.TimeoutExpired:
-                with open(rundir.path(d, "wall_so_far_s"), "w") as f:
-                    f.write(f"{before + time.time() - start:.1f}\n")
-    wall = before + time.time() - start
-    with open(rundir.path(d, "wall_so_far_s"), "w") as f:
-        f.write(f"{wall:.1f}\n")
+                keep_wall_so_far()
+    wall = keep_wall_so_far()
     if rc != 0:
         raise StudyError(f"{d} failed (exit {rc}); see {rundir.path(d, 'launch_log')} and "
                          f"{rundir.path(d, 'learner_log')}")

@@ -351,7 +351,7 @@ def main(a):
         raise StudyError(f"{transfer.manifest_path} has no confirmatory_seed")
     seeds = confirmatory if a.confirmatory else parse_seeds(a.seeds, transfer.seeds)
     if a.confirmatory and not a.report_only:
-        check_one_freeze(collect(root, envs, methods, seeds), freeze_commit(transfer.manifest_path))
+        check_one_freeze(scored_freezes(root, envs, methods, seeds), freeze_commit(transfer.manifest_path))
     if not a.report_only:
         transfer.ensure_encoders(methods, envs)
         run_all([transfer.job(job_dir(root, e, m, s), e, m, s, a.scale, a.set)
@@ -377,11 +377,17 @@ EXPLORATORY = ("The table the choices were made on: kappas, the entropy loss, th
                "for them.")
 
 
-def check_one_freeze(rows, commit):
+def scored_freezes(root, envs, methods, seeds):
+    """The freeze commits that these cells' finished jobs were scored under (from held_out.json alone)."""
+    dirs = (jobs.result_dir(job_dir(root, e, m, s)) for e in envs for m in methods for s in seeds)
+    return [held_out(d)[1] for d in dirs if d]
+
+
+def check_one_freeze(freezes, commit):
     """Refuses to go on with a confirmatory run whose finished jobs were scored
     under another freeze: the manifest changed after the run started, so its
     cells would mix manifests and held-out layouts."""
-    others = sorted({r["freeze_commit"] for r in rows if r["freeze_commit"] and r["freeze_commit"] != commit})
+    others = sorted({c for c in freezes if c and c != commit})
     if others:
         raise StudyError(f"the confirmatory run started under the manifest of {', '.join(c[:10] for c in others)} "
                          f"but it was last changed in {commit[:10]}: go on from a checkout of that commit's "

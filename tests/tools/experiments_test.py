@@ -301,6 +301,12 @@ class Table1Tests(unittest.TestCase):
         self.assertEqual(table1.scored_freezes(root, ["n6s25"], ["irvic"], [201, 202, 203]), ["a" * 40])
 
 
+    def test_a_figures_seeds_are_named_as_a_range_when_consecutive(self):
+        self.assertEqual(table1.seeds_text(range(201, 211)), "201-210")
+        self.assertEqual(table1.seeds_text([1, 3, 5]), "1, 3, 5")
+        self.assertEqual(table1.seeds_text([2, 1]), "1, 2")
+
+
 class ArchiveTests(unittest.TestCase):
     def test_the_done_marker_is_archived_last(self):
         copied = []

@@ -266,9 +266,17 @@ def test_curve(d):
 
 # The figures per env: (file under results/, curve of a job, y label, title).
 FIGURES = [("curves/{env}.png", validation_curve, "success (validation layouts, 256 episodes)",
-            "Transfer to MultiRoom-{ENV}: mean ± standard error over seeds"),
+            "Transfer to MultiRoom-{ENV}: mean ± standard error over seeds {SEEDS}"),
            ("figure3_{env}.png", test_curve, "average return (test layouts, 256 episodes)",
-            "Figure 3, MultiRoom-{ENV}: test return over training, mean ± standard error over seeds")]
+            "Figure 3, MultiRoom-{ENV}: test return over training, mean ± s.e. over seeds {SEEDS}")]
+
+
+def seeds_text(seeds):
+    """201-210 for a run of consecutive seeds, else 1, 3, 5."""
+    seeds = sorted(seeds)
+    if len(seeds) > 2 and seeds[-1] - seeds[0] == len(seeds) - 1:
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
 
 
 def plot_curves(transfer, root, envs, methods, seeds, results):
@@ -299,7 +307,7 @@ def plot_curves(transfer, root, envs, methods, seeds, results):
                 continue
             ax.set_xlabel("env steps")
             ax.set_ylabel(ylabel)
-            ax.set_title(title.format(ENV=env.upper()))
+            ax.set_title(title.format(ENV=env.upper(), SEEDS=seeds_text(seeds)))
             ax.legend(fontsize=8)
             path = os.path.join(results, file.format(env=env))
             fig.savefig(path, dpi=110, bbox_inches="tight")

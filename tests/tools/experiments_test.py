@@ -282,12 +282,11 @@ class Table1Tests(unittest.TestCase):
         self.assertEqual(table1.interval_cell([100.0] * 4, 0.95), "100.0 on all 4 seeds")
 
     def test_a_confirmatory_run_goes_on_only_under_the_freeze_it_started_under(self):
-        rows = ["a" * 40, ""]
-        table1.check_one_freeze(rows, "a" * 40)
+        freezes = ["a" * 40, ""]
+        table1.check_one_freeze(freezes, "a" * 40)
         table1.check_one_freeze([], "b" * 40)
         with self.assertRaisesRegex(Exception, "started under the manifest of aaaaaaaaaa"):
-            table1.check_one_freeze(rows, "b" * 40)
-
+            table1.check_one_freeze(freezes, "b" * 40)
 
     def test_the_freezes_are_read_from_finished_jobs_held_out_scores_only(self):
         root = tempfile.mkdtemp()
@@ -299,7 +298,6 @@ class Table1Tests(unittest.TestCase):
             if done:
                 open(jobs.rundir.path(d, "done"), "w").close()
         self.assertEqual(table1.scored_freezes(root, ["n6s25"], ["irvic"], [201, 202, 203]), ["a" * 40])
-
 
     def test_a_figures_seeds_are_named_as_a_range_when_consecutive(self):
         self.assertEqual(table1.seeds_text(range(201, 211)), "201-210")

@@ -8,7 +8,8 @@ import os
 import subprocess
 
 from experiments import jobs, significance
-from experiments.common import StudyError, at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all
+from experiments.common import (StudyError, at_root, irvic_tool, mean_se, parse_seeds, pyplot, rundir, run_all,
+                                seeds_text)
 from experiments.transfer import Transfer, freeze_commit, job_dir
 
 # The rows' order in the tables.
@@ -271,13 +272,6 @@ FIGURES = [("curves/{env}.png", validation_curve, "success (validation layouts, 
             "Figure 3, MultiRoom-{ENV}: test return over training, mean ± s.e. over seeds {SEEDS}")]
 
 
-def seeds_text(seeds):
-    """201-210 for a run of consecutive seeds, else 1, 3, 5."""
-    seeds = sorted(seeds)
-    if len(seeds) > 2 and seeds[-1] - seeds[0] == len(seeds) - 1:
-        return f"{seeds[0]}-{seeds[-1]}"
-    return ", ".join(map(str, seeds))
-
 
 def plot_curves(transfer, root, envs, methods, seeds, results):
     """Each figure of FIGURES for each env with curves: per method the mean over seeds with a s.e. band."""
@@ -367,10 +361,11 @@ def main(a):
     if a.seeds:  # what was asked for, alone
         parts = [(f"Seeds {', '.join(map(str, seeds))}", "", collect(root, envs, methods, seeds))]
     else:
-        parts = [("Exploratory: seeds 1-%d" % transfer.seeds, EXPLORATORY, collect(root, envs, methods, exploratory))]
+        parts = [(f"Exploratory: seeds {seeds_text(exploratory)}", EXPLORATORY,
+                  collect(root, envs, methods, exploratory))]
         confirmed = collect(root, envs, methods, confirmatory) if confirmatory else []
         if confirmed:
-            parts.insert(0, (f"Confirmatory: seeds {confirmatory[0]}-{confirmatory[-1]}",
+            parts.insert(0, (f"Confirmatory: seeds {seeds_text(confirmatory)}",
                              confirmatory_text(confirmed), confirmed))
     write_tables(transfer, parts, envs, methods, results, a.command)
     headline_seeds = sorted({r["seed"] for r in parts[0][2]}) or seeds  # the curves are of the table on top

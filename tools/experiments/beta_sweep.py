@@ -14,7 +14,7 @@ import os
 import subprocess
 
 from experiments import jobs, kappa_selection, table1
-from experiments.common import ROOT, StudyError, irvic_tool, mean_se, parse_seeds, pyplot, run_all
+from experiments.common import ROOT, StudyError, irvic_tool, mean_se, parse_seeds, pyplot, run_all, seeds_text
 from experiments.pretraining import ENCODER_ARCHIVE
 from experiments.transfer import Transfer, job_dir
 
@@ -225,15 +225,15 @@ def write(sweep, root, betas, seeds, overrides, results, command):
     drawn = [(b, k, r) for b, k, _, r in points if r]
     if not drawn:
         return
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = plt.subplots(figsize=(9.5, 4.2))  # seven points with a kappa under each
     stats = [mean_se(r) for _, _, r in drawn]
     ax.errorbar(range(len(drawn)), [m for m, _ in stats], yerr=[se if math.isfinite(se) else 0.0 for _, se in stats],
                 marker="o", capsize=4)
     ax.set_xticks(range(len(drawn)))
-    ax.set_xticklabels([f"{b}\nkappa {k:g}\n(n={len(r)})" for b, k, r in drawn])
+    ax.set_xticklabels([f"{b}\nkappa {k:.2g}\n(n={len(r)})" for b, k, r in drawn], fontsize=9)
     ax.set_xlabel("beta of the N2-S10 IR-VIC encoder (0: VIC)")
     ax.set_ylabel("test success, best-by-validation parameters")
-    ax.set_title(f"IR-VIC bonus on MultiRoom-N6-S25: beta sweep, {TITLES[kappa_rule]}")
+    ax.set_title(f"IR-VIC bonus on MultiRoom-N6-S25: beta sweep, {TITLES[kappa_rule]}, seeds {seeds_text(seeds)}")
     path = os.path.join(results, f"{stem}.png")
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -199,6 +199,25 @@ class PretrainingReport(unittest.TestCase):
         self.assertEqual(drawn, [("listed", "listed"), ("sweep-encoder", "sweep-encoder")])
 
 
+class EncoderRun(unittest.TestCase):
+    def test_the_archived_encoder_serves_even_when_the_config_was_trained_again(self):
+        runs, archive = tempfile.mkdtemp(), tempfile.mkdtemp()
+        for top, names in ((runs, ("retrained", "only-trained")), (archive, ("retrained",))):
+            for name in names:
+                os.makedirs(os.path.join(top, name, "artifact"))
+                for f in ("done.json", os.path.join("artifact", "artifact.json")):
+                    open(os.path.join(top, name, f), "w").close()
+        saved = (pretraining.RUNS, pretraining.ENCODER_ARCHIVE)
+        pretraining.RUNS, pretraining.ENCODER_ARCHIVE = runs, archive
+        try:
+            p = pretraining.Pretraining.__new__(pretraining.Pretraining)
+            self.assertEqual(p.encoder_run("retrained"), os.path.join(archive, "retrained"))
+            self.assertEqual(p.encoder_run("only-trained"), os.path.join(runs, "only-trained"))
+            self.assertIsNone(p.encoder_run("never-trained"))
+        finally:
+            pretraining.RUNS, pretraining.ENCODER_ARCHIVE = saved
+
+
 class BetaSweepKappaOnValidation(unittest.TestCase):
     def sweep(self):
         sweep = beta_sweep.Sweep.__new__(beta_sweep.Sweep)

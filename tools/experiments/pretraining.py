@@ -77,12 +77,14 @@ class Pretraining:
         return self.listing([name])[0][0]
 
     def encoder_run(self, name):
-        """The finished run dir serving as encoder NAME (runs/options, else its archive), or None."""
+        """The run dir serving as encoder NAME: its archive, else a finished runs/options/NAME, else None.
+        The archive comes first because runs/options/NAME may be a later training of the same config
+        (a figure's run), which must not change the bonus that the studies' jobs load."""
         run, kept = os.path.join(RUNS, name), os.path.join(ENCODER_ARCHIVE, name)
-        if rundir.finished(run) and rundir.exists(run, "artifact_description"):
-            return run
         if rundir.exists(kept, "artifact_description"):  # archived only when finished
             return kept
+        if rundir.finished(run) and rundir.exists(run, "artifact_description"):
+            return run
         return None
 
     def ensure(self, names):

@@ -61,13 +61,13 @@ def parse_seeds(text, default_count):
         raise StudyError(f"--seeds takes N (seeds 1..N), FIRST-LAST or a list like 201,203; got {text!r}")
 
 
-
 def seeds_text(seeds):
     """What parse_seeds reads back: FIRST-LAST for consecutive seeds (more than two), else a list."""
     seeds = sorted(seeds)
     if len(seeds) > 2 and seeds[-1] - seeds[0] == len(seeds) - 1:
         return f"{seeds[0]}-{seeds[-1]}"
     return ", ".join(map(str, seeds))
+
 
 # The code whose change moves a run: a commit with changes there is marked "+changes".
 CODE_PATHS = ["common", "learner", "actor", "proto", "configs", "tools/heatmap", "tools/evaluate"]

@@ -272,7 +272,6 @@ FIGURES = [("curves/{env}.png", validation_curve, "success (validation layouts, 
             "Figure 3, MultiRoom-{ENV}: test return over training, mean ± s.e. over seeds {SEEDS}")]
 
 
-
 def plot_curves(transfer, root, envs, methods, seeds, results):
     """Each figure of FIGURES for each env with curves: per method the mean over seeds with a s.e. band."""
     plt = pyplot()
